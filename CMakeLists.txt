@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+project(Trillium VERSION 0.1.0 DESCRIPTION "All-frequency relighting in local frame" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TRILLIUM_BUILD_PIPELINE "Build pipeline/ (Embree, OpenSubdiv, OpenEXR)" ON)
+option(TRILLIUM_BUILD_RUNTIME "Build runtime/ (OpenGL, EGL, GLFW)" ON)
+option(TRILLIUM_BUILD_SAMPLES "Build samples/ (the player)" ON)
+option(TRILLIUM_BUILD_TESTS "Build tests/" ON)
+option(TRILLIUM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(TRILLIUM_FUZZ "Build the libFuzzer targets with ASan+UBSan (clang only)" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(TrilliumWarnings)
+include(TrilliumDependencies)
+
+# Every library includes by path from the repository root ("format/basis/geodesic_tree.h"),
+# so an include line names the folder, and so the layer, it comes from.
+set(TRILLIUM_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_subdirectory(format)
+if(TRILLIUM_BUILD_RUNTIME)
+  add_subdirectory(runtime)
+endif()
+if(TRILLIUM_BUILD_PIPELINE)
+  add_subdirectory(pipeline)
+endif()
+if(TRILLIUM_BUILD_SAMPLES AND TRILLIUM_BUILD_RUNTIME)
+  add_subdirectory(samples)
+endif()
+if(TRILLIUM_BUILD_TESTS OR TRILLIUM_BUILD_BENCHMARKS OR TRILLIUM_FUZZ)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

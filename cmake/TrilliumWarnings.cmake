@@ -1,0 +1,36 @@
+# Warnings as errors on Trillium's own code only (third-party headers come in as SYSTEM).
+add_library(trillium_warnings INTERFACE)
+add_library(trillium::warnings ALIAS trillium_warnings)
+target_compile_options(trillium_warnings INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Werror -Wno-missing-field-initializers>)
+
+# Sanitizers for the fuzz build.
+add_library(trillium_sanitizers INTERFACE)
+if(TRILLIUM_FUZZ)
+  target_compile_options(trillium_sanitizers INTERFACE
+    -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(trillium_sanitizers INTERFACE -fsanitize=address,undefined)
+endif()
+
+# trillium_library(NAME <target> SOURCES ... LINKS ...): a static library rooted at the repository.
+function(trillium_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC "${TRILLIUM_SOURCE_ROOT}")
+  target_link_libraries(${name} PUBLIC ${ARG_PUBLIC} PRIVATE trillium::warnings trillium_sanitizers ${ARG_PRIVATE})
+  if(TRILLIUM_FUZZ)
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+# trillium_executable(NAME <target> SOURCES ... LINKS ...)
+function(trillium_executable name)
+  cmake_parse_arguments(ARG "" "OUTPUT_NAME" "SOURCES;LINKS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE trillium::warnings trillium_sanitizers ${ARG_LINKS})
+  if(ARG_OUTPUT_NAME)
+    set_target_properties(${name} PROPERTIES OUTPUT_NAME ${ARG_OUTPUT_NAME})
+  endif()
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+endfunction()

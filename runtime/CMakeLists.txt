@@ -1,0 +1,2 @@
+# runtime/: loads archives through format/ and shades them (CPU evaluator and OpenGL).
+# Lean by design: no Embree, no OpenSubdiv.

@@ -1,0 +1,1 @@
+# samples/: the player and the sample scenes.

@@ -1,0 +1,30 @@
+# tests/ mirrors the source folders. Every test is a GoogleTest binary registered with ctest.
+include(GoogleTest)
+
+# trillium_test(NAME <name> SOURCES ... LINKS ... [LABELS ...])
+function(trillium_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LINKS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE trillium::warnings ${ARG_LINKS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    TRILLIUM_SOURCE_DIR="${TRILLIUM_SOURCE_ROOT}" TRILLIUM_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 600)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+endfunction()
+
+if(TRILLIUM_BUILD_TESTS)
+  add_subdirectory(format)
+  if(TRILLIUM_BUILD_RUNTIME)
+    add_subdirectory(runtime)
+  endif()
+  if(TRILLIUM_BUILD_PIPELINE)
+    add_subdirectory(pipeline)
+  endif()
+endif()
+if(TRILLIUM_BUILD_BENCHMARKS AND NOT TRILLIUM_FUZZ)
+  add_subdirectory(bench)
+endif()
