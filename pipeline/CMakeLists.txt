@@ -1,2 +1,6 @@
 # pipeline/: the asset build step (import, subdivide, parameterize, bake, quantize) and the
-# Monte Carlo reference. May use Embree, OpenSubdiv and OpenEXR.
+# Monte Carlo reference. May use Embree, OpenSubdiv and OpenEXR. One sub-folder per stage; each
+# stage library adds itself to trillium::pipeline_all, which the tools link.
+add_library(trillium_pipeline_all INTERFACE)
+add_library(trillium::pipeline_all ALIAS trillium_pipeline_all)
+trillium_add_subdirectories()

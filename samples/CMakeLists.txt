@@ -1,1 +1,2 @@
 # samples/: the player and the sample scenes.
+trillium_add_subdirectories()

@@ -1,4 +1,1 @@
-trillium_test(format_basis_tests
-  SOURCES geodesic_tree_test.cpp haar_basis_test.cpp
-  LINKS trillium::basis
-  LABELS format)
+trillium_add_subdirectories()

@@ -1,0 +1,1 @@
+trillium_add_subdirectories()

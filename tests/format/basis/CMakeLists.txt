@@ -1,0 +1,4 @@
+trillium_test(format_basis_tests
+  SOURCES geodesic_tree_test.cpp haar_basis_test.cpp
+  LINKS trillium::basis
+  LABELS format)

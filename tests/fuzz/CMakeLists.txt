@@ -1,0 +1,1 @@
+# libFuzzer targets (clang, ASan+UBSan): see format/container.
