@@ -3,4 +3,5 @@
 # stage library adds itself to trillium::pipeline_all, which the tools link.
 add_library(trillium_pipeline_all INTERFACE)
 add_library(trillium::pipeline_all ALIAS trillium_pipeline_all)
+target_link_libraries(trillium_pipeline_all INTERFACE trillium::basis)
 trillium_add_subdirectories()

@@ -45,11 +45,19 @@ struct Builder {
     const uint32_t ab = midpoint(c[0], c[1]);
     const uint32_t bc = midpoint(c[1], c[2]);
     const uint32_t ca = midpoint(c[2], c[0]);
-    const std::array<std::array<uint32_t, 3>, 4> kids = {{
-        {c[0], ab, ca}, {ab, c[1], bc}, {ca, bc, c[2]}, {bc, ca, ab}}};
+    const std::array<std::array<uint32_t, 3>, 4> kids = {
+        {{c[0], ab, ca}, {ab, c[1], bc}, {ca, bc, c[2]}, {bc, ca, ab}}};
     for (int k = 0; k < 4; ++k) build(shape.child_id(id, d, k), d + 1, kids[k]);
   }
 };
+
+// Exactly the arithmetic of orient(u, v, .): the cross product u x v.
+glm::dvec3 edge_normal(const glm::dvec3& u, const glm::dvec3& v) {
+  return {u.y * v.z - u.z * v.y, u.z * v.x - u.x * v.z, u.x * v.y - u.y * v.x};
+}
+double side(const glm::dvec3& normal, const glm::dvec3& p) {
+  return p.x * normal.x + p.y * normal.y + p.z * normal.z;
+}
 
 // Scales d by a power of two so that its largest component lies in [1, 2): exact, so every
 // orientation sign is unchanged, and denormal or huge inputs cannot under- or overflow.
@@ -67,8 +75,8 @@ bool normalize_scale(glm::dvec3& d) {
 
 GeodesicTree::GeodesicTree(int depth) : shape_{depth} {
   if (depth < 0 || depth > kMaxLevel) {
-    throw std::invalid_argument("geodesic tree depth " + std::to_string(depth) +
-                                " outside 0.." + std::to_string(kMaxLevel));
+    throw std::invalid_argument("geodesic tree depth " + std::to_string(depth) + " outside 0.." +
+                                std::to_string(kMaxLevel));
   }
   const uint32_t n = shape_.node_count();
   corners_.resize(n);
@@ -90,6 +98,20 @@ GeodesicTree::GeodesicTree(int depth) : shape_{depth} {
   for (uint32_t i = 0; i < n; ++i) {
     if (depth_[i] == depth) leaf_nodes_.push_back(i);  // pre-order visits leaves in leaf order
   }
+  for (int r = 0; r < kRootCount; ++r) {
+    const uint32_t id = shape_.root_id(r);
+    for (int k = 0; k < 3; ++k) {
+      root_edge_normals_[r][k] = edge_normal(corner(id, k), corner(id, (k + 1) % 3));
+    }
+  }
+  inner_normals_.reserve(shape_.internal_count());
+  for (uint32_t i = 0; i < n; ++i) {  // pre-order: internal nodes come in wavelet-id order
+    if (depth_[i] == depth) continue;
+    const uint32_t mid = child(i, 3);  // (m_bc, m_ca, m_ab)
+    const glm::dvec3 m_bc = corner(mid, 0), m_ca = corner(mid, 1), m_ab = corner(mid, 2);
+    inner_normals_.push_back(
+        {{edge_normal(m_ca, m_ab), edge_normal(m_ab, m_bc), edge_normal(m_bc, m_ca)}});
+  }
   leaf_areas_.resize(leaf_nodes_.size());
   for (size_t i = 0; i < leaf_nodes_.size(); ++i) leaf_areas_[i] = area_[leaf_nodes_[i]];
 }
@@ -98,8 +120,8 @@ const GeodesicTree& GeodesicTree::at_level(int depth) {
   static std::mutex mutex;
   static std::unique_ptr<GeodesicTree> cache[kMaxLevel + 1];
   if (depth < 0 || depth > kMaxLevel) {
-    throw std::invalid_argument("geodesic tree depth " + std::to_string(depth) +
-                                " outside 0.." + std::to_string(kMaxLevel));
+    throw std::invalid_argument("geodesic tree depth " + std::to_string(depth) + " outside 0.." +
+                                std::to_string(kMaxLevel));
   }
   std::lock_guard lock(mutex);
   if (!cache[depth]) cache[depth] = std::make_unique<GeodesicTree>(depth);
@@ -115,19 +137,16 @@ uint32_t GeodesicTree::leaf_index(uint32_t node) const {
   return leaf_index_of(shape_, decode_node(shape_, node));
 }
 
-namespace {
-
 // Descends from the roots to `level`, calling visit(k) with each child digit taken.
 template <class Visit>
-uint32_t descend(const GeodesicTree& t, glm::dvec3 d, int level, int* root_out, Visit&& visit) {
+uint32_t GeodesicTree::descend(const glm::dvec3& d, int level, int* root_out, Visit&& visit) const {
   // Root: the first face whose three edge tests pass; if rounding leaves a direction outside all
   // of them (possible only within an ulp of an edge or vertex), the face it is least outside of.
   int root = -1, best_root = 0;
   double best = -INFINITY;
   for (int r = 0; r < kRootCount; ++r) {
-    const uint32_t id = t.shape().root_id(r);
-    const glm::dvec3 a = t.corner(id, 0), b = t.corner(id, 1), c = t.corner(id, 2);
-    const double m = std::fmin(orient(a, b, d), std::fmin(orient(b, c, d), orient(c, a, d)));
+    const auto& e = root_edge_normals_[r];
+    const double m = std::fmin(side(e[0], d), std::fmin(side(e[1], d), side(e[2], d)));
     if (m >= 0.0) {
       root = r;
       break;
@@ -136,31 +155,31 @@ uint32_t descend(const GeodesicTree& t, glm::dvec3 d, int level, int* root_out, 
   }
   if (root < 0) root = best_root;
   *root_out = root;
-  uint32_t node = t.shape().root_id(root);
+  uint32_t node = shape_.root_id(root);
+  uint32_t wavelet = shape_.depth > 0 ? TreeShape{shape_.depth - 1}.root_id(root) : 0;
+  const TreeShape wshape{shape_.depth > 0 ? shape_.depth - 1 : 0};
   for (int lv = 0; lv < level; ++lv) {
-    const uint32_t mid = t.child(node, 3);  // middle child (m_bc, m_ca, m_ab)
-    const glm::dvec3 m_bc = t.corner(mid, 0), m_ca = t.corner(mid, 1), m_ab = t.corner(mid, 2);
+    const auto& n = inner_normals_[wavelet];
     int k = 3;
-    if (orient(m_ca, m_ab, d) < 0.0) {
+    if (side(n[0], d) < 0.0) {
       k = 0;
-    } else if (orient(m_ab, m_bc, d) < 0.0) {
+    } else if (side(n[1], d) < 0.0) {
       k = 1;
-    } else if (orient(m_bc, m_ca, d) < 0.0) {
+    } else if (side(n[2], d) < 0.0) {
       k = 2;
     }
     visit(k);
-    node = t.child(node, k);
+    node = shape_.child_id(node, lv, k);
+    if (lv + 1 < shape_.depth) wavelet = wshape.child_id(wavelet, lv, k);
   }
   return node;
 }
-
-}  // namespace
 
 uint32_t GeodesicTree::locate(const glm::dvec3& dir, int level) const {
   glm::dvec3 d = dir;
   if (level < 0 || level > shape_.depth || !normalize_scale(d)) return kInvalidNode;
   int root = 0;
-  return descend(*this, d, level, &root, [](int) {});
+  return descend(d, level, &root, [](int) {});
 }
 
 uint32_t GeodesicTree::locate_leaf(const glm::dvec3& dir) const {
@@ -168,7 +187,7 @@ uint32_t GeodesicTree::locate_leaf(const glm::dvec3& dir) const {
   if (!normalize_scale(d)) return kInvalidNode;
   int root = 0;
   uint64_t path = 0;
-  descend(*this, d, shape_.depth, &root, [&](int k) { path = path * 4 + static_cast<uint64_t>(k); });
+  descend(d, shape_.depth, &root, [&](int k) { path = path * 4 + static_cast<uint64_t>(k); });
   return static_cast<uint32_t>(static_cast<uint64_t>(root) * pow4(shape_.depth) + path);
 }
 

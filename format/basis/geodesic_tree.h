@@ -77,6 +77,15 @@ class GeodesicTree {
   std::vector<uint8_t> depth_;
   std::vector<uint32_t> leaf_nodes_;
   std::vector<double> leaf_areas_;
+  // Point location tables: normals of the planes through the origin and each edge, so an
+  // orientation test is one dot product. root_edge_normals_[r][k] = c_k x c_(k+1) of root r;
+  // inner_normals_[w] (by wavelet id: internal nodes only) = the middle child's edges
+  // (m_ca x m_ab, m_ab x m_bc, m_bc x m_ca), facing corners 0, 1, 2.
+  std::array<std::array<glm::dvec3, 3>, kRootCount> root_edge_normals_{};
+  std::vector<std::array<glm::dvec3, 3>> inner_normals_;
+
+  template <class Visit>
+  uint32_t descend(const glm::dvec3& d, int level, int* root, Visit&& visit) const;
 };
 
 }  // namespace trillium::basis

@@ -19,7 +19,7 @@ HaarNode make_haar_node(const std::array<double, 4>& a) {
   for (int i = 0; i < 4; ++i) {
     for (int j = 0; j < 4; ++j) h.w[i][j] = (i == j ? 1.0 : 0.0) - 2.0 * v[i] * v[j] / vv;
   }
-  for (int i = 0; i < 4; ++i) h.w[i][0] = w0[i];  // exact first column
+  for (int i = 0; i < 4; ++i) h.w[i][0] = w0[i];      // exact first column
   for (int j = 0; j < 4; ++j) h.w[0][j] = h.w[j][0];  // and row (W is symmetric)
   for (int i = 0; i < 4; ++i) {
     h.child_area[i] = a[i];
@@ -96,14 +96,12 @@ std::span<const HaarNodeF> HaarBasis::nodes_f() const {
   return nodes_f_;
 }
 
-void HaarBasis::scaling_from_means(std::span<const double> means,
-                                   std::span<double> scaling) const {
+void HaarBasis::scaling_from_means(std::span<const double> means, std::span<double> scaling) const {
   const auto areas = tree_.leaf_areas();
   for (size_t i = 0; i < areas.size(); ++i) scaling[i] = std::sqrt(areas[i]) * means[i];
 }
 
-void HaarBasis::means_from_scaling(std::span<const double> scaling,
-                                   std::span<double> means) const {
+void HaarBasis::means_from_scaling(std::span<const double> scaling, std::span<double> means) const {
   const auto areas = tree_.leaf_areas();
   for (size_t i = 0; i < areas.size(); ++i) means[i] = scaling[i] / std::sqrt(areas[i]);
 }
@@ -129,7 +127,8 @@ void HaarBasis::forward_impl(std::span<const HaarNodeT<Real>> nodes, std::span<c
       const HaarNodeT<Real>& h = nodes[w];
       const Real c0 = c[4 * k], c1 = c[4 * k + 1], c2 = c[4 * k + 2], c3 = c[4 * k + 3];
       Real r[4];
-      for (int j = 0; j < 4; ++j) r[j] = h.w[0][j] * c0 + h.w[1][j] * c1 + h.w[2][j] * c2 + h.w[3][j] * c3;
+      for (int j = 0; j < 4; ++j)
+        r[j] = h.w[0][j] * c0 + h.w[1][j] * c1 + h.w[2][j] * c2 + h.w[3][j] * c3;
       c[k] = r[0];
       out[kRootCount + 3 * w + 0] = r[1];
       out[kRootCount + 3 * w + 1] = r[2];

@@ -29,11 +29,11 @@ inline constexpr const char* kNumberingName = "dfs-preorder-v1";
 // Everything the transforms and the triple product need about one internal node.
 template <class Real>
 struct HaarNodeT {
-  Real w[4][4];           // W[i][j]
-  Real psi[4][3];         // value of wavelet l + 1 on child i: W[i][l + 1] / sqrt(a_i)
-  Real t[3][3][3];        // T_lmn = sum_i W[i][l] W[i][m] W[i][n] / sqrt(a_i), l, m, n in 1..3
-  Real child_area[4];     // a_i
-  Real area;              // A
+  Real w[4][4];        // W[i][j]
+  Real psi[4][3];      // value of wavelet l + 1 on child i: W[i][l + 1] / sqrt(a_i)
+  Real t[3][3][3];     // T_lmn = sum_i W[i][l] W[i][m] W[i][n] / sqrt(a_i), l, m, n in 1..3
+  Real child_area[4];  // a_i
+  Real area;           // A
 };
 using HaarNode = HaarNodeT<double>;
 using HaarNodeF = HaarNodeT<float>;

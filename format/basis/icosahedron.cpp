@@ -7,7 +7,7 @@ namespace trillium::basis {
 std::array<long double, 3> icosahedron_vertex(int k) {
   // (+-1, +-phi) patterns in the order of the table in the header.
   static constexpr int kPattern[12][3] = {
-      {-1, 2, 0}, {1, 2, 0},  {-1, -2, 0}, {1, -2, 0}, {0, -1, 2},  {0, 1, 2},
+      {-1, 2, 0},  {1, 2, 0},  {-1, -2, 0}, {1, -2, 0}, {0, -1, 2},  {0, 1, 2},
       {0, -1, -2}, {0, 1, -2}, {2, 0, -1},  {2, 0, 1},  {-2, 0, -1}, {-2, 0, 1},
   };
   const long double phi = (1.0L + std::sqrt(5.0L)) / 2.0L;

@@ -25,7 +25,9 @@ inline constexpr int kRootCount = 20;
 // Level 7 (327,680 leaves) is the deepest the issues need; 8 keeps ids below 2^21.
 inline constexpr int kMaxLevel = 8;
 
-constexpr uint64_t pow4(int e) { return uint64_t{1} << (2 * e); }
+constexpr uint64_t pow4(int e) {
+  return uint64_t{1} << (2 * e);
+}
 
 struct TreeShape {
   int depth = 0;  // D: leaves are at this depth

@@ -26,7 +26,9 @@ struct LocalFrameT {
   glm::vec<3, Real> to_local(const glm::vec<3, Real>& w) const {
     return {glm::dot(w, t), glm::dot(w, b), glm::dot(w, n)};
   }
-  glm::vec<3, Real> to_world(const glm::vec<3, Real>& l) const { return l.x * t + l.y * b + l.z * n; }
+  glm::vec<3, Real> to_world(const glm::vec<3, Real>& l) const {
+    return l.x * t + l.y * b + l.z * n;
+  }
   // Rotation local -> world (columns T, B, N).
   glm::mat<3, 3, Real> local_to_world() const { return glm::mat<3, 3, Real>(t, b, n); }
 };

@@ -141,8 +141,8 @@ TEST(PointLocation, MillionRandomDirectionsLandInTheirLeaf) {
     ASSERT_NE(leaf, kInvalidNode);
     ASSERT_TRUE(contains(t, t.leaf_node(leaf), d, 1e-12)) << "direction " << k;
     if (k % 1000 == 0) {
-      ASSERT_EQ(t.locate_leaf(d), leaf);            // the same every time
-      ASSERT_EQ(t.locate_leaf(d * 1e-300), leaf);   // scale-free, denormal-safe
+      ASSERT_EQ(t.locate_leaf(d), leaf);           // the same every time
+      ASSERT_EQ(t.locate_leaf(d * 1e-300), leaf);  // scale-free, denormal-safe
       ASSERT_EQ(t.locate_leaf(d * 1e300), leaf);
       // Hierarchy: locating at a coarser level gives the ancestor.
       const uint32_t node = t.leaf_node(leaf);

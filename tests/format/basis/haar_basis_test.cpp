@@ -17,7 +17,8 @@ namespace {
 
 // Basis function ids: 0..19 the root scaling functions, 20 + 3 w + l the wavelets. For a leaf,
 // the non-zero functions and their values there, read off the tables (no transform involved).
-void leaf_support(const HaarBasis& b, uint32_t leaf, std::vector<std::pair<uint32_t, double>>& out) {
+void leaf_support(const HaarBasis& b, uint32_t leaf,
+                  std::vector<std::pair<uint32_t, double>>& out) {
   out.clear();
   const TreeShape leaf_shape = b.tree().shape();
   const NodePath p = decode_node(leaf_shape, b.tree().leaf_node(leaf));
@@ -136,7 +137,8 @@ TEST(HaarBasis, FloatTransformsAgreeWithDouble) {
 TEST(Projection, ConstantProjectsOntoTheRootsOnly) {
   for (int L : {0, 1, 3, 5, 7}) {
     const HaarBasis& b = HaarBasis::at_level(L);
-    const auto means = project_leaf_means(b.tree(), [](const glm::dvec3&) { return 2.5; }, 2);
+    const auto means = project_leaf_means(
+        b.tree(), [](const glm::dvec3&) { return 2.5; }, 2);
     const std::vector<double> c = b.analyse_means(means);
     for (int r = 0; r < 20; ++r) {
       EXPECT_NEAR(c[r], 2.5 * std::sqrt(b.tree().area(b.tree().shape().root_id(r))), 1e-12);
@@ -152,7 +154,8 @@ TEST(Projection, QuadratureIntegratesALinearFunctionOverEachTriangle) {
   // quadrature's mean of z over any leaf times its area must add up to those.
   const GeodesicTree& t = GeodesicTree::at_level(3);
   for (int m : {4, 16}) {
-    const auto means = project_leaf_means(t, [](const glm::dvec3& d) { return d.y; }, m);
+    const auto means = project_leaf_means(
+        t, [](const glm::dvec3& d) { return d.y; }, m);
     double total = 0, upper = 0;
     for (uint32_t i = 0; i < t.leaf_count(); ++i) {
       total += means[i] * t.leaf_areas()[i];

@@ -1,0 +1,4 @@
+trillium_test(runtime_triple_tests
+  SOURCES triple_product_test.cpp
+  LINKS trillium::triple
+  LABELS runtime)
