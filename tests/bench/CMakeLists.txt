@@ -7,3 +7,6 @@ function(trillium_benchmark name)
 endfunction()
 
 trillium_benchmark(bench_basis SOURCES basis_bench.cpp LINKS trillium::basis trillium::triple)
+
+# Benchmarks of other parts live in sub-folders (gl/, pipeline/...).
+trillium_add_subdirectories()

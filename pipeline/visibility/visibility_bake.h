@@ -1,0 +1,48 @@
+// Visibility of a surface point in its local frame, as leaf means at one basis level.
+//
+// For a surface sample (point p, geometric normal n_g, local frame from the shading normal and the
+// frame tangent, format/conventions/local_frame.h), V is 0 below the geometric tangent plane and
+// the visibility of real rays above it. The mean of V on leaf t of the level is
+//   V_t = (a_t^+ / a_t) * sum_{k: d_k . n_g > 0} w_k vis(d_k) / sum_{k: d_k . n_g > 0} w_k
+// where a_t^+ is the exact area of the part of the leaf above the plane (the spherical triangle
+// clipped by the great circle), d_k = frame.to_world(quadrature direction k of the leaf)
+// (leaf_quadrature.h) and vis(d) = 1 when the ray from the robustly offset origin
+// (pipeline/raytrace/ray_offset.h) hits nothing. So an unoccluded sample's V is the exact
+// hemisphere indicator whatever the ray count; leaves entirely below the plane cost no rays, and
+// a sliver above it that no quadrature point reaches gets one ray through its centre. Rays go
+// to Embree as streams of up to 1024 coherent rays (one origin).
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include <glm/vec3.hpp>
+
+#include "pipeline/raytrace/embree_scene.h"
+#include "pipeline/visibility/leaf_quadrature.h"
+
+namespace trillium::pipeline {
+
+struct SurfaceSample {
+  glm::vec3 position{0.0f};
+  glm::vec3 geometric_normal{0.0f, 0.0f, 1.0f};  // unit, the side the sample sees from
+  glm::vec3 shading_normal{0.0f, 0.0f, 1.0f};    // unit; the local frame's +Z
+  glm::vec3 frame_tangent{1.0f, 0.0f, 0.0f};     // the local frame's tangent reference
+};
+
+struct VisibilityCounters {
+  uint64_t rays = 0;           // rays traced
+  uint64_t leaves_culled = 0;  // leaves skipped as entirely below the horizon
+};
+
+// Leaf means (level of `quadrature`, by leaf index) of one sample's visibility. Thread-safe.
+void bake_visibility(const EmbreeScene& scene, const LeafQuadrature& quadrature,
+                     const SurfaceSample& sample, std::span<float> leaf_means,
+                     VisibilityCounters* counters);
+
+// The rays bake_visibility would trace for a sample, without tracing them (for the benchmark that
+// compares the bake's throughput with raw Embree on the same rays).
+void generate_visibility_rays(const LeafQuadrature& quadrature, const SurfaceSample& sample,
+                              std::vector<RTCRay>& rays);
+
+}  // namespace trillium::pipeline
