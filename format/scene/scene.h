@@ -45,8 +45,8 @@ struct Material {
   MaterialType type = MaterialType::kLambert;
   // Lambert: albedo. Metallic-roughness: base colour factor. Phong: diffuse colour.
   glm::dvec3 base_color{0.8};
-  double metallic = 0.0;   // metallic-roughness
-  double roughness = 0.5;  // metallic-roughness, perceptual (alpha = roughness^2)
+  double metallic = 0.0;     // metallic-roughness
+  double roughness = 0.5;    // metallic-roughness, perceptual (alpha = roughness^2)
   glm::dvec3 specular{0.0};  // Phong: specular colour (k_s)
   double exponent = 32.0;    // Phong: normalised exponent n
   // Optional textures (glTF semantics: base colour sRGB, metallic in B and roughness in G).
@@ -61,7 +61,7 @@ struct MeshInstance {
   std::filesystem::path file;  // absolute
   std::string material;        // key into Scene::materials; empty for glTF's own materials
   Transform transform;
-  int subdivision = 0;         // OpenSubdiv levels requested for this mesh (0: none)
+  int subdivision = 0;  // OpenSubdiv levels requested for this mesh (0: none)
   std::string json_pointer;
 };
 
@@ -90,8 +90,8 @@ struct Environment {
   std::optional<std::filesystem::path> file;  // equirectangular EXR or .hdr
   double rotation_deg = 0.0;
   double intensity = 1.0;
-  std::optional<Sun> sun;                  // analytic form (may be combined with constant)
-  std::optional<glm::dvec3> constant;      // constant radiance in every direction
+  std::optional<Sun> sun;              // analytic form (may be combined with constant)
+  std::optional<glm::dvec3> constant;  // constant radiance in every direction
   std::string json_pointer;
 };
 
@@ -106,9 +106,14 @@ struct Scene {
   Environment environment;
 };
 
+// The file a glTF buffer or image URI refers to: percent-escapes decoded ("my%20mesh.bin" ->
+// "my mesh.bin"), relative to the glTF file's folder. Not for data: URIs.
+std::filesystem::path gltf_uri_path(const std::filesystem::path& gltf_file, const std::string& uri);
+
 // Parses and validates a scene file (.json, or .gltf/.glb taken as a scene of one mesh with its
-// own materials and, if present, its first camera). Checks that referenced files exist. Throws
-// SceneError.
+// own materials and, if present, its first perspective camera; such a scene has no ground and a
+// constant white environment of 1). Checks that referenced files exist. Throws SceneError; its
+// file part is `file` as given, while every path in the Scene is absolute.
 Scene load_scene(const std::filesystem::path& file);
 
 }  // namespace trillium::scene

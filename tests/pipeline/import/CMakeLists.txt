@@ -1,0 +1,15 @@
+trillium_test(pipeline_import_tests
+  SOURCES
+    clean_mesh_test.cpp
+    gltf_import_test.cpp
+    mesh_readers_test.cpp
+    scene_import_test.cpp
+  LINKS trillium::import trillium_draco_codec
+  LABELS pipeline)
+
+# A program that binds TinyGLTF's names to Draco's bundled copy (libdraco.so linked first) gets
+# a clear error from the import, not a crash.
+trillium_test(pipeline_import_link_guard_tests
+  SOURCES link_guard_test.cpp
+  LINKS draco::draco trillium::import
+  LABELS pipeline)
