@@ -1,0 +1,45 @@
+// The prefiltered environment of the per-pixel lookup strategy (../DESIGN.md §4): an equal-area
+// octahedral map (format/conventions/octahedral_map.h) of base_size^2 texels, each the mean
+// radiance over its solid angle 4 pi / base_size^2, and its full mip chain of 2 x 2 means.
+//
+// Base texels by energy-exact splatting: every equirectangular texel (a constant-radiance patch)
+// is cut into s x s sub-patches of equal solid angle (uniform in longitude and in cos(latitude)),
+// each adds radiance x its solid angle to the octahedral texel holding its centre; the sun disk
+// is cut into K x K equal-solid-angle cells likewise; a constant adds to every texel exactly.
+// Total power is conserved exactly (to rounding); a texel's value is exact but for the
+// sub-patches that straddle its border (a fraction ~1/s of its edge patches), with s chosen so
+// that sub-patches are at most an eighth of an octahedral texel across: on smooth maps a base texel
+// is within ~2% of its exact mean (measured), its mips within ~1%.
+#pragma once
+
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "format/container/archive.h"
+#include "pipeline/lighting/environment_source.h"
+
+namespace trillium::pipeline {
+
+struct PrefilterOptions {
+  int base_size = 0;  // power of two; 0: default_base_size()
+};
+
+// The next power of two >= a quarter of the map's width (the map's detail at every basis level
+// up to 7), within [64, 4096]; 256 for analytic environments.
+int default_base_size(const EnvironmentSource& env);
+
+// Base level means, row-major (row j = increasing v), base_size^2 texels.
+std::vector<glm::dvec3> octahedral_base_means(const EnvironmentSource& env, int base_size);
+
+// The full mip chain in double: chain[m] has max(base >> m, 1)^2 texels, chain[m + 1] the 2 x 2
+// means of chain[m].
+std::vector<std::vector<glm::dvec3>> octahedral_mip_chain(std::vector<glm::dvec3> base,
+                                                          int base_size);
+
+// The format's PrefilteredEnvironment (float16 RGB, full mip chain). Throws if a value exceeds
+// the float16 range (65504).
+format::PrefilteredEnvironment build_prefiltered(const EnvironmentSource& env,
+                                                 const PrefilterOptions& opt = {});
+
+}  // namespace trillium::pipeline

@@ -1,0 +1,1 @@
+trillium_test(pipeline_lighting_tests SOURCES lighting_test.cpp LINKS trillium::lighting LABELS pipeline)
