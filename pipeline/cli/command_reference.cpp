@@ -1,0 +1,162 @@
+// trillium reference SCENE -o ref.exr: the Monte Carlo reference render of a scene (direct
+// lighting only: environment x visibility x BRDF x cosine; pipeline/reference/renderer.h).
+// Writes a linear RGBA EXR (A = coverage) and, beside it, an sRGB PNG preview through the
+// named tone mapper; both name the tone mapper, spp and seed in their metadata.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <fmt/core.h>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "format/image/image.h"
+#include "format/image/tonemap.h"
+#include "format/scene/scene.h"
+#include "pipeline/import/scene_import.h"
+#include "pipeline/reference/lighting.h"
+#include "pipeline/reference/progress_bar.h"
+#include "pipeline/reference/renderer.h"
+
+namespace trillium::cli {
+namespace {
+
+struct ReferenceArgs {
+  std::string scene, output, size, tonemap = "pbr-neutral";
+  int spp = 64;
+  uint64_t seed = 0;
+  int threads = 0;
+  double exposure = 0.0;
+  bool json = false, quiet = false, progress = false;
+};
+
+// "WxH" -> (W, H), both positive.
+void parse_size(const std::string& s, int* w, int* h) {
+  const size_t x = s.find_first_of("xX");
+  try {
+    if (x == std::string::npos) throw std::invalid_argument("no x");
+    size_t end_w = 0, end_h = 0;
+    *w = std::stoi(s.substr(0, x), &end_w);
+    *h = std::stoi(s.substr(x + 1), &end_h);
+    if (end_w != x || end_h != s.size() - x - 1 || *w <= 0 || *h <= 0)
+      throw std::invalid_argument("bad");
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--size: expected WIDTHxHEIGHT with positive integers, got '" + s +
+                                "'");
+  }
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+void run(const ReferenceArgs& a) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const std::filesystem::path out(a.output);
+  if (out.extension() != ".exr")
+    throw std::invalid_argument("-o " + a.output + ": the output must be an .exr file");
+  const image::ToneMapper mapper = image::parse_tone_mapper(a.tonemap);
+  std::filesystem::path png = out;
+  png.replace_extension(".png");
+
+  const scene::Scene desc = scene::load_scene(a.scene);
+  const pipeline::LoadedScene scene = pipeline::import_scene(desc);
+  const reference::Lighting lighting = reference::Lighting::load(desc.environment);
+  const double load_seconds = seconds_since(t_start);
+  const bool log = !a.quiet && !a.json;
+  if (log) fmt::print(stderr, "{}", scene.report.summary());
+
+  reference::RenderOptions o;
+  if (!a.size.empty()) parse_size(a.size, &o.width, &o.height);
+  o.spp = a.spp;
+  o.seed = a.seed;
+  o.threads = a.threads;
+  reference::ProgressBar bar(
+      "reference", !a.quiet && (a.progress || reference::ProgressBar::stderr_is_terminal()));
+  o.progress = [&bar](double f) { bar.update(f); };
+  reference::RenderStats stats;
+  const image::Image img = reference::render(scene, lighting, o, &stats);
+  bar.finish();
+
+  const image::Metadata meta = {
+      {"software", "trillium reference"},
+      {"integrator",
+       "direct lighting; environment importance sampling + BRDF sampling, MIS (power)"},
+      {"spp", std::to_string(stats.spp)},
+      {"seed", std::to_string(a.seed)},
+      {"scene", std::filesystem::absolute(a.scene).string()},
+      {"content", "RGB linear radiance, A coverage"},
+      {"tonemap", std::string(image::tone_mapper_name(mapper))},
+      {"exposure", fmt::format("{}", a.exposure)}};
+  image::write_exr(out, img, meta);
+  image::Metadata png_meta = meta;
+  png_meta["transfer"] = "sRGB";
+  image::write_png(png, image::tonemap_to_display(img, mapper, a.exposure), png_meta);
+
+  const double total = seconds_since(t_start);
+  if (a.json) {
+    const nlohmann::json report = {{"scene", a.scene},
+                                   {"output", out.string()},
+                                   {"preview", png.string()},
+                                   {"width", stats.width},
+                                   {"height", stats.height},
+                                   {"spp", stats.spp},
+                                   {"seed", a.seed},
+                                   {"threads", stats.threads},
+                                   {"tonemap", std::string(image::tone_mapper_name(mapper))},
+                                   {"exposure", a.exposure},
+                                   {"camera_samples", stats.camera_samples},
+                                   {"render_seconds", stats.seconds},
+                                   {"build_seconds", stats.build_seconds},
+                                   {"load_seconds", load_seconds},
+                                   {"total_seconds", total},
+                                   {"samples_per_second", stats.samples_per_second()}};
+    std::printf("%s\n", report.dump(2).c_str());
+  } else if (!a.quiet) {
+    fmt::print(stderr,
+               "{}x{} at {} spp: rendered in {:.2f} s ({:.3g} camera samples/s; BVH {:.2f} s, "
+               "load {:.2f} s) -> {}, {} ({})\n",
+               stats.width, stats.height, stats.spp, stats.seconds, stats.samples_per_second(),
+               stats.build_seconds, load_seconds, out.string(), png.string(),
+               image::tone_mapper_name(mapper));
+  }
+}
+
+}  // namespace
+
+void register_reference(CLI::App& app) {
+  auto a = std::make_shared<ReferenceArgs>();
+  auto* cmd = app.add_subcommand(
+      "reference",
+      "Monte Carlo reference render (direct lighting: environment x visibility x BRDF x cosine)");
+  cmd->add_option("scene", a->scene, "Scene file (.json, .gltf, .glb)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option(
+         "-o,--output", a->output,
+         "Linear RGBA EXR to write (A = coverage); a tone-mapped sRGB PNG is written beside it")
+      ->required();
+  cmd->add_option("--spp", a->spp, "Camera samples per pixel (each: one light and one BRDF sample)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--seed", a->seed, "Random seed (same seed, same bytes, any thread count)")
+      ->capture_default_str();
+  cmd->add_option("--threads", a->threads, "Worker threads (0: all hardware threads)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--size", a->size, "Image size WIDTHxHEIGHT (default: the scene's)");
+  cmd->add_option("--tonemap", a->tonemap, "Tone mapper of the PNG preview")
+      ->check(CLI::IsMember({"pbr-neutral", "aces", "linear"}))
+      ->capture_default_str();
+  cmd->add_option("--exposure", a->exposure, "Exposure of the PNG preview, in stops")
+      ->capture_default_str();
+  cmd->add_flag("--json", a->json, "Print a JSON report (time, samples/s, spp, size) on stdout");
+  cmd->add_flag("-q,--quiet", a->quiet, "Print nothing but errors (and --json)");
+  cmd->add_flag("--progress", a->progress,
+                "Draw the progress bar even when stderr is not a terminal");
+  cmd->callback([a] { run(*a); });
+}
+
+}  // namespace trillium::cli

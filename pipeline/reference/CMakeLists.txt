@@ -1,0 +1,17 @@
+# pipeline/reference: the Monte Carlo reference renderer (direct lighting only, Embree 3 ray
+# casting, environment importance sampling combined with BRDF sampling by MIS), the yardstick
+# the bake is measured against.
+trillium_library(trillium_pipeline_reference
+  SOURCES
+    piecewise_constant.cpp
+    lighting.cpp
+    ray_tracer.cpp
+    texture.cpp
+    surface.cpp
+    integrator.cpp
+    renderer.cpp
+    progress_bar.cpp
+  PUBLIC trillium::pipeline_brdf trillium::import trillium::image trillium::scene glm::glm
+  PRIVATE embree TBB::tbb)
+add_library(trillium::pipeline_reference ALIAS trillium_pipeline_reference)
+target_link_libraries(trillium_pipeline_all INTERFACE trillium_pipeline_reference)
