@@ -15,5 +15,5 @@ configure_file(commands.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/commands.h" 
 
 trillium_executable(trillium_cli OUTPUT_NAME trillium
   SOURCES main.cpp ${command_sources}
-  LINKS trillium::pipeline_all CLI11::CLI11 fmt::fmt)
+  LINKS trillium::pipeline_all CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 target_include_directories(trillium_cli PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated" "${TRILLIUM_SOURCE_ROOT}")

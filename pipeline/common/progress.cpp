@@ -1,7 +1,7 @@
 #include "pipeline/common/progress.h"
 
-#include <cstdio>
 #include <unistd.h>
+#include <cstdio>
 
 namespace trillium::pipeline {
 namespace {
@@ -10,7 +10,9 @@ std::atomic<Progress::Mode> g_default{Progress::Mode::kAuto};
 
 }  // namespace
 
-void Progress::set_default_mode(Mode m) { g_default.store(m); }
+void Progress::set_default_mode(Mode m) {
+  g_default.store(m);
+}
 
 Progress::Progress(std::string label, uint64_t total, Mode mode)
     : label_(std::move(label)), total_(total == 0 ? 1 : total) {
@@ -19,7 +21,9 @@ Progress::Progress(std::string label, uint64_t total, Mode mode)
   start_ = last_draw_ = std::chrono::steady_clock::now();
 }
 
-Progress::~Progress() { finish(); }
+Progress::~Progress() {
+  finish();
+}
 
 double Progress::elapsed_seconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -31,7 +35,8 @@ void Progress::advance(uint64_t n) {
   const auto now = std::chrono::steady_clock::now();
   // Cheap check before taking the lock: redraw at most ten times a second, and not during the
   // first second (short steps stay quiet).
-  if (now - last_draw_ < std::chrono::milliseconds(100) || now - start_ < std::chrono::seconds(1)) return;
+  if (now - last_draw_ < std::chrono::milliseconds(100) || now - start_ < std::chrono::seconds(1))
+    return;
   std::lock_guard lock(mutex_);
   if (now - last_draw_ < std::chrono::milliseconds(100)) return;
   last_draw_ = now;
@@ -59,7 +64,8 @@ void Progress::draw(bool final) {
     std::fprintf(stderr, "\r%s [%s] 100%% %.1f s\n", label_.c_str(), bar, t);
   } else {
     const double eta = f > 0 ? t * (1 - f) / f : 0;
-    std::fprintf(stderr, "\r%s [%s] %3d%% %.1f s, ETA %.0f s ", label_.c_str(), bar, int(f * 100), t, eta);
+    std::fprintf(stderr, "\r%s [%s] %3d%% %.1f s, ETA %.0f s ", label_.c_str(), bar, int(f * 100),
+                 t, eta);
   }
   std::fflush(stderr);
   drawn_ = true;

@@ -1,0 +1,195 @@
+// trillium bake SCENE -o OBJECT.glb: the asset build step (pipeline/bake/object_bake.h).
+// trillium merge SHARD... -o OBJECT.glb: joins `--shard I/N` bakes into the single bake's bytes.
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "format/container/archive_io.h"
+#include "format/scene/scene.h"
+#include "pipeline/bake/object_bake.h"
+#include "pipeline/common/progress.h"
+
+namespace trillium::cli {
+namespace {
+
+struct BakeArgs {
+  std::string scene, output, shard, encoding = "snorm16", bands;
+  int level = 5, rays_per_side = 2, atlas_res = 256, subdiv = -1, threads = 0, views = 8;
+  int dense = -1;
+  size_t coeffs = 128;
+  double error = -1, atlas_density = 0, ground_extent = 4.0, brdf_error = 0.01;
+  bool json = false, quiet = false, no_lossless = false;
+};
+
+void print_sizes(const format::ArchiveStats& stats) {
+  fmt::print("{:<34} {:>12} {:>12}\n", "part", "raw bytes", "stored bytes");
+  for (const auto& p : stats.parts)
+    fmt::print("{:<34} {:>12} {:>12}\n", p.part, p.raw_bytes, p.stored_bytes);
+  fmt::print("{:<34} {:>12} {:>12}\n", "file", "", stats.file_bytes);
+}
+
+nlohmann::json sizes_json(const format::ArchiveStats& stats) {
+  nlohmann::json parts = nlohmann::json::array();
+  for (const auto& p : stats.parts)
+    parts.push_back(
+        {{"part", p.part}, {"raw_bytes", p.raw_bytes}, {"stored_bytes", p.stored_bytes}});
+  return {{"file_bytes", stats.file_bytes}, {"parts", parts}};
+}
+
+void run_bake(const BakeArgs& a) {
+  pipeline::BakeSettings s;
+  s.level = a.level;
+  s.rays_per_side = a.rays_per_side;
+  if (a.dense >= 0) {
+    s.visibility = {pipeline::Budget::Kind::kDense, 0, 0, a.dense};
+  } else if (a.error >= 0) {
+    s.visibility = {pipeline::Budget::Kind::kError, 0, a.error, 1};
+  } else {
+    s.visibility = {pipeline::Budget::Kind::kKeep, a.coeffs, 0, 1};
+  }
+  s.brdf_error = a.brdf_error;
+  s.view_resolution = static_cast<uint32_t>(a.views);
+  if (!format::parse_encoding(a.encoding, &s.encoding)) {
+    throw std::invalid_argument("--encoding: '" + a.encoding +
+                                "' is not snorm16, snorm8, float16 or float32");
+  }
+  if (!a.bands.empty()) {
+    for (const std::string& e : CLI::detail::split(a.bands, ','))
+      s.band_edges.push_back(std::stoi(e));
+  }
+  s.atlas.resolution = a.atlas_res;
+  s.atlas.texels_per_metre = a.atlas_density;
+  s.atlas.ground_extent = a.ground_extent;
+  s.atlas.threads = a.threads;
+  s.subdivision = a.subdiv;
+  s.threads = a.threads;
+  if (!a.shard.empty()) {
+    if (std::sscanf(a.shard.c_str(), "%d/%d", &s.shard_index, &s.shard_count) != 2) {
+      throw std::invalid_argument("--shard: expected I/N, got '" + a.shard + "'");
+    }
+  }
+  if (a.quiet) pipeline::Progress::set_default_mode(pipeline::Progress::Mode::kNever);
+  const scene::Scene scene = scene::load_scene(a.scene);
+  pipeline::BakeReport rep;
+  const format::ObjectArchive archive = pipeline::bake_object(scene, s, &rep);
+  format::WriteOptions wo;
+  wo.lossless = !a.no_lossless;
+  const format::ArchiveStats stats = format::write_object_archive(a.output, archive, wo);
+  if (a.json) {
+    nlohmann::json j = {{"output", a.output},
+                        {"settings", s.to_json()},
+                        {"seconds",
+                         {{"import", rep.seconds_import},
+                          {"atlas", rep.seconds_atlas},
+                          {"visibility", rep.seconds_visibility},
+                          {"brdf", rep.seconds_brdf}}},
+                        {"texels", rep.texels},
+                        {"texels_baked", rep.texels_baked},
+                        {"rays", rep.rays},
+                        {"rays_per_second", rep.rays_per_second},
+                        {"mean_kept_nodes", rep.mean_kept_nodes},
+                        {"visibility_truncation_error", rep.visibility_truncation_error},
+                        {"visibility_error", rep.visibility_error},
+                        {"details", rep.details},
+                        {"sizes", sizes_json(stats)}};
+    fmt::print("{}\n", j.dump(2));
+    return;
+  }
+  if (a.quiet) return;
+  fmt::print("baked {} -> {}\n", a.scene, a.output);
+  fmt::print("  budget        {}\n", s.visibility.describe());
+  fmt::print("  texels        {} baked of {} ({:.1f} kept nodes per texel)\n", rep.texels_baked,
+             rep.texels, rep.mean_kept_nodes);
+  fmt::print("  rays          {} ({:.2f} M rays/s)\n", rep.rays, rep.rays_per_second * 1e-6);
+  fmt::print("  visibility    relative L2 error {:.4f} (truncation {:.4f})\n", rep.visibility_error,
+             rep.visibility_truncation_error);
+  fmt::print(
+      "  time          import {:.1f} s, atlas {:.1f} s, visibility {:.1f} s, brdf {:.1f} s\n",
+      rep.seconds_import, rep.seconds_atlas, rep.seconds_visibility, rep.seconds_brdf);
+  for (const auto& at : rep.details["atlases"]) {
+    fmt::print("  atlas         {}: {}x{}, {} charts, utilization {:.1f}%\n",
+               at["mesh"].get<std::string>(), at["width"].get<int>(), at["height"].get<int>(),
+               at["charts"].get<int>(), 100.0 * at["utilization"].get<double>());
+  }
+  print_sizes(stats);
+}
+
+}  // namespace
+
+void register_bake(CLI::App& app) {
+  auto a = std::make_shared<BakeArgs>();
+  auto* cmd = app.add_subcommand(
+      "bake", "Bake a scene into an object archive (visibility, BRDF slices, geometry)");
+  cmd->add_option("scene", a->scene, "Scene file (.json, .gltf, .glb)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", a->output, "Object archive to write (.glb)")->required();
+  cmd->add_option("--level", a->level, "Basis level of the visibility (20 * 4^L leaves)")
+      ->check(CLI::Range(0, 7))
+      ->capture_default_str();
+  auto* coeffs = cmd->add_option("--coeffs", a->coeffs,
+                                 "Kept wavelet nodes per texel (3 coefficients each, + 20 roots)")
+                     ->capture_default_str();
+  auto* error = cmd->add_option("--error", a->error,
+                                "Keep the fewest nodes reaching this relative L2 error per texel")
+                    ->check(CLI::Range(0.0, 1.0));
+  auto* dense =
+      cmd->add_option("--dense", a->dense, "Every coefficient at this level (1: the paper's 80)")
+          ->check(CLI::Range(0, 7));
+  coeffs->excludes(error)->excludes(dense);
+  error->excludes(dense);
+  cmd->add_option("--rays-per-side", a->rays_per_side, "m: m^2 stratified rays per leaf")
+      ->check(CLI::Range(1, 16))
+      ->capture_default_str();
+  cmd->add_option("--atlas-res", a->atlas_res, "Atlas resolution per mesh (texels per side)")
+      ->check(CLI::Range(8, 16384))
+      ->capture_default_str();
+  cmd->add_option("--atlas-density", a->atlas_density,
+                  "Texels per metre instead of a fixed resolution")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--ground-extent", a->ground_extent,
+                  "Ground texture covers this times the objects' size")
+      ->capture_default_str();
+  cmd->add_option("--subdiv", a->subdiv, "Subdivision levels for every mesh (default: the scene's)")
+      ->check(CLI::Range(0, 8));
+  cmd->add_option("--encoding", a->encoding,
+                  "Coefficient encoding: snorm16, snorm8, float16, float32")
+      ->capture_default_str();
+  cmd->add_option("--bands", a->bands, "Band depth edges, comma separated (default 0,2,4,..,L)");
+  cmd->add_option("--brdf-error", a->brdf_error, "Relative L2 error target of each BRDF slice")
+      ->capture_default_str();
+  cmd->add_option("--views", a->views, "View slices per side for view-dependent lobes")
+      ->check(CLI::Range(2, 32))
+      ->capture_default_str();
+  cmd->add_flag("--no-lossless", a->no_lossless, "Skip the zstd stage");
+  cmd->add_option("--threads", a->threads, "Worker threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--shard", a->shard, "Bake only shard I of N (I/N), for `trillium merge`");
+  cmd->add_flag("--json", a->json, "Print a JSON report");
+  cmd->add_flag("-q,--quiet", a->quiet, "No progress bars or report");
+  cmd->callback([a] { run_bake(*a); });
+}
+
+void register_merge(CLI::App& app) {
+  auto shards = std::make_shared<std::vector<std::string>>();
+  auto output = std::make_shared<std::string>();
+  auto* cmd =
+      app.add_subcommand("merge", "Join the archives of `trillium bake --shard I/N` into one");
+  cmd->add_option("shards", *shards, "Shard archives (all N of them, any order)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", *output, "Object archive to write")->required();
+  cmd->callback([shards, output] {
+    std::vector<format::ObjectArchive> parts;
+    for (const std::string& s : *shards) parts.push_back(format::read_object_archive(s));
+    const format::ObjectArchive merged = pipeline::merge_shards(parts, *shards);
+    const format::ArchiveStats stats = format::write_object_archive(*output, merged);
+    fmt::print("merged {} shards -> {} ({} bytes)\n", shards->size(), *output, stats.file_bytes);
+  });
+}
+
+}  // namespace trillium::cli
