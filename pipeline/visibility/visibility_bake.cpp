@@ -52,50 +52,89 @@ double clipped_area(const glm::dvec3 (&c)[3], const double (&s)[3], glm::dvec3* 
   return area;
 }
 
-// Visits every ray of a sample: emit(leaf, quadrature entry, world direction); sets factor[t] to
-// the fraction of leaf t above the geometric tangent plane. Returns the culled leaf count.
+// Straddling leaves (cut by the tangent plane) get their own bookkeeping; every other leaf is
+// either entirely above the plane (mean = weighted visible fraction, the weights summing to 1)
+// or entirely below it (0).
+struct Straddle {
+  uint32_t leaf;
+  float factor;       // fraction of the leaf above the plane (exact)
+  float above = 0;    // quadrature weight of its rays
+  float visible = 0;  // quadrature weight of its escaping rays
+};
+
+constexpr uint32_t kStraddleBit = 0x80000000u;
+
+// Classifies the tree top-down against the tangent plane: a geodesic triangle whose corners are
+// all above (below) the plane lies entirely above (below) it, so only the O(2^level) nodes the
+// horizon crosses are refined. Calls emit(target, quadrature entry, world direction) for every
+// ray, target = leaf index, or kStraddleBit | straddle index. Returns the culled leaf count.
 template <class Emit>
-uint64_t plan_rays(const LeafQuadrature& q, const SurfaceSample& s, std::span<float> factor,
-                   Emit&& emit) {
+uint64_t plan_rays(const LeafQuadrature& q, const SurfaceSample& s,
+                   std::vector<Straddle>& straddles, Emit&& emit) {
   const basis::GeodesicTree& tree = basis::GeodesicTree::at_level(q.level);
   const auto frame = conventions::make_local_frame(s.shading_normal, s.frame_tangent);
-  const glm::dvec3 ng_local = glm::dvec3(frame.to_local(s.geometric_normal));
+  const glm::dvec3 ng = glm::dvec3(frame.to_local(s.geometric_normal));
   const int per_leaf = q.rays_per_leaf();
+  const int depth = q.level;
   uint64_t culled = 0;
-  for (uint32_t t = 0; t < q.leaf_count(); ++t) {
+  auto emit_leaf = [&](uint32_t t) {
+    const uint32_t first = t * uint32_t(per_leaf);
+    for (int k = 0; k < per_leaf; ++k) emit(t, first + k, frame.to_world(q.directions[first + k]));
+  };
+  // Explicit stack of (node, first leaf index of its subtree).
+  struct Item {
+    uint32_t node, first_leaf;
+  };
+  Item stack[4 * basis::kMaxLevel + 24];
+  int top = 0;
+  for (int r = basis::kRootCount - 1; r >= 0; --r) {
+    stack[top++] = {tree.shape().root_id(r), static_cast<uint32_t>(r * basis::pow4(depth))};
+  }
+  while (top > 0) {
+    const Item it = stack[--top];
     double sgn[3];
     int up = 0;
     for (int k = 0; k < 3; ++k) {
-      sgn[k] = glm::dot(glm::dvec3(q.corners[3 * t + k]), ng_local);
+      sgn[k] = glm::dot(tree.corner(it.node, k), ng);
       up += sgn[k] > 0;
     }
-    factor[t] = 0.0f;
-    if (up == 0) {  // a geodesic triangle with all corners below the plane lies below it
-      ++culled;
+    const int d = tree.node_depth(it.node);
+    const uint32_t leaves = static_cast<uint32_t>(basis::pow4(depth - d));
+    if (up == 0) {
+      culled += leaves;
       continue;
     }
-    const uint32_t first = t * per_leaf;
     if (up == 3) {
-      factor[t] = 1.0f;
-      for (int k = 0; k < per_leaf; ++k)
-        emit(t, first + k, frame.to_world(q.directions[first + k]));
+      for (uint32_t t = it.first_leaf; t < it.first_leaf + leaves; ++t) emit_leaf(t);
       continue;
     }
-    const uint32_t node = tree.leaf_node(t);
-    const glm::dvec3 c[3] = {tree.corner(node, 0), tree.corner(node, 1), tree.corner(node, 2)};
+    if (d < depth) {
+      for (int c = 3; c >= 0; --c) {
+        stack[top++] = {tree.child(it.node, c),
+                        it.first_leaf + static_cast<uint32_t>(c) * leaves / 4};
+      }
+      continue;
+    }
+    // A straddling leaf: exact area above the plane, rays only from its part above.
+    const uint32_t t = it.first_leaf;
+    const glm::dvec3 c[3] = {tree.corner(it.node, 0), tree.corner(it.node, 1),
+                             tree.corner(it.node, 2)};
     glm::dvec3 centre;
-    factor[t] = static_cast<float>(clipped_area(c, sgn, &centre) / tree.area(node));
+    const uint32_t index = static_cast<uint32_t>(straddles.size());
+    straddles.push_back(
+        {t, static_cast<float>(clipped_area(c, sgn, &centre) / tree.area(it.node))});
+    const uint32_t first = t * uint32_t(per_leaf);
     bool any = false;
     for (int k = 0; k < per_leaf; ++k) {
       const glm::vec3& dl = q.directions[first + k];
-      if (glm::dot(glm::dvec3(dl), ng_local) > 0.0) {
-        emit(t, first + k, frame.to_world(dl));
+      if (glm::dot(glm::dvec3(dl), ng) > 0.0) {
+        emit(kStraddleBit | index, first + k, frame.to_world(dl));
         any = true;
       }
     }
     // A sliver that no quadrature point reaches: one ray through the clipped part's centre
     // stands for all of it.
-    if (!any) emit(t, first, frame.to_world(glm::vec3(centre)));
+    if (!any) emit(kStraddleBit | index, first, frame.to_world(glm::vec3(centre)));
   }
   return culled;
 }
@@ -104,36 +143,38 @@ uint64_t plan_rays(const LeafQuadrature& q, const SurfaceSample& s, std::span<fl
 
 void bake_visibility(const EmbreeScene& scene, const LeafQuadrature& q, const SurfaceSample& s,
                      std::span<float> leaf_means, VisibilityCounters* counters) {
-  const uint32_t leaves = q.leaf_count();
-  std::vector<float> factor(leaves), above(leaves, 0.0f), visible(leaves, 0.0f);
+  std::fill(leaf_means.begin(), leaf_means.end(), 0.0f);
   const glm::vec3 org = offset_ray_origin(s.position, s.geometric_normal);
-  std::vector<RTCRay> rays;
-  std::vector<uint32_t> leaf_of, weight_of;  // per ray in the stream: leaf, quadrature entry
-  rays.reserve(kStream);
-  leaf_of.reserve(kStream);
-  weight_of.reserve(kStream);
+  std::vector<Straddle> straddles;
+  RTCRay rays[kStream];
+  uint32_t target[kStream], entry[kStream];
+  size_t count = 0;
   uint64_t traced = 0;
   auto flush = [&] {
-    scene.occluded(rays, /*coherent=*/true);
-    for (size_t i = 0; i < rays.size(); ++i) {
-      if (rays[i].tfar >= 0.0f) visible[leaf_of[i]] += q.weights[weight_of[i]];
+    scene.occluded(std::span<RTCRay>(rays, count), /*coherent=*/true);
+    for (size_t i = 0; i < count; ++i) {
+      if (target[i] & kStraddleBit) {
+        Straddle& st = straddles[target[i] & ~kStraddleBit];
+        st.above += q.weights[entry[i]];
+        if (rays[i].tfar >= 0.0f) st.visible += q.weights[entry[i]];
+      } else if (rays[i].tfar >= 0.0f) {
+        leaf_means[target[i]] += q.weights[entry[i]];
+      }
     }
-    traced += rays.size();
-    rays.clear();
-    leaf_of.clear();
-    weight_of.clear();
+    traced += count;
+    count = 0;
   };
   const uint64_t culled =
-      plan_rays(q, s, factor, [&](uint32_t t, uint32_t entry, const glm::vec3& d) {
-        rays.push_back(make_ray(org, d));
-        leaf_of.push_back(t);
-        weight_of.push_back(entry);
-        above[t] += q.weights[entry];
-        if (rays.size() == kStream) flush();
+      plan_rays(q, s, straddles, [&](uint32_t t, uint32_t e, const glm::vec3& d) {
+        rays[count] = make_ray(org, d);
+        target[count] = t;
+        entry[count] = e;
+        if (++count == kStream) flush();
       });
-  if (!rays.empty()) flush();
-  for (uint32_t t = 0; t < leaves; ++t) {
-    leaf_means[t] = above[t] > 0.0f ? factor[t] * std::min(1.0f, visible[t] / above[t]) : 0.0f;
+  if (count) flush();
+  for (const Straddle& st : straddles) {
+    leaf_means[st.leaf] =
+        st.above > 0.0f ? st.factor * std::min(1.0f, st.visible / st.above) : 0.0f;
   }
   if (counters) {
     counters->rays += traced;
@@ -143,9 +184,9 @@ void bake_visibility(const EmbreeScene& scene, const LeafQuadrature& q, const Su
 
 void generate_visibility_rays(const LeafQuadrature& q, const SurfaceSample& s,
                               std::vector<RTCRay>& rays) {
-  std::vector<float> factor(q.leaf_count());
+  std::vector<Straddle> straddles;
   const glm::vec3 org = offset_ray_origin(s.position, s.geometric_normal);
-  plan_rays(q, s, factor,
+  plan_rays(q, s, straddles,
             [&](uint32_t, uint32_t, const glm::vec3& d) { rays.push_back(make_ray(org, d)); });
 }
 
