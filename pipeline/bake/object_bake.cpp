@@ -151,6 +151,7 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
   std::vector<basis::SparseWaveletsF> functions(total);
   std::vector<double> energy(total, 0.0), dropped(total, 0.0);
   std::vector<uint64_t> rays(total, 0);
+  std::vector<uint8_t> unoccluded(total, 0);
   t0 = Clock::now();
   {
     const EmbreeScene embree(loaded.meshes);
@@ -177,6 +178,7 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
             energy[i] = b.energy;
             dropped[i] = b.dropped_energy;
             rays[i] = counters.rays;
+        unoccluded[i] = counters.blocked == 0;
             progress.advance();
           }
         });
@@ -189,7 +191,7 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
 
   format::ObjectArchive archive;
   archive.basis = format::BasisId::current(stored);
-  double sum_energy = 0, sum_dropped = 0, sum_quant = 0, kept = 0;
+  double sum_energy = 0, sum_dropped = 0, sum_quant = 0, kept = 0, kept_open = 0;
   uint64_t sum_rays = 0;
   for (size_t a = 0; a < atlases.size(); ++a) {
     format::VisibilityTexture vt;
@@ -207,7 +209,14 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
       sum_quant += squared_difference(vt.coefficients.decode(static_cast<uint32_t>(k)), items[k]);
       kept += double(items[k].nodes.size());
       sum_rays += rays[i];
+      if (unoccluded[i]) ++rep.unoccluded_texels, kept_open += double(items[k].nodes.size());
     }
+    // What an uncovered texel would cost if stored like the average covered one.
+    const uint64_t uncovered = uint64_t(vt.width) * vt.height - items.size();
+    uint64_t set_bytes = vt.coefficients.roots.size() + vt.coefficients.root_scales.size() * 4 + vt.coefficients.scales.size() * 4;
+    for (const auto& b : vt.coefficients.bands) set_bytes += b.offsets.size() * 4 + b.nodes.size() * 4 + b.codes.size();
+    rep.uncovered_texels += uncovered;
+    if (!items.empty()) rep.bytes_saved_uncovered += uncovered * set_bytes / items.size();
     archive.visibility.push_back(std::move(vt));
   }
   rep.texels = total;
@@ -217,6 +226,9 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
   rep.visibility_truncation_error = sum_energy > 0 ? std::sqrt(sum_dropped / sum_energy) : 0;
   rep.visibility_error = sum_energy > 0 ? std::sqrt((sum_dropped + sum_quant) / sum_energy) : 0;
   rep.mean_kept_nodes = rep.texels_baked ? kept / double(rep.texels_baked) : 0;
+  rep.mean_kept_nodes_unoccluded = rep.unoccluded_texels ? kept_open / double(rep.unoccluded_texels) : 0;
+  rep.mean_kept_nodes_occluded =
+      rep.texels_baked > rep.unoccluded_texels ? (kept - kept_open) / double(rep.texels_baked - rep.unoccluded_texels) : 0;
 
   // BRDF lobes: every (lobe, view slice) projected independently.
   t0 = Clock::now();
@@ -287,6 +299,8 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
       return m;
     };
     if (!plan.spatially_varying) {
+      // A weight texture would hold 4 half floats per texel and lobe.
+      rep.bytes_saved_uniform_materials += uint64_t(atlases[a].width) * atlases[a].height * plan.lobes.size() * 8;
       if (uniform_record[mi] < 0) {
         uniform_record[mi] = static_cast<int>(archive.materials.size());
         archive.materials.push_back(record());

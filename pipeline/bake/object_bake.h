@@ -32,6 +32,12 @@ struct BakeReport {
   // quantization.
   double visibility_truncation_error = 0, visibility_error = 0;
   double mean_kept_nodes = 0;
+  // Only what the scene requires (issue #7): texels no ray of which hit anything, and the kept
+  // nodes they and the others average; what storing nothing for uncovered texels and no weight
+  // texture for uniform materials saves against storing them (bytes at the set's encoding).
+  uint64_t unoccluded_texels = 0;
+  double mean_kept_nodes_unoccluded = 0, mean_kept_nodes_occluded = 0;
+  uint64_t uncovered_texels = 0, bytes_saved_uncovered = 0, bytes_saved_uniform_materials = 0;
   nlohmann::json details = nlohmann::json::object();  // imports, atlases, lobes: for --json
 };
 

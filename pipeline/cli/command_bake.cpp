@@ -95,6 +95,12 @@ void run_bake(const BakeArgs& a) {
                         {"mean_kept_nodes", rep.mean_kept_nodes},
                         {"visibility_truncation_error", rep.visibility_truncation_error},
                         {"visibility_error", rep.visibility_error},
+                        {"only_what_is_required", {{"unoccluded_texels", rep.unoccluded_texels},
+                                                   {"mean_kept_nodes_unoccluded", rep.mean_kept_nodes_unoccluded},
+                                                   {"mean_kept_nodes_occluded", rep.mean_kept_nodes_occluded},
+                                                   {"uncovered_texels", rep.uncovered_texels},
+                                                   {"bytes_saved_uncovered", rep.bytes_saved_uncovered},
+                                                   {"bytes_saved_uniform_materials", rep.bytes_saved_uniform_materials}}},
                         {"details", rep.details},
                         {"sizes", sizes_json(stats)}};
     fmt::print("{}\n", j.dump(2));

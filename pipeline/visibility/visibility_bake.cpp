@@ -149,10 +149,11 @@ void bake_visibility(const EmbreeScene& scene, const LeafQuadrature& q, const Su
   RTCRay rays[kStream];
   uint32_t target[kStream], entry[kStream];
   size_t count = 0;
-  uint64_t traced = 0;
+  uint64_t traced = 0, blocked = 0;
   auto flush = [&] {
     scene.occluded(std::span<RTCRay>(rays, count), /*coherent=*/true);
     for (size_t i = 0; i < count; ++i) {
+      blocked += rays[i].tfar < 0.0f;
       if (target[i] & kStraddleBit) {
         Straddle& st = straddles[target[i] & ~kStraddleBit];
         st.above += q.weights[entry[i]];
@@ -178,6 +179,7 @@ void bake_visibility(const EmbreeScene& scene, const LeafQuadrature& q, const Su
   }
   if (counters) {
     counters->rays += traced;
+    counters->blocked += blocked;
     counters->leaves_culled += culled;
   }
 }

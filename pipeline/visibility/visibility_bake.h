@@ -32,6 +32,7 @@ struct SurfaceSample {
 
 struct VisibilityCounters {
   uint64_t rays = 0;           // rays traced
+  uint64_t blocked = 0;        // of which hit something
   uint64_t leaves_culled = 0;  // leaves skipped as entirely below the horizon
 };
 
