@@ -95,12 +95,13 @@ void run_bake(const BakeArgs& a) {
                         {"mean_kept_nodes", rep.mean_kept_nodes},
                         {"visibility_truncation_error", rep.visibility_truncation_error},
                         {"visibility_error", rep.visibility_error},
-                        {"only_what_is_required", {{"unoccluded_texels", rep.unoccluded_texels},
-                                                   {"mean_kept_nodes_unoccluded", rep.mean_kept_nodes_unoccluded},
-                                                   {"mean_kept_nodes_occluded", rep.mean_kept_nodes_occluded},
-                                                   {"uncovered_texels", rep.uncovered_texels},
-                                                   {"bytes_saved_uncovered", rep.bytes_saved_uncovered},
-                                                   {"bytes_saved_uniform_materials", rep.bytes_saved_uniform_materials}}},
+                        {"only_what_is_required",
+                         {{"unoccluded_texels", rep.unoccluded_texels},
+                          {"mean_kept_nodes_unoccluded", rep.mean_kept_nodes_unoccluded},
+                          {"mean_kept_nodes_occluded", rep.mean_kept_nodes_occluded},
+                          {"uncovered_texels", rep.uncovered_texels},
+                          {"bytes_saved_uncovered", rep.bytes_saved_uncovered},
+                          {"bytes_saved_uniform_materials", rep.bytes_saved_uniform_materials}}},
                         {"details", rep.details},
                         {"sizes", sizes_json(stats)}};
     fmt::print("{}\n", j.dump(2));
@@ -114,6 +115,12 @@ void run_bake(const BakeArgs& a) {
   fmt::print("  rays          {} ({:.2f} M rays/s)\n", rep.rays, rep.rays_per_second * 1e-6);
   fmt::print("  visibility    relative L2 error {:.4f} (truncation {:.4f})\n", rep.visibility_error,
              rep.visibility_truncation_error);
+  fmt::print("  unoccluded    {} texels ({:.1f} nodes each; occluded ones {:.1f})\n",
+             rep.unoccluded_texels, rep.mean_kept_nodes_unoccluded, rep.mean_kept_nodes_occluded);
+  fmt::print(
+      "  saved         {} bytes for {} uncovered texels, {} bytes of weight textures (uniform "
+      "materials)\n",
+      rep.bytes_saved_uncovered, rep.uncovered_texels, rep.bytes_saved_uniform_materials);
   fmt::print(
       "  time          import {:.1f} s, atlas {:.1f} s, visibility {:.1f} s, brdf {:.1f} s\n",
       rep.seconds_import, rep.seconds_atlas, rep.seconds_visibility, rep.seconds_brdf);
