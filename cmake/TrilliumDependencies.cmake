@@ -7,11 +7,12 @@ find_package(draco REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
-if(NOT TRILLIUM_FUZZ)
-  find_package(TBB REQUIRED)
-  find_package(OpenEXR 3 REQUIRED)
-  find_package(glm REQUIRED)
-endif()
+# Found in every configuration, the fuzz build included: format/ needs glm (header-only) and
+# format/image needs OpenEXR, and finding an installed package builds nothing (the fuzz build
+# compiles only what its fuzz targets link).
+find_package(TBB REQUIRED)
+find_package(OpenEXR 3 REQUIRED)
+find_package(glm REQUIRED)
 if(TRILLIUM_BUILD_PIPELINE)
   find_package(embree 3.13 REQUIRED)
   # Debian's OpenSubdivTargets.cmake names a static library the package does not ship, so the

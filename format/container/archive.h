@@ -40,7 +40,10 @@ struct BasisId {
   bool operator==(const BasisId&) const = default;
 };
 
-// Geometry of one glTF mesh primitive (Draco-compressed in the file).
+// Geometry of one glTF mesh primitive (Draco-compressed in the file: format/spec/README.md,
+// "Geometry quantization", gives the quantization and its error; quantize_geometry() in
+// draco_codec.h applies it in memory, so a bake can work on exactly the geometry a reader will
+// see).
 struct Primitive {
   std::string name;
   std::vector<glm::vec3> positions;      // world space, metres
@@ -52,6 +55,12 @@ struct Primitive {
   std::vector<uint32_t> indices;         // triangles
   int material = -1;                     // index into ObjectArchive::materials
   int visibility = -1;                   // index into ObjectArchive::visibility
+  // The KHR_draco_mesh_compression payload this primitive was read from (empty for geometry
+  // built in memory). The arrays above are its decoded values, in the decoder's vertex order.
+  // A writer stores it as is when it still decodes to exactly those arrays (so writing a read
+  // archive reproduces its bytes) and encodes the arrays afresh otherwise.
+  std::vector<uint8_t> draco;
+  bool operator==(const Primitive&) const = default;
 };
 
 // Texels of the atlas; items of the coefficient set are the covered texels in row-major order.
@@ -59,6 +68,7 @@ struct VisibilityTexture {
   uint32_t width = 0, height = 0;
   std::vector<uint8_t> coverage;  // width * height bits, row-major, least significant bit first
   CoefficientSet coefficients;    // item_count == number of set coverage bits
+  bool operator==(const VisibilityTexture&) const = default;
 };
 
 // Parameterisation of the view directions at which a BRDF lobe is sliced.
@@ -69,6 +79,7 @@ struct ViewGrid {
   std::string kind = "constant";
   uint32_t resolution = 1;
   uint32_t slice_count() const { return kind == "constant" ? 1u : resolution * resolution; }
+  bool operator==(const ViewGrid&) const = default;
 };
 
 // One scalar lobe P_k(w; w_o) = f_k(w, w_o) cos(theta) in the local frame, sliced over views.
@@ -76,7 +87,8 @@ struct BrdfLobe {
   std::string kind;        // e.g. "lambert", "ggx-dielectric-diffuse", "ggx-specular-schlick"
   double roughness = 0.0;  // perceptual roughness the lobe was projected at (0 if none)
   ViewGrid views;
-  CoefficientSet slices;   // item = slice
+  CoefficientSet slices;  // item = slice
+  bool operator==(const BrdfLobe&) const = default;
 };
 
 // A material: B = sum_k weight_k * B(L, V, lobe_k), weights RGB.
@@ -84,15 +96,17 @@ struct Material {
   std::string name;
   glm::vec3 base_color{0.8f};  // fallback glTF PBR parameters
   float metallic = 0.0f, roughness = 0.5f;
-  std::vector<int> lobes;                  // indices into ObjectArchive::lobes
-  std::vector<glm::vec3> lobe_weights;     // constant weights (used when weight_texture < 0)
-  int weight_texture = -1;                 // per-texel weights over the atlas, or -1
+  std::vector<int> lobes;               // indices into ObjectArchive::lobes
+  std::vector<glm::vec3> lobe_weights;  // constant weights (used when weight_texture < 0)
+  int weight_texture = -1;              // per-texel weights over the atlas, or -1
+  bool operator==(const Material&) const = default;
 };
 
 // Per-texel RGB weights of a material's lobes over a primitive's atlas (float16 RGBA, lobe-major).
 struct WeightTexture {
   uint32_t width = 0, height = 0, lobe_count = 0;
   std::vector<uint16_t> texels;  // lobe_count * height * width * 4 half floats
+  bool operator==(const WeightTexture&) const = default;
 };
 
 struct ObjectArchive {
@@ -116,6 +130,10 @@ struct RotationTable {
   std::string grid;
   std::vector<uint32_t> dims;
   CoefficientSet coefficients;  // dense
+  // Rotation samples the grid defines (euler-zyz: dims[0] dims[1] dims[2]; hopf-icosa:
+  // (10 4^dims[0] + 2) dims[1]); 0 for an unknown grid or wrong dims.
+  uint64_t sample_count() const;
+  bool operator==(const RotationTable&) const = default;
 };
 
 // Prefiltered environment for the per-pixel lookup: an equal-area octahedral map (Clarberg 2008)
@@ -126,6 +144,9 @@ struct PrefilteredEnvironment {
   uint32_t base_size = 0;
   uint32_t mip_count = 0;
   std::vector<uint16_t> texels;
+  // 3 * sum over mip m of max(1, base_size >> m)^2.
+  uint64_t texel_value_count() const;
+  bool operator==(const PrefilteredEnvironment&) const = default;
 };
 
 struct LightArchive {

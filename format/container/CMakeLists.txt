@@ -1,0 +1,42 @@
+# trillium::container: the archive format (format/spec/README.md): GLB + KHR_draco_mesh_compression
+# geometry + the TRILLIUM_prt_relighting extension, its reader (streaming, bounds-checked) and
+# writer (deterministic, atomic). Links nothing of pipeline/ or runtime/.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TRILLIUM_XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+pkg_check_modules(TRILLIUM_ZSTD REQUIRED IMPORTED_TARGET libzstd)
+
+# The extension's JSON Schema files are built into the library, so the reader and the validator
+# enforce exactly the files of format/spec/schema/.
+file(GLOB TRILLIUM_SCHEMA_FILES CONFIGURE_DEPENDS "${TRILLIUM_SOURCE_ROOT}/format/spec/schema/*.schema.json")
+list(SORT TRILLIUM_SCHEMA_FILES)
+set(TRILLIUM_EMBEDDED_SCHEMAS "${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cpp")
+add_custom_command(
+  OUTPUT "${TRILLIUM_EMBEDDED_SCHEMAS}"
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${TRILLIUM_EMBEDDED_SCHEMAS}
+          "-DINPUTS=${TRILLIUM_SCHEMA_FILES}" -P "${CMAKE_CURRENT_SOURCE_DIR}/embed_schemas.cmake"
+  DEPENDS ${TRILLIUM_SCHEMA_FILES} "${CMAKE_CURRENT_SOURCE_DIR}/embed_schemas.cmake"
+  COMMENT "Embedding the TRILLIUM_prt_relighting JSON schemas"
+  VERBATIM)
+
+trillium_library(trillium_format_container
+  SOURCES
+    archive.cpp
+    archive_data.cpp
+    archive_parser.cpp
+    archive_reader.cpp
+    archive_writer.cpp
+    atomic_file.cpp
+    buffer_codec.cpp
+    byte_source.cpp
+    coefficient_set.cpp
+    diagnostics.cpp
+    draco_codec.cpp
+    glb.cpp
+    half_float.cpp
+    json_io.cpp
+    json_schema.cpp
+    "${TRILLIUM_EMBEDDED_SCHEMAS}"
+  PUBLIC trillium::basis glm::glm nlohmann_json::nlohmann_json
+  PRIVATE draco::draco PkgConfig::TRILLIUM_XXHASH PkgConfig::TRILLIUM_ZSTD)
+target_compile_definitions(trillium_format_container PRIVATE TRILLIUM_VERSION="${PROJECT_VERSION}")
+add_library(trillium::container ALIAS trillium_format_container)

@@ -1,0 +1,112 @@
+// The JSON of written archives against the schema files of format/spec/schema/ as they are on
+// disk (not the copies built into the library), with no finding at all; and the README's
+// example against them too.
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "format/container/archive_io.h"
+#include "format/container/json_schema.h"
+#include "tests/format/container/synthetic_archive.h"
+
+namespace trillium::format {
+namespace {
+
+using nlohmann::json;
+const std::filesystem::path kSpec = std::filesystem::path(TRILLIUM_SOURCE_DIR) / "format" / "spec";
+
+SchemaSet load_schema_files() {
+  SchemaSet set;
+  size_t n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(kSpec / "schema")) {
+    if (e.path().extension() != ".json") continue;
+    std::ifstream in(e.path());
+    const json schema = json::parse(in);
+    EXPECT_EQ(schema.value("$id", std::string()), e.path().filename().string());
+    EXPECT_EQ(schema.value("$schema", std::string()),
+              "https://json-schema.org/draft/2020-12/schema");
+    set.add(schema);
+    ++n;
+  }
+  EXPECT_GE(n, 15u);
+  return set;
+}
+
+void expect_valid(const SchemaSet& set, const json& gltf) {
+  Diagnostics d("archive", Diagnostics::Mode::kCollect);
+  const std::string ext = std::string("/extensions/") + kExtensionName;
+  EXPECT_TRUE(set.check("glTF.TRILLIUM_prt_relighting.schema.json",
+                        gltf["extensions"][kExtensionName], ext, d));
+  for (size_t i = 0; gltf.contains("bufferViews") && i < gltf["bufferViews"].size(); ++i) {
+    EXPECT_TRUE(set.check("bufferView.TRILLIUM_prt_relighting.schema.json",
+                          gltf["bufferViews"][i]["extensions"][kExtensionName],
+                          "/bufferViews/" + std::to_string(i) + ext, d));
+  }
+  for (size_t i = 0; gltf.contains("materials") && i < gltf["materials"].size(); ++i) {
+    EXPECT_TRUE(set.check("material.TRILLIUM_prt_relighting.schema.json",
+                          gltf["materials"][i]["extensions"][kExtensionName],
+                          "/materials/" + std::to_string(i) + ext, d));
+  }
+  for (size_t m = 0; gltf.contains("meshes") && m < gltf["meshes"].size(); ++m) {
+    for (const auto& p : gltf["meshes"][m]["primitives"]) {
+      EXPECT_TRUE(set.check("mesh.primitive.TRILLIUM_prt_relighting.schema.json",
+                            p["extensions"][kExtensionName], "/meshes/" + std::to_string(m), d));
+    }
+  }
+  for (const Finding& f : d.findings()) ADD_FAILURE() << format_finding("archive", f);
+}
+
+TEST(SchemaFiles, WrittenArchivesValidateAgainstTheFilesOnDisk) {
+  const SchemaSet set = load_schema_files();
+  expect_valid(set, testing::glb_json(object_archive_bytes(testing::synthetic_object())));
+  expect_valid(set, testing::glb_json(light_archive_bytes(testing::synthetic_light())));
+  testing::SyntheticOptions o;
+  o.encoding = Encoding::kFloat16;
+  o.level = 2;
+  expect_valid(set, testing::glb_json(object_archive_bytes(testing::synthetic_object(o))));
+}
+
+TEST(SchemaFiles, TheSchemasRejectWhatTheSpecForbids) {
+  const SchemaSet set = load_schema_files();
+  json gltf = testing::glb_json(object_archive_bytes(testing::synthetic_object()));
+  json& ext = gltf["extensions"][kExtensionName];
+  auto invalid = [&](const char* id, const json& v) {
+    Diagnostics d("t", Diagnostics::Mode::kCollect);
+    return !set.check(id, v, "", d);
+  };
+  json e = ext;
+  e["coefficientSets"][0]["encoding"] = "snorm4";
+  EXPECT_TRUE(invalid("glTF.TRILLIUM_prt_relighting.schema.json", e));
+  e = ext;
+  e["coefficientSets"][0].erase("rootScales");
+  e["coefficientSets"][0]["encoding"] = "float32";
+  EXPECT_TRUE(invalid("glTF.TRILLIUM_prt_relighting.schema.json", e))
+      << "float sets carry no scales";
+  e = ext;
+  e["basis"]["areaChecksum"] = "XYZ";
+  EXPECT_TRUE(invalid("glTF.TRILLIUM_prt_relighting.schema.json", e));
+  e = ext;
+  e["archive"] = "light";  // a light needs lighting
+  EXPECT_TRUE(invalid("glTF.TRILLIUM_prt_relighting.schema.json", e));
+  json bv = gltf["bufferViews"][0]["extensions"][kExtensionName];
+  bv["compression"] = "zstd";
+  bv.erase("decodedByteLength");
+  EXPECT_TRUE(invalid("bufferView.TRILLIUM_prt_relighting.schema.json", bv));
+}
+
+// The README's example (the first ```json block) is a valid archive JSON.
+TEST(SchemaFiles, TheReadmeExampleIsValid) {
+  std::ifstream in(kSpec / "README.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  const size_t start = text.find("```json\n");
+  ASSERT_NE(start, std::string::npos) << "README.md has no ```json example";
+  const size_t end = text.find("```", start + 8);
+  const json example = json::parse(text.substr(start + 8, end - start - 8));
+  expect_valid(load_schema_files(), example);
+}
+
+}  // namespace
+}  // namespace trillium::format

@@ -1,0 +1,399 @@
+#include "tests/format/validate/corpus.h"
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+
+#include "format/container/archive_io.h"
+#include "format/container/buffer_codec.h"
+#include "format/container/glb.h"
+#include "tests/format/container/synthetic_archive.h"
+
+namespace trillium::testing {
+namespace {
+
+using format::Severity;
+using nlohmann::json;
+const std::string kExt = format::kExtensionName;
+
+void put32(std::vector<uint8_t>& b, size_t at, uint32_t v) {
+  std::memcpy(&b[at], &v, 4);
+}
+uint32_t get32(const std::vector<uint8_t>& b, size_t at) {
+  uint32_t v;
+  std::memcpy(&v, &b[at], 4);
+  return v;
+}
+
+// Edits the decoded (= stored: the archive is written without the lossless stage) bytes of a
+// bufferView and re-signs it, so the damage gets past the checksum to the data checks.
+std::vector<uint8_t> patch_view(std::vector<uint8_t> glb, size_t view,
+                                const std::function<void(uint8_t*, size_t)>& change) {
+  json j = glb_json(glb);
+  const size_t at = view_file_offset(glb, view);
+  const size_t length = j["bufferViews"][view]["byteLength"].get<size_t>();
+  change(&glb[at], length);
+  j["bufferViews"][view]["extensions"][kExt]["checksum"] =
+      format::checksum_hex(format::checksum_xxh3({&glb[at], length}));
+  return with_json(glb, j);
+}
+
+size_t set_view(const json& j, size_t set, const char* key) {
+  return j["extensions"][kExt]["coefficientSets"][set][key].get<size_t>();
+}
+size_t band_view(const json& j, size_t set, size_t band, const char* key) {
+  return j["extensions"][kExt]["coefficientSets"][set]["bands"][band][key].get<size_t>();
+}
+
+}  // namespace
+
+std::vector<Variant> truncations(size_t count) {
+  const std::vector<uint8_t> valid = format::object_archive_bytes(synthetic_object());
+  std::vector<Variant> out;
+  for (size_t k = 0; k < count; ++k) {
+    const size_t cut = k * (valid.size() - 1) / (count - 1);
+    out.push_back({"truncated at byte " + std::to_string(cut),
+                   std::vector<uint8_t>(valid.begin(), valid.begin() + cut), "TRL_GLB_TRUNCATED"});
+  }
+  return out;
+}
+
+std::vector<Variant> damaged_corpus(const SyntheticOptions& base) {
+  const std::vector<uint8_t> object = format::object_archive_bytes(synthetic_object(base));
+  format::WriteOptions raw_options;
+  raw_options.lossless = false;
+  const std::vector<uint8_t> raw =
+      format::object_archive_bytes(synthetic_object(base), raw_options);
+  const std::vector<uint8_t> light = format::light_archive_bytes(synthetic_light(base.level));
+  const json oj = glb_json(object), rj = glb_json(raw), lj = glb_json(light);
+  std::vector<Variant> v;
+  auto bytes = [&](std::string name, std::string code, std::vector<uint8_t> b,
+                   Severity s = Severity::kError) {
+    v.push_back({std::move(name), std::move(b), std::move(code), s, {}});
+  };
+  auto edit = [&](std::string name, std::string code, const std::function<void(json&)>& change,
+                  Severity s = Severity::kError, const std::vector<uint8_t>& base_bytes = {}) {
+    const std::vector<uint8_t>& base = base_bytes.empty() ? object : base_bytes;
+    json j = glb_json(base);
+    change(j);
+    v.push_back({std::move(name), with_json(base, j), std::move(code), s, {}});
+  };
+
+  // --- The GLB container.
+  for (size_t cut : {size_t{0}, size_t{7}, size_t{12}, size_t{17}, size_t{100}, object.size() / 2,
+                     object.size() - 1}) {
+    bytes("truncated at byte " + std::to_string(cut), "TRL_GLB_TRUNCATED",
+          std::vector<uint8_t>(object.begin(), object.begin() + cut));
+  }
+  {
+    auto b = object;
+    b[0] = 'x';
+    bytes("wrong magic", "TRL_GLB_MAGIC", b);
+    b = object;
+    put32(b, 4, 1);
+    bytes("GLB version 1", "TRL_GLB_VERSION", b);
+    b = object;
+    put32(b, 8, get32(b, 8) - 4);
+    bytes("header length shorter than the file", "TRL_GLB_LENGTH_MISMATCH", b);
+    b = object;
+    put32(b, 8, get32(b, 8) + 1024);
+    bytes("header length longer than the file", "TRL_GLB_TRUNCATED", b);
+    b = object;
+    put32(b, 12, get32(b, 12) - 2);
+    bytes("JSON chunk length not a multiple of 4", "TRL_GLB_CHUNK_UNALIGNED", b);
+    b = object;
+    put32(b, 12, 0x7ffffff0u);
+    bytes("JSON chunk length absurd", "TRL_GLB_CHUNK_OVERFLOW", b);
+    b = object;
+    put32(b, 16, format::kChunkBin);
+    bytes("first chunk is BIN", "TRL_GLB_UNEXPECTED_CHUNK", b);
+    b = object;
+    const size_t bin_header = 20 + get32(b, 12);
+    put32(b, bin_header, get32(b, bin_header) + 64);
+    bytes("BIN chunk length past the end", "TRL_GLB_CHUNK_OVERFLOW", b);
+    b = object;
+    for (uint32_t w : {8u, 0x54584554u, 0u, 0u}) {  // an 8-byte "TEXT" chunk
+      b.resize(b.size() + 4);
+      put32(b, b.size() - 4, w);
+    }
+    put32(b, 8, static_cast<uint32_t>(b.size()));
+    bytes("unknown chunk appended", "TRL_GLB_UNKNOWN_CHUNK", b, Severity::kWarning);
+  }
+  // --- Bit flips and JSON syntax.
+  {
+    auto b = object;
+    b[20] ^= 0x04;  // '{' -> '\x7f'
+    bytes("bit flip in the JSON's first byte", "TRL_JSON_INVALID", b);
+    b = object;
+    const size_t quote =
+        20 + std::string(b.begin() + 20, b.begin() + 20 + get32(b, 12)).find("\"asset\"");
+    b[quote] ^= 0x80;
+    bytes("bit flip in a JSON key (invalid UTF-8)", "TRL_JSON_INVALID", b);
+    const size_t codes = view_file_offset(object, band_view(oj, 0, 1, "codes"));
+    b = object;
+    b[codes + 17] ^= 0x10;
+    bytes("bit flip in coefficient codes", "TRL_CHECKSUM_MISMATCH", b);
+    b = object;
+    b[view_file_offset(object, 0) + 40] ^= 0x01;
+    bytes("bit flip in a Draco payload", "TRL_CHECKSUM_MISMATCH", b);
+    b = object;
+    b[view_file_offset(object, set_view(oj, 0, "roots")) + 3] ^= 0x20;
+    bytes("bit flip in roots", "TRL_CHECKSUM_MISMATCH", b);
+  }
+  edit("JSON with a byte-order mark", "TRL_JSON_INVALID", [](json&) {});
+  {
+    auto& b =
+        v.back().bytes;  // prepend a BOM inside the JSON chunk (replacing 3 spaces of padding)
+    const uint32_t n = get32(b, 12);
+    std::string text(b.begin() + 20, b.begin() + 20 + n);
+    text = "\xef\xbb\xbf" + text.substr(0, text.find_last_not_of(' ') + 1);
+    text.resize(n, ' ');
+    std::copy(text.begin(), text.end(), b.begin() + 20);
+  }
+  // --- glTF JSON rules.
+  edit("asset.version 3.0", "TRL_GLTF_ASSET", [](json& j) { j["asset"]["version"] = "3.0"; });
+  edit("extensionsUsed lacks the extension", "TRL_EXTENSION_UNDECLARED",
+       [](json& j) { j["extensionsUsed"] = {"KHR_draco_mesh_compression"}; });
+  edit(
+      "extension listed as required", "TRL_EXTENSION_REQUIRED",
+      [](json& j) { j["extensionsRequired"].push_back(kExt); }, Severity::kWarning);
+  edit("unknown required extension", "TRL_EXTENSION_UNSUPPORTED", [](json& j) {
+    j["extensionsUsed"].push_back("KHR_future_thing");
+    j["extensionsRequired"].push_back("KHR_future_thing");
+  });
+  edit("no root extension", "TRL_EXTENSION_MISSING", [](json& j) { j.erase("extensions"); });
+  edit("missing Draco payload", "TRL_DRACO_MISSING", [](json& j) {
+    j["meshes"][0]["primitives"][0]["extensions"].erase("KHR_draco_mesh_compression");
+  });
+  edit("Draco bufferView out of range", "TRL_GLTF_INDEX", [](json& j) {
+    j["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["bufferView"] =
+        9999;
+  });
+  edit("accessor counts differ from the Draco payload", "TRL_DRACO_COUNT_MISMATCH", [](json& j) {
+    for (const auto& [s, a] : j["meshes"][0]["primitives"][0]["attributes"].items()) {
+      j["accessors"][a.get<size_t>()]["count"] =
+          j["accessors"][a.get<size_t>()]["count"].get<int>() + 1;
+    }
+  });
+  edit("POSITION min differs from the decoded data", "TRL_DRACO_BOUNDS", [](json& j) {
+    const size_t a = j["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+    j["accessors"][a]["min"][1] = j["accessors"][a]["min"][1].get<double>() - 0.5;
+  });
+  edit("primitive mode POINTS", "TRL_GLTF_PRIMITIVE",
+       [](json& j) { j["meshes"][0]["primitives"][0]["mode"] = 0; });
+  edit(
+      "node with a transform", "TRL_GLTF_NODE_TRANSFORM",
+      [](json& j) {
+        j["nodes"][0]["translation"] = {1, 0, 0};
+      },
+      Severity::kWarning);
+  edit("bufferView beyond the buffer", "TRL_BUFFER_VIEW_BOUNDS", [](json& j) {
+    j["bufferViews"][2]["byteOffset"] = j["buffers"][0]["byteLength"].get<uint64_t>();
+  });
+  edit("byteStride 3", "TRL_BUFFER_VIEW_STRIDE",
+       [](json& j) { j["bufferViews"][2]["byteStride"] = 3; });
+  edit("buffer byteLength not the BIN chunk's", "TRL_GLTF_BUFFER", [](json& j) {
+    j["buffers"][0]["byteLength"] = j["buffers"][0]["byteLength"].get<uint64_t>() - 64;
+  });
+  // --- The extension: version, schema, references.
+  edit("newer major version 2.0", "TRL_VERSION_UNSUPPORTED",
+       [](json& j) { j["extensions"][kExt]["version"] = "2.0"; });
+  edit("version not MAJOR.MINOR", "TRL_VERSION_INVALID",
+       [](json& j) { j["extensions"][kExt]["version"] = "one"; });
+  edit(
+      "newer minor version 1.9", "TRL_VERSION_NEWER_MINOR",
+      [](json& j) { j["extensions"][kExt]["version"] = "1.9"; }, Severity::kInfo);
+  edit(
+      "unknown property in a newer minor", "TRL_UNEXPECTED_PROPERTY",
+      [](json& j) {
+        j["extensions"][kExt]["version"] = "1.9";
+        j["extensions"][kExt]["coefficientSets"][0]["hint"] = true;
+      },
+      Severity::kInfo);
+  edit(
+      "unknown property in this minor", "TRL_UNEXPECTED_PROPERTY",
+      [](json& j) { j["extensions"][kExt]["basis"]["colour"] = "blue"; }, Severity::kWarning);
+  edit("unknown encoding", "TRL_SCHEMA_VALUE",
+       [](json& j) { j["extensions"][kExt]["coefficientSets"][0]["encoding"] = "snorm4"; });
+  edit("basis level missing", "TRL_SCHEMA_REQUIRED",
+       [](json& j) { j["extensions"][kExt]["basis"].erase("level"); });
+  edit("itemCount is a string", "TRL_SCHEMA_TYPE",
+       [](json& j) { j["extensions"][kExt]["coefficientSets"][0]["itemCount"] = "12"; });
+  edit("basis level 9", "TRL_SCHEMA_VALUE_RANGE",
+       [](json& j) { j["extensions"][kExt]["basis"]["level"] = 9; });
+  edit("wrong basis checksum", "TRL_BASIS_CHECKSUM",
+       [](json& j) { j["extensions"][kExt]["basis"]["areaChecksum"] = "0123456789abcdef"; });
+  edit("unknown basis orientation", "TRL_BASIS_UNKNOWN",
+       [](json& j) { j["extensions"][kExt]["basis"]["orientation"] = "trillium-octa-v1"; });
+  edit("set level differs from the basis", "TRL_STRUCTURE",
+       [](json& j) { j["extensions"][kExt]["coefficientSets"][1]["level"] = 2; });
+  edit("bands do not partition the depths", "TRL_STRUCTURE",
+       [](json& j) { j["extensions"][kExt]["coefficientSets"][0]["bands"][1]["depthBegin"] = 0; });
+  edit("itemCount one too many", "TRL_VIEW_SIZE", [](json& j) {
+    auto& s = j["extensions"][kExt]["coefficientSets"][0];
+    s["itemCount"] = s["itemCount"].get<int>() + 1;
+  });
+  edit("absurd entryCount", "TRL_COUNT_MISMATCH", [](json& j) {
+    j["extensions"][kExt]["coefficientSets"][0]["bands"][0]["entryCount"] = 4000000000u;
+  });
+  edit("set index out of range", "TRL_REFERENCE",
+       [](json& j) { j["extensions"][kExt]["visibility"][0]["coefficients"] = 99; });
+  edit("set used twice", "TRL_SET_SHARED", [](json& j) {
+    j["extensions"][kExt]["lobes"][1]["slices"] = j["extensions"][kExt]["lobes"][0]["slices"];
+  });
+  edit("material lobe out of range", "TRL_REFERENCE",
+       [](json& j) { j["materials"][0]["extensions"][kExt]["lobes"][1] = 99; });
+  edit("primitive visibility out of range", "TRL_REFERENCE",
+       [](json& j) { j["meshes"][0]["primitives"][0]["extensions"][kExt]["visibility"] = 99; });
+  edit("view grid slices differ from the set", "TRL_COUNT_MISMATCH",
+       [](json& j) { j["extensions"][kExt]["lobes"][1]["views"]["resolution"] = 5; });
+  edit("wrong checksum", "TRL_CHECKSUM_MISMATCH",
+       [](json& j) { j["bufferViews"][5]["extensions"][kExt]["checksum"] = "00000000deadbeef"; });
+  edit("checksum removed", "TRL_CHECKSUM_MISSING",
+       [](json& j) { j["bufferViews"][5].erase("extensions"); });
+  edit("decodedByteLength beyond the ratio cap", "TRL_COMPRESSION_RATIO", [](json& j) {
+    for (auto& b : j["bufferViews"]) {
+      if (b["extensions"][kExt].value("compression", "") == "zstd") {
+        b["extensions"][kExt]["decodedByteLength"] = uint64_t{1} << 40;
+        break;
+      }
+    }
+  });
+  // --- The data (archive without the lossless stage, views re-signed after the damage).
+  auto data = [&](std::string name, std::string code, size_t view,
+                  const std::function<void(uint8_t*, size_t)>& change,
+                  Severity s = Severity::kError) {
+    v.push_back({std::move(name), patch_view(raw, view, change), std::move(code), s, {}});
+  };
+  data("NaN coefficient", "TRL_DATA_NON_FINITE", band_view(rj, 3, 1, "codes"),
+       [](uint8_t* p, size_t) {
+         const float nan = NAN;
+         std::memcpy(p + 8, &nan, 4);
+       });
+  data("infinite float16 root", "TRL_DATA_NON_FINITE", set_view(rj, 2, "roots"),
+       [](uint8_t* p, size_t) {
+         const uint16_t inf = 0x7c00;
+         std::memcpy(p + 2, &inf, 2);
+       });
+  {  // Swap two nodes of one item (the first item with two entries in band 2).
+    const std::vector<uint8_t> off_bytes(
+        raw.begin() + view_file_offset(raw, band_view(rj, 0, 2, "offsets")), raw.end());
+    size_t first = 0;
+    for (size_t i = 0;; ++i) {
+      if (get32(off_bytes, 4 * (i + 1)) - get32(off_bytes, 4 * i) >= 2) {
+        first = get32(off_bytes, 4 * i);
+        break;
+      }
+    }
+    data("unsorted node ids", "TRL_DATA_NODE_ORDER", band_view(rj, 0, 2, "nodes"),
+         [first](uint8_t* p, size_t) {
+           uint32_t a, b;
+           std::memcpy(&a, p + 4 * first, 4);
+           std::memcpy(&b, p + 4 * first + 4, 4);
+           std::memcpy(p + 4 * first, &b, 4);
+           std::memcpy(p + 4 * first + 4, &a, 4);
+         });
+  }
+  data("node id beyond the level", "TRL_DATA_NODE_RANGE", band_view(rj, 0, 2, "nodes"),
+       [](uint8_t* p, size_t n) {
+         const uint32_t big = 1u << 30;
+         std::memcpy(p + n - 4, &big, 4);
+       });
+  data("node of the wrong depth", "TRL_DATA_NODE_DEPTH", band_view(rj, 0, 0, "nodes"),
+       [](uint8_t* p, size_t) {
+         uint32_t id;  // a depth-0 wavelet; id + 1 is its first child, of depth 1: not band 0's
+         std::memcpy(&id, p, 4);
+         ++id;
+         std::memcpy(p, &id, 4);
+       });
+  data("offsets decrease", "TRL_DATA_OFFSETS", band_view(rj, 0, 1, "offsets"),
+       [](uint8_t* p, size_t) {
+         const uint32_t big = 1000000;
+         std::memcpy(p + 8, &big, 4);
+       });
+  data("snorm scale zero", "TRL_DATA_SCALE", set_view(rj, 0, "scales"), [](uint8_t* p, size_t) {
+    const float zero = 0.0f;
+    std::memcpy(p + 4, &zero, 4);
+  });
+  data("snorm scale NaN", "TRL_DATA_SCALE", set_view(rj, 1, "rootScales"), [](uint8_t* p, size_t) {
+    const float nan = NAN;
+    std::memcpy(p, &nan, 4);
+  });
+  data(
+      "snorm code -32768", "TRL_DATA_SNORM_MIN", band_view(rj, 0, 1, "codes"),
+      [](uint8_t* p, size_t) {
+        const int16_t lowest = INT16_MIN;
+        std::memcpy(p, &lowest, 2);
+      },
+      Severity::kWarning);
+  data("coverage bit cleared", "TRL_COUNT_MISMATCH",
+       rj["extensions"][kExt]["visibility"][0]["coverage"].get<size_t>(), [](uint8_t* p, size_t n) {
+         for (size_t i = 0; i < n; ++i) {
+           if (p[i]) {
+             p[i] &= static_cast<uint8_t>(p[i] - 1);
+             return;
+           }
+         }
+       });
+  data("NaN weight", "TRL_DATA_NON_FINITE",
+       rj["extensions"][kExt]["weightTextures"][0]["bufferView"].get<size_t>(),
+       [](uint8_t* p, size_t) {
+         const uint16_t nan = 0x7e00;
+         std::memcpy(p + 6, &nan, 2);
+       });
+  data("corrupt Draco payload, re-signed", "TRL_DRACO_DECODE",
+       rj["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["bufferView"]
+           .get<size_t>(),
+       [](uint8_t* p, size_t n) {
+         for (size_t i = 8; i < n; ++i) p[i] = 0xff;
+       });
+  {  // A zstd frame damaged and re-signed.
+    size_t view = 0;
+    for (size_t i = 0; i < oj["bufferViews"].size(); ++i) {
+      if (oj["bufferViews"][i]["extensions"][kExt].value("compression", "") == "zstd") {
+        view = i;
+        break;
+      }
+    }
+    v.push_back({"corrupt zstd frame, re-signed",
+                 patch_view(object, view,
+                            [](uint8_t* p, size_t n) {
+                              for (size_t i = n / 2; i < n; ++i) p[i] ^= 0x5a;
+                            }),
+                 "TRL_COMPRESSION_INVALID",
+                 Severity::kError,
+                 {}});
+  }
+  {  // Coverage padding: an atlas whose texel count is not a multiple of 8.
+    SyntheticOptions o = base;
+    o.atlas_size = 15;
+    const std::vector<uint8_t> odd = format::object_archive_bytes(synthetic_object(o), raw_options);
+    const json j = glb_json(odd);
+    v.push_back({"coverage padding bits set",
+                 patch_view(odd, j["extensions"][kExt]["visibility"][0]["coverage"].get<size_t>(),
+                            [](uint8_t* p, size_t n) { p[n - 1] |= 0x80; }),
+                 "TRL_DATA_COVERAGE_PADDING",
+                 Severity::kWarning,
+                 {}});
+  }
+  // --- The light archive, alone and with an object.
+  edit(
+      "rotation table items differ from its samples", "TRL_COUNT_MISMATCH",
+      [](json& j) { j["extensions"][kExt]["lighting"]["rotationTable"]["dims"][1] = 4; },
+      Severity::kError, light);
+  edit(
+      "prefiltered mipCount beyond the chain", "TRL_STRUCTURE",
+      [](json& j) { j["extensions"][kExt]["lighting"]["prefiltered"]["mipCount"] = 9; },
+      Severity::kError, light);
+  edit(
+      "a light archive without lighting", "TRL_SCHEMA_REQUIRED",
+      [](json& j) { j["extensions"][kExt].erase("lighting"); }, Severity::kError, light);
+  {
+    Variant pair{"object and light of different basis levels", object, "TRL_COMPAT_BASIS",
+                 Severity::kError, format::light_archive_bytes(synthetic_light(base.level - 1))};
+    v.push_back(std::move(pair));
+  }
+  return v;
+}
+
+}  // namespace trillium::testing

@@ -1,0 +1,28 @@
+// The damaged-archive corpus: variants of valid archives, each with the finding it must produce.
+// Shared by the corpus test and the fuzzer's seed generator.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "format/container/diagnostics.h"
+#include "tests/format/container/synthetic_archive.h"
+
+namespace trillium::testing {
+
+struct Variant {
+  std::string name;
+  std::vector<uint8_t> bytes;
+  std::string code;  // a finding that must be reported
+  format::Severity severity = format::Severity::kError;
+  std::vector<uint8_t> light;  // when set: validated together with this light archive
+};
+
+// Builds the corpus from synthetic archives of the given options (deterministic; the level must
+// be at least 3, so the sets have three bands).
+std::vector<Variant> damaged_corpus(const SyntheticOptions& base = {});
+// Truncations of a valid object archive at `count` offsets spread over the file.
+std::vector<Variant> truncations(size_t count);
+
+}  // namespace trillium::testing

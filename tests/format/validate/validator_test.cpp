@@ -1,0 +1,141 @@
+// The validator on valid archives and pairs, its severities, its JSON report, and the
+// trillium-validate tool's exit statuses.
+#include "format/validate/validator.h"
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include "format/container/archive_io.h"
+#include "tests/format/container/synthetic_archive.h"
+#include "tests/format/container/test_support.h"
+
+namespace trillium::validate {
+namespace {
+
+TEST(Validator, ValidArchivesHaveNoFindings) {
+  for (const auto& bytes : {format::object_archive_bytes(testing::synthetic_object()),
+                            format::light_archive_bytes(testing::synthetic_light())}) {
+    const FileReport r = validate_bytes(bytes, "a.glb");
+    EXPECT_TRUE(r.findings.empty()) << report_text(Report{{r}, {}, 0});
+    ASSERT_TRUE(r.kind.has_value());
+    EXPECT_EQ(r.info["basis"]["level"], 3);
+    uint64_t stored = 0;
+    for (const auto& p : r.info["parts"]) stored += p["storedBytes"].get<uint64_t>();
+    EXPECT_LE(stored, bytes.size());
+  }
+}
+
+TEST(Validator, StrictTurnsWarningsIntoErrors) {
+  const std::vector<uint8_t> bytes = format::object_archive_bytes(testing::synthetic_object());
+  nlohmann::json j = testing::glb_json(bytes);
+  j["extensionsRequired"].push_back(format::kExtensionName);
+  const std::vector<uint8_t> warned = testing::with_json(bytes, j);
+  const FileReport normal = validate_bytes(warned, "w.glb");
+  EXPECT_EQ(normal.errors, 0u);
+  EXPECT_EQ(normal.warnings, 1u);
+  Options strict;
+  strict.strict = true;
+  const FileReport s = validate_bytes(warned, "w.glb", strict);
+  EXPECT_EQ(s.errors, 1u);
+  EXPECT_EQ(s.warnings, 0u);
+  EXPECT_EQ((Report{{s}, {}, 0}).exit_status(), 1);
+}
+
+TEST(Validator, PairsAreCheckedForTheirBasis) {
+  Report good;
+  good.files = {validate_bytes(format::object_archive_bytes(testing::synthetic_object()), "o.glb"),
+                validate_bytes(format::light_archive_bytes(testing::synthetic_light()), "l.glb")};
+  check_compatibility(good);
+  EXPECT_TRUE(good.compatibility.empty());
+  EXPECT_EQ(good.exit_status(), 0);
+  Report bad;
+  bad.files = {good.files[0],
+               validate_bytes(format::light_archive_bytes(testing::synthetic_light(2)), "l2.glb")};
+  check_compatibility(bad);
+  ASSERT_EQ(bad.compatibility.size(), 1u);
+  EXPECT_EQ(bad.compatibility[0].code, "TRL_COMPAT_BASIS");
+  EXPECT_NE(bad.compatibility[0].message.find("level 3 vs 2"), std::string::npos)
+      << bad.compatibility[0].message;
+  EXPECT_EQ(bad.exit_status(), 1);
+}
+
+TEST(Validator, JsonReportHasKhronosShape) {
+  const std::vector<uint8_t> bytes = format::object_archive_bytes(testing::synthetic_object());
+  std::vector<uint8_t> broken = bytes;
+  broken[broken.size() - 100] ^= 1;
+  Report r;
+  r.files = {validate_bytes(broken, "b.glb")};
+  const nlohmann::json j = report_json(r);
+  EXPECT_EQ(j["exitStatus"], 1);
+  const auto& issues = j["files"][0]["issues"];
+  EXPECT_EQ(issues["numErrors"], 1);
+  const auto& m = issues["messages"][0];
+  EXPECT_EQ(m["code"], "TRL_CHECKSUM_MISMATCH");
+  EXPECT_EQ(m["severity"], 0);
+  EXPECT_TRUE(m["pointer"].get<std::string>().starts_with("/bufferViews/"));
+  EXPECT_GT(m["offset"].get<uint64_t>(), 0u);
+}
+
+// The tool itself: exit statuses 0, 1, 2, and --json.
+std::pair<int, std::string> run_tool(const std::string& args) {
+  std::string cmd(1, '"');  // appended piecewise: GCC 12 misreports operator+ here (-Wrestrict)
+  cmd.append(TRILLIUM_VALIDATE_TOOL).append("\" ").append(args).append(" 2>/dev/null");
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (pipe && std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  const int status = pipe ? pclose(pipe) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+TEST(Tool, ExitStatusesAndJson) {
+  testing::ScratchDir dir("validate_tool");
+  format::write_object_archive(dir / "o.glb", testing::synthetic_object());
+  format::write_light_archive(dir / "l.glb", testing::synthetic_light());
+  format::write_light_archive(dir / "l2.glb", testing::synthetic_light(2));
+  std::vector<uint8_t> bad = testing::read_bytes(dir / "o.glb");
+  bad.resize(bad.size() / 2);
+  testing::write_bytes(dir / "bad.glb", bad);
+  const std::string o = (dir / "o.glb").string(), l = (dir / "l.glb").string();
+  EXPECT_EQ(run_tool(o + " " + l).first, 0);
+  EXPECT_EQ(run_tool(o + " " + (dir / "l2.glb").string()).first, 1);
+  EXPECT_EQ(run_tool((dir / "bad.glb").string()).first, 1);
+  EXPECT_EQ(run_tool(o + " " + (dir / "missing.glb").string()).first, 2);
+  const auto [status, out] = run_tool("--json " + (dir / "bad.glb").string());
+  EXPECT_EQ(status, 1);
+  const nlohmann::json j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["files"][0]["issues"]["messages"][0]["code"], "TRL_GLB_TRUNCATED");
+  EXPECT_NE(run_tool("--no-such-flag " + o).first, 0);
+  const auto [help_status, help] = run_tool("--help");
+  EXPECT_EQ(help_status, 0);
+  for (const char* flag :
+       {"--json", "--strict", "--max-findings", "--progress", "--no-checksums"}) {
+    EXPECT_NE(help.find(flag), std::string::npos) << flag;
+  }
+}
+
+// Every code is sorted, unique and documented in format/spec/README.md.
+TEST(Codes, AreSortedUniqueAndDocumented) {
+  std::ifstream in(std::string(TRILLIUM_SOURCE_DIR) + "/format/spec/README.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string readme = ss.str();
+  const auto codes = format::all_codes();
+  for (size_t i = 0; i < codes.size(); ++i) {
+    if (i > 0) {
+      EXPECT_LT(codes[i - 1].code, codes[i].code);
+    }
+    std::string quoted(1, '`');
+    quoted.append(codes[i].code).append("`");
+    EXPECT_NE(readme.find(quoted), std::string::npos)
+        << codes[i].code << " is not documented in format/spec/README.md";
+  }
+}
+
+}  // namespace
+}  // namespace trillium::validate

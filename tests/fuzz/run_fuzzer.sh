@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# run_fuzzer.sh FUZZER SEED_GENERATOR WORK_DIR SECONDS
+# The bounded fuzz run of ./run test: writes the seed corpus, runs the libFuzzer binary for
+# SECONDS with it, and fails on any crash, leak, timeout or sanitizer report. Exits 77 (ctest:
+# skipped) only when the user asked for no fuzz build (TRILLIUM_NO_FUZZ=1).
+set -euo pipefail
+fuzzer="$1" seeds="$2" work="$3" seconds="$4"
+if [ ! -x "$fuzzer" ]; then
+  if [ "${TRILLIUM_NO_FUZZ:-0}" = 1 ]; then
+    echo "TRILLIUM_NO_FUZZ=1: no fuzz build, fuzz run skipped"
+    exit 77
+  fi
+  echo "error: $fuzzer not found: build it with ./run test (or the build_fuzzer step of ./run)" >&2
+  exit 1
+fi
+rm -rf "$work"
+mkdir -p "$work/seeds" "$work/corpus" "$work/artifacts"
+"$seeds" "$work/seeds"
+cp "$work/seeds"/* "$work/corpus/"
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1:allocator_may_return_null=1"
+export UBSAN_OPTIONS="halt_on_error=1:abort_on_error=1:print_stacktrace=1"
+set +e
+"$fuzzer" "$work/corpus" -max_total_time="$seconds" -timeout=120 -rss_limit_mb=3072 -max_len=262144 \
+  -print_final_stats=1 -artifact_prefix="$work/artifacts/" >"$work/fuzz.log" 2>&1
+status=$?
+set -e
+grep -E "^(#[0-9]+ +(INITED|DONE)|stat::|Done )" "$work/fuzz.log" || true
+if [ $status -ne 0 ] || grep -qE "ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error:" "$work/fuzz.log"; then
+  echo "fuzzing found a problem (exit $status); log: $work/fuzz.log, inputs: $work/artifacts/" >&2
+  tail -n 60 "$work/fuzz.log" >&2
+  exit 1
+fi
+echo "no crash, leak or sanitizer report in ${seconds}s"
