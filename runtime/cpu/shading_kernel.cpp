@@ -1,0 +1,611 @@
+// Mirrors shaders/render/render_surface.glsl, render_triple.glsl and render_shade.glsl: keep
+// the two in step (same operations, same order; explicit square roots instead of normalize()).
+#include "runtime/cpu/shading_kernel.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <glm/packing.hpp>
+
+#include "format/container/coefficient_set.h"
+#include "format/conventions/octahedral_map.h"
+
+namespace trillium::cpu {
+namespace {
+
+using glm::uvec4;
+using glm::vec2;
+using glm::vec3;
+using glm::vec4;
+
+constexpr uint32_t kNone = TRILLIUM_RENDER_NONE;
+constexpr uint32_t kEnd = TRILLIUM_END_OF_LIST;
+
+float bits_float(uint32_t w) {
+  return std::bit_cast<float>(w);
+}
+vec3 unit(const vec3& v) {
+  return v / std::sqrt(glm::dot(v, v));
+}
+
+vec3 any_perpendicular(const vec3& n) {
+  const float s = std::copysign(1.0f, n.z);
+  const float a = -1.0f / (s + n.z);
+  const float b = n.x * n.y * a;
+  return {1.0f + s * n.x * n.x * a, s * b, -s * n.x};
+}
+
+template <class T>
+T interp(const vec3& w, const T& a0, const T& a1, const T& a2) {
+  return w.x * a0 + w.y * a1 + w.z * a2;
+}
+
+vec3 rgb8(uint32_t w) {
+  return vec3(float(w & 255u) / 255.0f, float((w >> 8) & 255u) / 255.0f,
+              float((w >> 16) & 255u) / 255.0f);
+}
+
+int wrap(int i, int n) {
+  return ((i % n) + n) % n;
+}
+
+// Bilinear RGB8 with repeat wrapping (glTF's default sampler), texel centres at (i + 0.5) / n.
+vec3 normal_texel(const KernelData& k, const uvec4& rec, vec2 uv) {
+  const int w = int(rec.x), h = int(rec.y);
+  const float x = uv.x * float(w) - 0.5f, y = uv.y * float(h) - 0.5f;
+  const float fx0 = std::floor(x), fy0 = std::floor(y);
+  const float fx = x - fx0, fy = y - fy0;
+  const int i0 = wrap(int(fx0), w), i1 = wrap(int(fx0) + 1, w);
+  const int j0 = wrap(int(fy0), h), j1 = wrap(int(fy0) + 1, h);
+  const vec3 t00 = rgb8(k.words[rec.z + uint32_t(j0 * w + i0)]);
+  const vec3 t10 = rgb8(k.words[rec.z + uint32_t(j0 * w + i1)]);
+  const vec3 t01 = rgb8(k.words[rec.z + uint32_t(j1 * w + i0)]);
+  const vec3 t11 = rgb8(k.words[rec.z + uint32_t(j1 * w + i1)]);
+  const vec3 row0 = t00 * (1.0f - fx) + t10 * fx;
+  const vec3 row1 = t01 * (1.0f - fx) + t11 * fx;
+  return row0 * (1.0f - fy) + row1 * fy;
+}
+
+// Texel coordinates of an atlas lookup: the four texels around uv with bilinear weights, or the
+// texel holding uv (weight 1). Returns the count (4 or 1).
+int atlas_texels(uint32_t w, uint32_t h, vec2 uv, bool bilinear, int* ti, int* tj, float* tw) {
+  if (!bilinear) {
+    ti[0] = std::clamp(int(std::floor(uv.x * float(w))), 0, int(w) - 1);
+    tj[0] = std::clamp(int(std::floor(uv.y * float(h))), 0, int(h) - 1);
+    tw[0] = 1.0f;
+    return 1;
+  }
+  const float x = uv.x * float(w) - 0.5f, y = uv.y * float(h) - 0.5f;
+  const float fx0 = std::floor(x), fy0 = std::floor(y);
+  const float fx = x - fx0, fy = y - fy0;
+  const int i0 = int(fx0), j0 = int(fy0);
+  const int i[2] = {std::clamp(i0, 0, int(w) - 1), std::clamp(i0 + 1, 0, int(w) - 1)};
+  const int j[2] = {std::clamp(j0, 0, int(h) - 1), std::clamp(j0 + 1, 0, int(h) - 1)};
+  ti[0] = i[0], tj[0] = j[0], tw[0] = (1.0f - fx) * (1.0f - fy);
+  ti[1] = i[1], tj[1] = j[0], tw[1] = fx * (1.0f - fy);
+  ti[2] = i[0], tj[2] = j[1], tw[2] = (1.0f - fx) * fy;
+  ti[3] = i[1], tj[3] = j[1], tw[3] = fx * fy;
+  return 4;
+}
+
+vec3 weight_value(const KernelData& k, uint32_t texture, uint32_t lobe, vec2 uv) {
+  const uvec4 rec = k.records[k.frame->records_b.y + texture];
+  int ti[4], tj[4];
+  float tw[4];
+  const int n = atlas_texels(rec.x, rec.y, uv, k.frame->mode.z != 0u, ti, tj, tw);
+  vec3 sum(0.0f);
+  for (int q = 0; q < n; ++q) {
+    const uint32_t at = rec.w + 2u * ((lobe * rec.y + uint32_t(tj[q])) * rec.x + uint32_t(ti[q]));
+    const vec2 rg = glm::unpackHalf2x16(k.words[at]);
+    const vec2 ba = glm::unpackHalf2x16(k.words[at + 1u]);
+    sum = sum + vec3(rg.x, rg.y, ba.x) * tw[q];
+  }
+  return sum;
+}
+
+// hemi-octahedral (u, v) of a local view (format/conventions/view_grid.h hemi_oct_coords).
+vec2 hemi_oct_coords(vec3 w) {
+  w.z = std::max(w.z, 0.0f);
+  const float s = std::fabs(w.x) + std::fabs(w.y) + w.z;
+  if (s == 0.0f) return vec2(0.5f);
+  const float x = w.x / s, y = w.y / s;
+  return {std::clamp((x - y + 1.0f) / 2.0f, 0.0f, 1.0f),
+          std::clamp((x + y + 1.0f) / 2.0f, 0.0f, 1.0f)};
+}
+
+// ---- The lighting of the sample.
+
+vec3 rotate(const glm::mat3& r, const vec3& c) {
+  return r[0] * c.x + r[1] * c.y + r[2] * c.z;
+}
+
+vec3 light_mean(const KernelData& k, const glm::mat3& r, const vec4& centre_area) {
+  return k.environment->mean(rotate(r, vec3(centre_area)), centre_area.w);
+}
+
+struct TableBlend {
+  int count = 0;
+  uint32_t base[TRILLIUM_MAX_ROTATION_SAMPLES] = {};
+  float weight[TRILLIUM_MAX_ROTATION_SAMPLES] = {};
+};
+
+TableBlend table_blend(const KernelData& k, const glm::mat3& r) {
+  const runtime::RotationBlend rb =
+      runtime::rotation_lookup(*k.rotations, r, k.frame->mode.y != 0u);
+  TableBlend t;
+  for (int i = 0; i < rb.count; ++i) {
+    if (rb.weight[i] == 0.0f) continue;
+    t.base[t.count] = k.frame->table_layout.z + rb.sample[i] * k.frame->table_layout.y;
+    t.weight[t.count++] = rb.weight[i];
+  }
+  return t;
+}
+
+vec3 light_vec3(const KernelData& k, uint32_t f) {
+  return vec3(k.light_floats[f], k.light_floats[f + 1u], k.light_floats[f + 2u]);
+}
+
+vec3 table_value(const KernelData& k, const TableBlend& t, uint32_t offset) {
+  vec3 s(0.0f);
+  for (int e = 0; e < t.count; ++e) s = s + light_vec3(k, t.base[e] + offset) * t.weight[e];
+  return s;
+}
+
+void table_coeffs(const KernelData& k, const TableBlend& t, uint32_t node, vec3& c0, vec3& c1,
+                  vec3& c2) {
+  c0 = c1 = c2 = vec3(0.0f);
+  for (int e = 0; e < t.count; ++e) {
+    const uint32_t f = t.base[e] + 60u + 9u * node;
+    c0 = c0 + light_vec3(k, f) * t.weight[e];
+    c1 = c1 + light_vec3(k, f + 3u) * t.weight[e];
+    c2 = c2 + light_vec3(k, f + 6u) * t.weight[e];
+  }
+}
+
+// ---- V: the sparse-set cursor of shaders/sparse_set.glsl, with the band limit and node cap.
+
+struct VCursor {
+  uint32_t npos[TRILLIUM_MAX_BANDS], nend[TRILLIUM_MAX_BANDS], cdelta[TRILLIUM_MAX_BANDS],
+      head[TRILLIUM_MAX_BANDS];
+};
+
+float set_code(const gpu::SparseSetLayout& s, uint32_t k, float scale) {
+  const auto e = static_cast<format::Encoding>(s.header.encoding);
+  const auto* bytes = reinterpret_cast<const uint8_t*>(s.words.data());
+  return format::decode_code(e, bytes + size_t(k) * format::encoding_bytes(e), scale);
+}
+
+vec2 set_scales(const gpu::SparseSetLayout& s, uint32_t item) {
+  const auto e = static_cast<format::Encoding>(s.header.encoding);
+  if (!format::encoding_has_scales(e)) return vec2(1.0f);
+  return vec2(bits_float(s.words[s.header.scales_base + item]),
+              bits_float(s.words[s.header.scales_base + s.header.item_count + item]));
+}
+
+float set_root(const gpu::SparseSetLayout& s, uint32_t item, uint32_t r, float root_scale) {
+  return set_code(s, s.header.roots_base + 20u * item + r, root_scale);
+}
+
+void v_cursor_init(const gpu::SparseSetLayout& s, uint32_t item, uint32_t band_limit, uint32_t cap,
+                   VCursor& c) {
+  const gpu::TrilliumSparseSetHeader& h = s.header;
+  const uint32_t bands = std::min(h.band_count, band_limit);
+  uint32_t remaining = cap;
+  for (uint32_t b = 0; b < TRILLIUM_MAX_BANDS; ++b) {
+    c.npos[b] = 0u;
+    c.nend[b] = 0u;
+    c.cdelta[b] = 0u;
+    c.head[b] = kEnd;
+    if (b >= bands) continue;
+    uint32_t origin;
+    if (h.offsets_base[b] == TRILLIUM_DENSE_BAND) {
+      const uint32_t n = h.dense_nodes[b];
+      c.npos[b] = h.nodes_base[b];
+      c.nend[b] = h.nodes_base[b] + n;
+      origin = h.codes_base[b] + 3u * item * n;
+    } else {
+      const uint32_t e0 = s.words[h.offsets_base[b] + item];
+      const uint32_t e1 = s.words[h.offsets_base[b] + item + 1u];
+      c.npos[b] = h.nodes_base[b] + e0;
+      c.nend[b] = h.nodes_base[b] + e1;
+      origin = h.codes_base[b] + 3u * e0;
+    }
+    c.cdelta[b] = origin - 3u * c.npos[b];
+    if (cap > 0u) {
+      const uint32_t take = std::min(c.nend[b] - c.npos[b], remaining);
+      c.nend[b] = c.npos[b] + take;
+      remaining -= take;
+    }
+    if (c.npos[b] < c.nend[b]) c.head[b] = s.words[c.npos[b]];
+  }
+}
+
+uint32_t v_head(const VCursor& c) {
+  uint32_t m = c.head[0];
+  for (int b = 1; b < TRILLIUM_MAX_BANDS; ++b) m = std::min(m, c.head[b]);
+  return m;
+}
+
+bool v_take(const gpu::SparseSetLayout& s, VCursor& c, uint32_t id, float scale, vec3& coeff) {
+  coeff = vec3(0.0f);
+  for (int b = 0; b < TRILLIUM_MAX_BANDS; ++b) {
+    if (c.head[b] != id) continue;
+    const uint32_t k = 3u * c.npos[b] + c.cdelta[b];
+    coeff = vec3(set_code(s, k, scale), set_code(s, k + 1u, scale), set_code(s, k + 2u, scale));
+    c.npos[b] += 1u;
+    c.head[b] = c.npos[b] < c.nend[b] ? s.words[c.npos[b]] : kEnd;
+    return true;
+  }
+  return false;
+}
+
+// ---- rho: one merged float32 list per slice (render_layout.h rho items).
+
+struct RhoCursor {
+  uint32_t pos = 0, end = 0, first = 0, coeffs = 0, roots = 0;
+  vec3 weight{0.0f};
+};
+
+// sum_l (F_l G_l hm + F_l H_l gm) + fm G.H + sum_lmn T_lmn F_l G_m H_n, RGB F and H.
+vec3 node_term(const gpu::TrilliumHaarNode& n, const vec3& f0, const vec3& f1, const vec3& f2,
+               const vec3& fm, const vec3& g, float gm, const vec3& h0, const vec3& h1,
+               const vec3& h2, const vec3& hm) {
+  vec3 s = f0 * (g.x * hm + h0 * gm) + f1 * (g.y * hm + h1 * gm) + f2 * (g.z * hm + h2 * gm) +
+           fm * (g.x * h0 + g.y * h1 + g.z * h2);
+  const vec4 ta = n.t_a, tb = n.t_b;
+  // Column (T_0mk, T_1mk, T_2mk) for each (m, k), as shaders/triple_product.glsl reads them.
+  const vec3 c00(ta.x, ta.y, ta.z), c01(ta.y, ta.w, tb.x), c02(ta.z, tb.x, tb.y);
+  const vec3 c11(ta.w, tb.z, tb.w), c12(tb.x, tb.w, n.t_122), c22(tb.y, n.t_122, n.t_222);
+  const vec3* col[3][3] = {{&c00, &c01, &c02}, {&c01, &c11, &c12}, {&c02, &c12, &c22}};
+  const vec3 hk[3] = {h0, h1, h2};
+  const float gv[3] = {g.x, g.y, g.z};
+  for (int m = 0; m < 3; ++m) {
+    for (int q = 0; q < 3; ++q) {
+      const vec3 gh = gv[m] * hk[q];
+      if (gh == vec3(0.0f)) continue;
+      const vec3& c = *col[m][q];
+      s = s + (f0 * c.x + f1 * c.y + f2 * c.z) * gh;
+    }
+  }
+  return s;
+}
+
+struct StackEntry {
+  uint32_t id = 0, span = 0;
+  vec3 g{0.0f};
+  float gm = 0.0f;
+  vec3 h0{0.0f}, h1{0.0f}, h2{0.0f}, hm{0.0f};
+  vec3 f0{0.0f}, f1{0.0f}, f2{0.0f}, lm{0.0f};
+};
+
+}  // namespace
+
+vec3 camera_ray(const gpu::RenderFrame& f, float px, float py) {
+  const float sx = (2.0f * px / f.image.z - 1.0f) * f.image.x;
+  const float sy = (1.0f - 2.0f * py / f.image.w) * f.image.y;
+  const vec3 d = vec3(f.camera_forward) + sx * vec3(f.camera_right) + sy * vec3(f.camera_up);
+  return unit(d);
+}
+
+vec3 hit_barycentrics(const KernelData& k, uint32_t triangle, const vec3& origin, const vec3& dir) {
+  const uvec4 t = k.triangles[triangle];
+  const vec3 p0 = vec3(k.vertices[t.x].position), p1 = vec3(k.vertices[t.y].position),
+             p2 = vec3(k.vertices[t.z].position);
+  const vec3 e1 = p1 - p0, e2 = p2 - p0;
+  const vec3 pv = glm::cross(dir, e2);
+  const float det = glm::dot(e1, pv);
+  if (det == 0.0f) return vec3(1.0f / 3.0f);
+  const vec3 tv = origin - p0;
+  float u = glm::dot(tv, pv) / det;
+  const vec3 qv = glm::cross(tv, e1);
+  float v = glm::dot(dir, qv) / det;
+  u = std::clamp(u, 0.0f, 1.0f);
+  v = std::clamp(v, 0.0f, 1.0f);
+  if (u + v > 1.0f) {
+    const float s = u + v;
+    u = u / s;
+    v = v / s;
+  }
+  return vec3(1.0f - u - v, u, v);
+}
+
+SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const vec3& dir) {
+  const gpu::RenderFrame& f = *k.frame;
+  SurfaceSample s;
+  const uvec4 t = k.triangles[triangle];
+  const vec3 w = hit_barycentrics(k, triangle, vec3(f.camera_position), dir);
+  const gpu::RenderVertex &a = k.vertices[t.x], &b = k.vertices[t.y], &c = k.vertices[t.z];
+  const uvec4 prim = k.records[f.records_a.x + t.w];
+  s.primitive = t.w;
+  s.material = prim.x;
+  s.atlas = prim.y;
+  const vec3 n = interp(w, vec3(a.normal), vec3(b.normal), vec3(c.normal));
+  const vec3 tf = interp(w, vec3(a.frame_tangent), vec3(b.frame_tangent), vec3(c.frame_tangent));
+  const vec4 uv = interp(w, a.uv, b.uv, c.uv);
+  s.atlas_uv = vec2(uv.x, uv.y);
+  vec3 N = unit(n);
+  const vec3 tt = tf - glm::dot(tf, N) * N;
+  const float len = std::sqrt(glm::dot(tt, tt));
+  vec3 T = len > 1e-6f ? tt / len : any_perpendicular(N);
+  vec3 B = glm::cross(N, T);
+  // Normal map: rotate the frame by the rotation taking N to the perturbed normal.
+  if (f.target.w != 0u && prim.w != kNone && (prim.z & 3u) == 3u) {
+    const uvec4 rec = k.records[f.records_b.z + prim.w];
+    const float scale = bits_float(rec.w);
+    const vec3 c8 = normal_texel(k, rec, vec2(uv.z, uv.w));
+    const vec3 nts((2.0f * c8.x - 1.0f) * scale, (2.0f * c8.y - 1.0f) * scale, 2.0f * c8.z - 1.0f);
+    const vec4 tg = interp(w, a.tangent, b.tangent, c.tangent);
+    const vec3 tgx = vec3(tg) - glm::dot(vec3(tg), N) * N;
+    const float tl = std::sqrt(glm::dot(tgx, tgx));
+    if (tl > 1e-6f) {
+      const vec3 Tg = tgx / tl;
+      const vec3 Bg = (tg.w < 0.0f ? -1.0f : 1.0f) * glm::cross(N, Tg);
+      const vec3 np = unit(nts.x * Tg + nts.y * Bg + nts.z * N);
+      const float cosang = glm::dot(N, np);
+      if (cosang > -0.999f) {
+        const vec3 ax = glm::cross(N, np);
+        const float inv = 1.0f / (1.0f + cosang);
+        T = T * cosang + glm::cross(ax, T) + ax * (glm::dot(ax, T) * inv);
+        B = B * cosang + glm::cross(ax, B) + ax * (glm::dot(ax, B) * inv);
+        N = np;
+      }
+    }
+  }
+  s.t = T;
+  s.b = B;
+  s.n = N;
+  const vec3 wo = -dir;
+  s.view = vec3(glm::dot(wo, T), glm::dot(wo, B), glm::dot(wo, N));
+  const vec3 r0 = vec3(f.env_rotation0), r1 = vec3(f.env_rotation1), r2 = vec3(f.env_rotation2);
+  s.rotation[0] = r0 * T.x + r1 * T.y + r2 * T.z;
+  s.rotation[1] = r0 * B.x + r1 * B.y + r2 * B.z;
+  s.rotation[2] = r0 * N.x + r1 * N.y + r2 * N.z;
+  return s;
+}
+
+TexelBlend texel_blend(const KernelData& k, const SurfaceSample& s) {
+  const uvec4 rec = k.records[k.frame->records_b.x + s.atlas];
+  int ti[4], tj[4];
+  float tw[4];
+  const int n = atlas_texels(rec.x, rec.y, s.atlas_uv, k.frame->mode.z != 0u, ti, tj, tw);
+  TexelBlend t;
+  for (int q = 0; q < n; ++q) {
+    if (tw[q] == 0.0f) continue;
+    const uint32_t item = k.words[rec.z + uint32_t(tj[q]) * rec.x + uint32_t(ti[q])];
+    bool merged = false;
+    for (int p = 0; p < t.count; ++p) {
+      if (t.item[p] == item) {
+        t.weight[p] = t.weight[p] + tw[q];
+        merged = true;
+      }
+    }
+    if (merged) continue;
+    t.item[t.count] = item;
+    t.weight[t.count++] = tw[q];
+  }
+  return t;
+}
+
+RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s) {
+  const gpu::RenderFrame& f = *k.frame;
+  const uvec4 mat = k.records[f.records_a.y + s.material];
+  RhoBlend r;
+  for (uint32_t q = 0; q < mat.y; ++q) {
+    const uvec4 ml = k.records[f.records_a.z + mat.x + q];
+    const vec3 w = mat.z == kNone ? vec3(bits_float(ml.y), bits_float(ml.z), bits_float(ml.w))
+                                  : weight_value(k, mat.z, q, s.atlas_uv);
+    if (w == vec3(0.0f)) continue;
+    const uvec4 lobe = k.records[f.records_a.w + ml.x];
+    if (lobe.y == 1u) {
+      r.item[r.count] = lobe.x;
+      r.weight[r.count++] = w;
+      continue;
+    }
+    const uint32_t res = lobe.y;
+    const vec2 uv = hemi_oct_coords(s.view);
+    const float x = uv.x * float(res - 1u), y = uv.y * float(res - 1u);
+    const uint32_t i0 = std::min(static_cast<uint32_t>(x), res - 2u);
+    const uint32_t j0 = std::min(static_cast<uint32_t>(y), res - 2u);
+    const float fx = std::clamp(x - float(i0), 0.0f, 1.0f),
+                fy = std::clamp(y - float(j0), 0.0f, 1.0f);
+    const uint32_t slice[4] = {j0 * res + i0, j0 * res + i0 + 1u, (j0 + 1u) * res + i0,
+                               (j0 + 1u) * res + i0 + 1u};
+    const float beta[4] = {(1.0f - fx) * (1.0f - fy), fx * (1.0f - fy), (1.0f - fx) * fy, fx * fy};
+    for (int j = 0; j < 4; ++j) {
+      if (beta[j] == 0.0f) continue;
+      r.item[r.count] = lobe.x + slice[j];
+      r.weight[r.count++] = w * beta[j];
+    }
+  }
+  return r;
+}
+
+vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend& tx,
+                   const RhoBlend& rb) {
+  const gpu::RenderFrame& f = *k.frame;
+  const bool table = f.mode.x == TRILLIUM_MODE_WAVELET_TABLE;
+  const gpu::SparseSetLayout& V = *k.visibility[s.atlas];
+  const gpu::BasisTables& bt = *k.basis;
+  VCursor vc[TRILLIUM_MAX_TEXELS];
+  vec2 vs[TRILLIUM_MAX_TEXELS];
+  for (int i = 0; i < tx.count; ++i) {
+    vs[i] = set_scales(V, tx.item[i]);
+    v_cursor_init(V, tx.item[i], f.budget.x, f.budget.y, vc[i]);
+  }
+  RhoCursor rc[TRILLIUM_MAX_RHO_STREAMS];
+  for (int j = 0; j < rb.count; ++j) {
+    const uvec4 rec = k.records[f.records_b.w + rb.item[j]];
+    rc[j].roots = rec.x;
+    rc[j].first = rec.y;
+    rc[j].pos = rec.y;
+    rc[j].end = rec.y + rec.z;
+    rc[j].coeffs = rec.w;
+    rc[j].weight = rb.weight[j];
+  }
+  auto v_root = [&](uint32_t r) {
+    float g = 0.0f;
+    for (int i = 0; i < tx.count; ++i) g = g + set_root(V, tx.item[i], r, vs[i].x) * tx.weight[i];
+    return g;
+  };
+  auto rho_root = [&](uint32_t r) {
+    vec3 h(0.0f);
+    for (int j = 0; j < rb.count; ++j) h = h + rc[j].weight * bits_float(k.words[rc[j].roots + r]);
+    return h;
+  };
+  TableBlend tb;
+  if (table) tb = table_blend(k, s.rotation);
+  vec3 sum(0.0f);
+  for (uint32_t r = 0; r < 20u; ++r) {
+    const float g = v_root(r);
+    const vec3 h = rho_root(r);
+    const float inv = bt.roots[r].inv_sqrt_area;
+    if (table) {
+      sum = sum + table_value(k, tb, 3u * r) * (g * h * inv);
+    } else {
+      const vec4 ca = bt.roots[r].centre_area;
+      sum = sum + light_mean(k, s.rotation, ca) * (ca.w * (g * inv) * (h * inv));
+    }
+  }
+  StackEntry st[TRILLIUM_TRAVERSAL_STACK];
+  int top = 0;
+  const uint32_t root_span = bt.info.wavelet_root_span;
+  for (;;) {
+    uint32_t id = kEnd;
+    for (int i = 0; i < tx.count; ++i) id = std::min(id, v_head(vc[i]));
+    for (int j = 0; j < rb.count; ++j) {
+      if (rc[j].pos < rc[j].end) id = std::min(id, k.words[f.words_a.x + rc[j].pos]);
+    }
+    if (id == kEnd) break;
+    vec3 G(0.0f);
+    for (int i = 0; i < tx.count; ++i) {
+      vec3 c;
+      if (v_take(V, vc[i], id, vs[i].y, c)) G = G + c * tx.weight[i];
+    }
+    vec3 H0(0.0f), H1(0.0f), H2(0.0f);
+    for (int j = 0; j < rb.count; ++j) {
+      if (rc[j].pos >= rc[j].end || k.words[f.words_a.x + rc[j].pos] != id) continue;
+      const uint32_t c = rc[j].coeffs + 3u * (rc[j].pos - rc[j].first);
+      H0 = H0 + rc[j].weight * bits_float(k.words[c]);
+      H1 = H1 + rc[j].weight * bits_float(k.words[c + 1u]);
+      H2 = H2 + rc[j].weight * bits_float(k.words[c + 2u]);
+      rc[j].pos += 1u;
+    }
+    while (top > 0 && !(id - st[top - 1].id < 4u * st[top - 1].span + 1u)) --top;
+    float gm;
+    vec3 hm;
+    if (top == 0) {
+      const uint32_t r = id / root_span;
+      const float inv = bt.roots[r].inv_sqrt_area;
+      gm = v_root(r) * inv;
+      hm = rho_root(r) * inv;
+    } else {
+      const StackEntry& a = st[top - 1];
+      const uint32_t c = (id - a.id - 1u) / a.span;
+      const vec4 p = bt.nodes[a.id].psi[c];
+      gm = a.gm + a.g.x * p.x + a.g.y * p.y + a.g.z * p.z;
+      hm = a.hm + a.h0 * p.x + a.h1 * p.y + a.h2 * p.z;
+    }
+    const gpu::TrilliumHaarNode& node = bt.nodes[id];
+    const uint32_t span = node.child_span;
+    vec3 F0, F1, F2, lm(0.0f);
+    if (table) {
+      table_coeffs(k, tb, id, F0, F1, F2);
+      // L's mean on the node: pushed down from the nearest listed ancestor (or the root) through
+      // the unlisted nodes between, with their table coefficients.
+      uint32_t at;
+      if (top == 0) {
+        const uint32_t r = id / root_span;
+        at = r * root_span;
+        lm = table_value(k, tb, 3u * r) * bt.roots[r].inv_sqrt_area;
+      } else {
+        const StackEntry& a = st[top - 1];
+        const uint32_t c = (id - a.id - 1u) / a.span;
+        const vec4 p = bt.nodes[a.id].psi[c];
+        lm = a.lm + a.f0 * p.x + a.f1 * p.y + a.f2 * p.z;
+        at = a.id + 1u + c * a.span;
+      }
+      while (at != id) {
+        const uint32_t ns = bt.nodes[at].child_span;
+        const uint32_t c = (id - at - 1u) / ns;
+        vec3 a0, a1, a2;
+        table_coeffs(k, tb, at, a0, a1, a2);
+        const vec4 p = bt.nodes[at].psi[c];
+        lm = lm + a0 * p.x + a1 * p.y + a2 * p.z;
+        at = at + 1u + c * ns;
+      }
+    } else {
+      const gpu::TrilliumLookupNode& ln = bt.lookup[id];
+      F0 = F1 = F2 = vec3(0.0f);
+      for (int c = 0; c < 4; ++c) {
+        const vec4 ca = ln.child[c], p = node.psi[c];
+        const vec3 cm = light_mean(k, s.rotation, ca);
+        lm = lm + cm * p.w;
+        F0 = F0 + cm * (p.x * ca.w);
+        F1 = F1 + cm * (p.y * ca.w);
+        F2 = F2 + cm * (p.z * ca.w);
+      }
+    }
+    sum = sum + node_term(node, F0, F1, F2, lm, G, gm, H0, H1, H2, hm);
+    if (top < TRILLIUM_TRAVERSAL_STACK) {
+      StackEntry& e = st[top++];
+      e.id = id;
+      e.span = span;
+      e.g = G;
+      e.gm = gm;
+      e.h0 = H0, e.h1 = H1, e.h2 = H2, e.hm = hm;
+      e.f0 = F0, e.f1 = F1, e.f2 = F2, e.lm = lm;
+    }
+  }
+  return sum;
+}
+
+vec3 shade_paper(const KernelData& k, const SurfaceSample& s, const TexelBlend& tx,
+                 const RhoBlend& rb) {
+  const gpu::RenderFrame& f = *k.frame;
+  const uint32_t atlases = f.words_a.y;
+  const uint32_t leaves = 20u << (2u * f.budget.z);
+  const uint32_t v_base = k.paper[s.atlas];
+  const uint32_t rho_base = k.paper[atlases];
+  const uint32_t inv_base = k.paper[atlases + 1u];
+  const TableBlend tb = table_blend(k, s.rotation);
+  vec3 sum(0.0f);
+  for (uint32_t t = 0; t < leaves; ++t) {
+    float v = 0.0f;
+    for (int i = 0; i < tx.count; ++i) {
+      const vec2 pair = glm::unpackHalf2x16(k.paper[v_base + tx.item[i] * (leaves / 2u) + t / 2u]);
+      v = v + ((t & 1u) == 0u ? pair.x : pair.y) * tx.weight[i];
+    }
+    vec3 h(0.0f);
+    for (int j = 0; j < rb.count; ++j)
+      h = h + rb.weight[j] * bits_float(k.paper[rho_base + rb.item[j] * leaves + t]);
+    const vec3 l = table_value(k, tb, 3u * t);
+    sum = sum + l * (v * h * bits_float(k.paper[inv_base + t]));
+  }
+  return sum;
+}
+
+glm::vec4 shade_sample(const KernelData& k, uint32_t id, uint32_t x, uint32_t y_down) {
+  const gpu::RenderFrame& f = *k.frame;
+  const float n = float(f.target.x);
+  const vec3 dir = camera_ray(f, (float(x) + 0.5f) / n, (float(y_down) + 0.5f) / n);
+  if (id == 0u) {
+    if (f.mode.w == 0u || !k.environment) return vec4(0.0f);
+    const vec3 r0 = vec3(f.env_rotation0), r1 = vec3(f.env_rotation1), r2 = vec3(f.env_rotation2);
+    const vec3 m = r0 * dir.x + r1 * dir.y + r2 * dir.z;
+    const vec2 uv = conventions::octahedral_uv(m);
+    const int size = k.environment->size(0);
+    const int i = std::clamp(int(uv.x * float(size)), 0, size - 1);
+    const int j = std::clamp(int(uv.y * float(size)), 0, size - 1);
+    return vec4(k.environment->level(0)[size_t(j) * size_t(size) + size_t(i)] * f.light.x, 0.0f);
+  }
+  const SurfaceSample s = surface_sample(k, id - 1u, dir);
+  const TexelBlend tx = texel_blend(k, s);
+  const RhoBlend rb = rho_blend(k, s);
+  const vec3 b =
+      f.mode.x == TRILLIUM_MODE_PAPER ? shade_paper(k, s, tx, rb) : shade_wavelet(k, s, tx, rb);
+  return vec4(b * f.light.x, 1.0f);
+}
+
+}  // namespace trillium::cpu

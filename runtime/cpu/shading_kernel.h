@@ -1,0 +1,89 @@
+// The per-sample shading of the GL renderer, on the CPU: the same functions as
+// shaders/render/render_surface.glsl, render_triple.glsl and render_shade.glsl, with the same
+// float operations in the same order, reading the same packed arrays
+// (shaders/render/render_layout.h). The GL parity test (tests/runtime/render) holds the two to
+// 1e-3 relative per pixel.
+//
+// One sample: the camera ray through the continuous image point of sample (X, Y) of the
+// N x N-supersampled target (Y down): ((X + 0.5) / N, (Y + 0.5) / N) in output pixels
+// (../shared/DESIGN.md section 1). Where the id buffer names a triangle, the hit is the ray's
+// intersection with its plane (barycentrics clamped to the triangle), so the attributes are
+// perspective-correct by construction and both renderers compute them with the same formula;
+// the local frame is make_local_frame(interpolated normal, interpolated frame tangent), turned
+// by a normal map (the rotation taking the normal to the perturbed one). The result is
+// (radiance RGB, coverage): coverage 1 on geometry, 0 on the background, where the radiance is
+// the environment seen along the ray (the prefiltered map's base level, nearest texel, at
+// R_y(phi) d, times the intensity) or black.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "runtime/gpu/basis_tables.h"
+#include "runtime/gpu/sparse_set.h"
+#include "runtime/lighting/octahedral_sampler.h"
+#include "runtime/scene/rotation_lookup.h"
+#include "shaders/render/render_layout.h"
+
+namespace trillium::cpu {
+
+// Everything a sample reads (the GL renderer binds the same arrays).
+struct KernelData {
+  const gpu::RenderFrame* frame = nullptr;
+  std::span<const gpu::RenderVertex> vertices;
+  std::span<const glm::uvec4> triangles;
+  std::span<const glm::uvec4> records;
+  std::span<const uint32_t> words;
+  std::span<const float> light_floats;                        // the mode's table (empty for lookup)
+  const runtime::RotationTables* rotations = nullptr;         // the light records (table modes)
+  std::span<const uint32_t> paper;                            // paper mode only
+  const gpu::BasisTables* basis = nullptr;                    // the shading level's tables
+  const lighting::OctahedralMipChain* environment = nullptr;  // null when the light has none
+  std::vector<const gpu::SparseSetLayout*> visibility;        // V per atlas
+};
+
+// The surface seen by one sample.
+struct SurfaceSample {
+  uint32_t primitive = 0, material = 0, atlas = 0;
+  glm::vec3 t{1, 0, 0}, b{0, 1, 0}, n{0, 0, 1};  // local frame (after the normal map)
+  glm::vec3 view{0, 0, 1};                       // direction to the camera, local coordinates
+  glm::vec2 atlas_uv{0.0f};
+  glm::mat3 rotation{1.0f};  // local -> map frame: R_y(phi) (t, b, n)
+};
+
+struct TexelBlend {
+  int count = 0;
+  uint32_t item[TRILLIUM_MAX_TEXELS] = {};
+  float weight[TRILLIUM_MAX_TEXELS] = {};
+};
+
+struct RhoBlend {
+  int count = 0;
+  uint32_t item[TRILLIUM_MAX_RHO_STREAMS] = {};
+  glm::vec3 weight[TRILLIUM_MAX_RHO_STREAMS] = {};
+};
+
+// The unit ray through continuous image point (px, py) (output pixels, y down).
+glm::vec3 camera_ray(const gpu::RenderFrame& f, float px, float py);
+// (w0, w1, w2) of the ray's hit on the triangle's plane, clamped to the triangle.
+glm::vec3 hit_barycentrics(const KernelData& k, uint32_t triangle, const glm::vec3& origin,
+                           const glm::vec3& dir);
+SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const glm::vec3& dir);
+TexelBlend texel_blend(const KernelData& k, const SurfaceSample& s);
+RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s);
+
+// B before the intensity, per mode.
+glm::vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend& tx,
+                        const RhoBlend& rho);
+glm::vec3 shade_paper(const KernelData& k, const SurfaceSample& s, const TexelBlend& tx,
+                      const RhoBlend& rho);
+
+// One sample of the target: id = triangle + 1, or 0 for the background.
+glm::vec4 shade_sample(const KernelData& k, uint32_t id, uint32_t x, uint32_t y_down);
+
+}  // namespace trillium::cpu

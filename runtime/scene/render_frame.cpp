@@ -1,0 +1,99 @@
+#include "runtime/scene/render_frame.h"
+
+#include <cmath>
+
+#include <fmt/core.h>
+
+#include "format/conventions/camera.h"
+#include "format/conventions/environment_mapping.h"
+
+namespace trillium::runtime {
+
+void check_shading_options(const ResidentScene& scene, const ShadingOptions& o) {
+  if (o.light < 0 || size_t(o.light) >= scene.lights.size()) {
+    throw SceneError(fmt::format("light {} of {} light archives", o.light, scene.lights.size()));
+  }
+  const LightData& light = scene.lights[size_t(o.light)];
+  switch (o.mode) {
+    case ShadingMode::kWaveletLookup:
+      if (!light.has_prefiltered) {
+        throw SceneError(
+            fmt::format("{}: wavelet-lookup mode needs a prefiltered environment "
+                        "(this archive has only a rotation table)",
+                        light.name));
+      }
+      break;
+    case ShadingMode::kWaveletTable:
+      scene.wavelet_table(o.light);  // throws with the reason
+      break;
+    case ShadingMode::kPaper:
+      if (o.paper_level < 1 || o.paper_level > 2) {
+        throw SceneError(
+            fmt::format("paper level {} (the paper's mode is level 1 or 2)", o.paper_level));
+      }
+      scene.paper_table(o.light, o.paper_level);
+      scene.paper_data(o.paper_level);
+      break;
+  }
+  if (o.band_limit < 1) throw SceneError(fmt::format("band limit {} (at least 1)", o.band_limit));
+  if (o.node_cap < 0) throw SceneError(fmt::format("node cap {} (0: none)", o.node_cap));
+}
+
+const PackedTable* mode_table(const ResidentScene& scene, const ShadingOptions& o) {
+  if (o.mode == ShadingMode::kWaveletTable) return &scene.wavelet_table(o.light);
+  if (o.mode == ShadingMode::kPaper) return &scene.paper_table(o.light, o.paper_level);
+  return nullptr;
+}
+
+gpu::RenderFrame make_render_frame(const ResidentScene& scene, const ShadingOptions& o,
+                                   const ImageSpec& image) {
+  check_shading_options(scene, o);
+  if (image.width < 1 || image.height < 1 || image.ssaa < 1) {
+    throw SceneError(fmt::format("image {} x {} with {} x {} samples per pixel", image.width,
+                                 image.height, image.ssaa, image.ssaa));
+  }
+  const conventions::CameraFrame cam =
+      conventions::make_camera(image.camera.position, image.camera.target, image.camera.up,
+                               image.camera.fov_y_deg, image.width, image.height);
+  gpu::RenderFrame f{};
+  f.camera_position = glm::vec4(glm::vec3(cam.position), 1.0f);
+  f.camera_forward = glm::vec4(glm::vec3(cam.forward), 0.0f);
+  f.camera_right = glm::vec4(glm::vec3(cam.right), 0.0f);
+  f.camera_up = glm::vec4(glm::vec3(cam.up), 0.0f);
+  f.image = glm::vec4(float(cam.tan_half_fov_x), float(cam.tan_half_fov_y), float(image.width),
+                      float(image.height));
+  // Columns of R_y(phi): the images of the axes under conventions::rotate_y.
+  f.env_rotation0 =
+      glm::vec4(glm::vec3(conventions::rotate_y({1, 0, 0}, o.env_rotation_deg)), 0.0f);
+  f.env_rotation1 =
+      glm::vec4(glm::vec3(conventions::rotate_y({0, 1, 0}, o.env_rotation_deg)), 0.0f);
+  f.env_rotation2 =
+      glm::vec4(glm::vec3(conventions::rotate_y({0, 0, 1}, o.env_rotation_deg)), 0.0f);
+  f.light = glm::vec4(float(o.intensity), 0.0f, 0.0f, 0.0f);
+  const uint32_t n = static_cast<uint32_t>(image.ssaa);
+  f.target = glm::uvec4(n, n * uint32_t(image.width), n * uint32_t(image.height), 0u);
+  const LightData& light = scene.lights[size_t(o.light)];
+  const bool env_background = o.background == Background::kEnvironment && light.has_prefiltered;
+  f.mode = glm::uvec4(uint32_t(o.mode), o.table_lookup == TableLookup::kInterpolate ? 1u : 0u,
+                      o.texel_filter == TexelFilter::kBilinear ? 1u : 0u, env_background ? 1u : 0u);
+  f.budget = glm::uvec4(uint32_t(std::min(o.band_limit, TRILLIUM_MAX_BANDS)), uint32_t(o.node_cap),
+                        uint32_t(o.paper_level), uint32_t(scene.level));
+  f.table = glm::uvec4(TRILLIUM_RENDER_NONE, 0u, 0u, 0u);
+  if (const PackedTable* t = mode_table(scene, o)) {
+    const RotationTables& r = light.rotations;
+    f.table =
+        glm::uvec4(r.kind == conventions::RotationGrid::Kind::kEulerZyz ? TRILLIUM_GRID_EULER_ZYZ
+                                                                        : TRILLIUM_GRID_HOPF_ICOSA,
+                   r.dims[0], r.dims[1], r.dims[2]);
+    f.table_layout = glm::uvec4(r.samples, t->stride, 0u, 0u);
+    f.hopf = glm::uvec4(r.root_edges, r.inner, r.leaf_corners, r.vertex_frames);
+  }
+  f.records_a = scene.records_a;
+  f.records_b = scene.records_b;
+  f.words_a = scene.words_a;
+  // Normal maps can be switched off without repacking: flags in target.w.
+  f.target.w = o.normal_maps ? 1u : 0u;
+  return f;
+}
+
+}  // namespace trillium::runtime

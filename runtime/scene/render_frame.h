@@ -1,0 +1,24 @@
+// The per-frame block (shaders/render/render_layout.h RenderFrame) from a scene, the user's
+// options and the image: camera in the convention of format/conventions/camera.h (rounded to
+// float once), R_y(phi) of the environment rotation, the mode and its table layout. The GL
+// renderer uploads it as a uniform block; the CPU evaluator reads the same struct.
+#pragma once
+
+#include "runtime/scene/resident_scene.h"
+#include "runtime/scene/shading_options.h"
+#include "shaders/render/render_layout.h"
+
+namespace trillium::runtime {
+
+// Throws SceneError when the mode cannot run on this scene and light (no table, no prefiltered
+// environment, levels that do not fit), naming what is missing.
+gpu::RenderFrame make_render_frame(const ResidentScene& scene, const ShadingOptions& options,
+                                   const ImageSpec& image);
+
+// Checks that `options` can run on `scene` (the same errors as make_render_frame).
+void check_shading_options(const ResidentScene& scene, const ShadingOptions& options);
+
+// The light floats the mode reads: the wavelet table, the paper table, or none (lookup).
+const PackedTable* mode_table(const ResidentScene& scene, const ShadingOptions& options);
+
+}  // namespace trillium::runtime

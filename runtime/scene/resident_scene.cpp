@@ -1,0 +1,653 @@
+#include "runtime/scene/resident_scene.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <deque>
+#include <limits>
+
+#include <fmt/core.h>
+
+#include "format/basis/haar_basis.h"
+#include "format/basis/tree_shape.h"
+#include "format/container/half_float.h"
+#include "format/conventions/octahedral_map.h"
+#include "runtime/scene/level_maps.h"
+#include "runtime/scene/scene_build.h"
+#include "runtime/scene/set_layout_plan.h"
+
+namespace trillium::runtime {
+namespace {
+
+using format::CoefficientSet;
+
+std::string basis_text(const format::BasisId& b) {
+  return fmt::format(
+      "level {}, orientation '{}', numbering '{}', wavelet '{}', area checksum {:016x}", b.level,
+      b.orientation, b.numbering, b.wavelet, b.area_checksum);
+}
+
+void check_basis(const std::string& what, const format::BasisId& b) {
+  if (b.level < 0 || b.level > basis::kMaxLevel) {
+    throw SceneError(
+        fmt::format("{}: basis level {} outside 0..{}", what, b.level, basis::kMaxLevel));
+  }
+  const format::BasisId current = format::BasisId::current(b.level);
+  if (!(b == current)) {
+    throw SceneError(fmt::format("{}: its basis ({}) is not this build's ({})", what, basis_text(b),
+                                 basis_text(current)));
+  }
+}
+
+uint32_t float_bits(float f) {
+  return std::bit_cast<uint32_t>(f);
+}
+
+class MemoryBandSource final : public BandSource {
+ public:
+  explicit MemoryBandSource(std::vector<std::vector<format::CoefficientBand>> bands)
+      : bands_(std::move(bands)) {}
+  format::CoefficientBand band(size_t texture, int b) const override {
+    if (texture >= bands_.size() || b < 0 || size_t(b) >= bands_[texture].size()) {
+      throw SceneError(
+          fmt::format("band {} of visibility texture {} is not in the archive", b, texture));
+    }
+    return bands_[texture][size_t(b)];
+  }
+  uint64_t bytes() const {
+    uint64_t s = 0;
+    for (const auto& t : bands_) {
+      for (const auto& b : t) s += b.offsets.size() * 4 + b.nodes.size() * 4 + b.codes.size();
+    }
+    return s;
+  }
+
+ private:
+  std::vector<std::vector<format::CoefficientBand>> bands_;
+};
+
+// Per-slice decoded functions of every lobe (the rho items), kept for paper mode.
+struct RhoFunctions {
+  std::vector<basis::SparseWaveletsF> items;
+};
+
+}  // namespace
+
+std::vector<uint32_t> dilated_item_map(const format::VisibilityTexture& tex, uint32_t* items) {
+  const uint32_t w = tex.width, h = tex.height;
+  std::vector<uint32_t> map(size_t(w) * h, TRILLIUM_RENDER_NONE);
+  std::deque<uint32_t> queue;
+  uint32_t rank = 0;
+  for (uint32_t t = 0; t < w * h; ++t) {
+    if ((tex.coverage[t >> 3] >> (t & 7u)) & 1u) {
+      map[t] = rank++;
+      queue.push_back(t);
+    }
+  }
+  *items = rank;
+  // Multi-source breadth-first search: an uncovered texel takes the item of the first covered
+  // texel whose wave reaches it (sources seeded in row-major order, neighbours in the order
+  // left, right, up, down), so the result is deterministic.
+  while (!queue.empty()) {
+    const uint32_t t = queue.front();
+    queue.pop_front();
+    const uint32_t x = t % w, y = t / w;
+    const uint32_t nb[4] = {x > 0 ? t - 1 : t, x + 1 < w ? t + 1 : t, y > 0 ? t - w : t,
+                            y + 1 < h ? t + w : t};
+    for (uint32_t n : nb) {
+      if (map[n] == TRILLIUM_RENDER_NONE) {
+        map[n] = map[t];
+        queue.push_back(n);
+      }
+    }
+  }
+  return map;
+}
+
+ResidentScene make_resident_scene(format::ObjectArchive object,
+                                  std::vector<format::LightArchive> lights,
+                                  const SceneOptions& options, int resident_bands) {
+  // The bands stay with a memory source; the scene copies the resident ones into its layout.
+  std::vector<std::vector<format::CoefficientBand>> all;
+  std::vector<std::vector<BandShape>> shapes;
+  for (format::VisibilityTexture& v : object.visibility) {
+    shapes.push_back(band_shapes(v.coefficients));
+    all.push_back(std::move(v.coefficients.bands));
+    v.coefficients.bands.clear();
+  }
+  auto source = std::make_shared<MemoryBandSource>(std::move(all));
+  std::vector<std::string> names;
+  for (size_t i = 0; i < lights.size(); ++i) names.push_back(fmt::format("light archive {}", i));
+  return detail::build_resident_scene(std::move(object), std::move(lights), options, resident_bands,
+                                      std::move(source), shapes, std::move(names));
+}
+
+ResidentScene detail::build_resident_scene(format::ObjectArchive object,
+                                           std::vector<format::LightArchive> lights,
+                                           const SceneOptions& options, int resident_bands,
+                                           std::shared_ptr<const BandSource> source,
+                                           const std::vector<std::vector<BandShape>>& shapes,
+                                           std::vector<std::string> light_names) {
+  ResidentScene s;
+  s.name = "object archive";
+  check_basis("object archive", object.basis);
+  s.level = object.basis.level;
+  s.band_source = std::move(source);
+  for (size_t i = 0; i < lights.size(); ++i) {
+    const format::BasisId& b = lights[i].basis;
+    const std::string what = light_names[i];
+    if (b.orientation != object.basis.orientation || b.numbering != object.basis.numbering ||
+        b.wavelet != object.basis.wavelet) {
+      throw SceneError(fmt::format("{}: basis ({}) differs from the object archive's ({})", what,
+                                   basis_text(b), basis_text(object.basis)));
+    }
+    check_basis(what, b);
+  }
+  if (object.primitives.empty()) throw SceneError("object archive: no primitives");
+
+  // Geometry.
+  std::vector<glm::uvec4> prim_records;
+  s.bounds_min = glm::vec3(INFINITY);
+  s.bounds_max = glm::vec3(-INFINITY);
+  for (size_t p = 0; p < object.primitives.size(); ++p) {
+    const format::Primitive& prim = object.primitives[p];
+    const std::string where = fmt::format("object archive: primitive {} ('{}')", p, prim.name);
+    const size_t n = prim.positions.size();
+    if (prim.normals.size() != n || prim.atlas_uv.size() != n || prim.frame_tangent.size() != n) {
+      throw SceneError(
+          fmt::format("{}: {} positions but {} normals, {} atlas uvs, {} frame tangents", where, n,
+                      prim.normals.size(), prim.atlas_uv.size(), prim.frame_tangent.size()));
+    }
+    const bool has_uv0 = prim.uv0.size() == n && n > 0;
+    const bool has_tangents = prim.tangents.size() == n && n > 0;
+    if (prim.indices.size() % 3 != 0) {
+      throw SceneError(fmt::format("{}: {} indices is not a whole number of triangles", where,
+                                   prim.indices.size()));
+    }
+    if (prim.material < 0 || size_t(prim.material) >= object.materials.size()) {
+      throw SceneError(
+          fmt::format("{}: material {} of {}", where, prim.material, object.materials.size()));
+    }
+    if (prim.visibility < 0 || size_t(prim.visibility) >= object.visibility.size()) {
+      throw SceneError(fmt::format("{}: visibility texture {} of {} (every primitive needs one)",
+                                   where, prim.visibility, object.visibility.size()));
+    }
+    const uint32_t base = static_cast<uint32_t>(s.vertices.size());
+    for (size_t v = 0; v < n; ++v) {
+      gpu::RenderVertex rv;
+      rv.position = glm::vec4(prim.positions[v], 1.0f);
+      rv.normal = glm::vec4(prim.normals[v], 0.0f);
+      rv.frame_tangent = glm::vec4(glm::vec3(prim.frame_tangent[v]), 0.0f);
+      const glm::vec2 uv0 = has_uv0 ? prim.uv0[v] : glm::vec2(0.0f);
+      rv.uv = glm::vec4(prim.atlas_uv[v], uv0);
+      rv.tangent = has_tangents ? prim.tangents[v] : glm::vec4(0.0f);
+      s.vertices.push_back(rv);
+      s.bounds_min = glm::min(s.bounds_min, prim.positions[v]);
+      s.bounds_max = glm::max(s.bounds_max, prim.positions[v]);
+    }
+    for (size_t t = 0; t < prim.indices.size(); t += 3) {
+      glm::uvec4 tri(0u, 0u, 0u, static_cast<uint32_t>(p));
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t i = prim.indices[t + size_t(k)];
+        if (i >= n) {
+          throw SceneError(
+              fmt::format("{}: triangle {} names vertex {} of {}", where, t / 3, i, n));
+        }
+        tri[k] = base + i;
+      }
+      s.triangles.push_back(tri);
+    }
+    uint32_t flags = (has_uv0 ? 1u : 0u) | (has_tangents ? 2u : 0u);
+    prim_records.push_back({static_cast<uint32_t>(prim.material),
+                            static_cast<uint32_t>(prim.visibility), flags, TRILLIUM_RENDER_NONE});
+    s.primitive_visibility.push_back(prim.visibility);
+  }
+  if (s.triangles.empty()) throw SceneError("object archive: no triangles");
+
+  // Visibility textures.
+  std::vector<glm::uvec4> atlas_records;
+  for (size_t t = 0; t < object.visibility.size(); ++t) {
+    format::VisibilityTexture& tex = object.visibility[t];
+    const std::string where = fmt::format("object archive: visibility texture {}", t);
+    if (tex.width == 0 || tex.height == 0 ||
+        tex.coverage.size() != (size_t(tex.width) * tex.height + 7) / 8) {
+      throw SceneError(fmt::format("{}: {} x {} texels with {} coverage bytes", where, tex.width,
+                                   tex.height, tex.coverage.size()));
+    }
+    VisibilityData v;
+    v.width = tex.width;
+    v.height = tex.height;
+    v.item_map = dilated_item_map(tex, &v.items);
+    const CoefficientSet& set = tex.coefficients;
+    if (set.level != s.level) {
+      throw SceneError(fmt::format("{}: coefficients at level {}, the object's basis is level {}",
+                                   where, set.level, s.level));
+    }
+    if (set.item_count != v.items) {
+      throw SceneError(fmt::format("{}: {} coefficient items for {} covered texels", where,
+                                   set.item_count, v.items));
+    }
+    if (v.items == 0) throw SceneError(fmt::format("{}: no covered texel", where));
+    v.bands = shapes.at(t);
+    v.encoding = set.encoding;
+    v.dense = set.dense;
+    v.layout = plan_sparse_set(set, v.bands);
+    s.visibility.push_back(std::move(v));
+    atlas_records.push_back({tex.width, tex.height, 0u, s.visibility.back().items});
+  }
+
+  // BRDF lobes: every slice decoded and merged into one sparse float function (rho item).
+  std::vector<glm::uvec4> lobe_records;
+  std::vector<basis::SparseWaveletsF> rho;
+  for (size_t k = 0; k < object.lobes.size(); ++k) {
+    const format::BrdfLobe& lobe = object.lobes[k];
+    const std::string where = fmt::format("object archive: lobe {} ('{}')", k, lobe.kind);
+    LobeData d;
+    d.kind = lobe.kind;
+    d.roughness = lobe.roughness;
+    if (lobe.views.kind == "constant") {
+      d.view_resolution = 1;
+    } else if (lobe.views.kind == "octahedral-hemisphere") {
+      if (lobe.views.resolution < 2) {
+        throw SceneError(fmt::format("{}: octahedral-hemisphere view grid of resolution {} (>= 2)",
+                                     where, lobe.views.resolution));
+      }
+      d.view_resolution = lobe.views.resolution;
+    } else {
+      throw SceneError(fmt::format("{}: unknown view grid '{}' (constant, octahedral-hemisphere)",
+                                   where, lobe.views.kind));
+    }
+    if (lobe.slices.level != s.level) {
+      throw SceneError(fmt::format("{}: slices at level {}, the object's basis is level {}", where,
+                                   lobe.slices.level, s.level));
+    }
+    if (lobe.slices.item_count != d.slice_count()) {
+      throw SceneError(fmt::format("{}: {} slices for a view grid of {}", where,
+                                   lobe.slices.item_count, d.slice_count()));
+    }
+    d.first_item = static_cast<uint32_t>(rho.size());
+    for (uint32_t i = 0; i < lobe.slices.item_count; ++i) rho.push_back(lobe.slices.decode(i));
+    lobe_records.push_back({d.first_item, d.view_resolution, 0u, 0u});
+    s.lobes.push_back(std::move(d));
+  }
+
+  // Materials.
+  std::vector<glm::uvec4> material_records, material_lobe_records;
+  for (size_t m = 0; m < object.materials.size(); ++m) {
+    const format::Material& mat = object.materials[m];
+    const std::string where = fmt::format("object archive: material {} ('{}')", m, mat.name);
+    int streams = 0;
+    for (int k : mat.lobes) {
+      if (k < 0 || size_t(k) >= s.lobes.size()) {
+        throw SceneError(fmt::format("{}: lobe {} of {}", where, k, s.lobes.size()));
+      }
+      streams += s.lobes[size_t(k)].view_resolution == 1 ? 1 : 4;
+    }
+    if (streams > TRILLIUM_MAX_RHO_STREAMS) {
+      throw SceneError(fmt::format("{}: {} lobe slices blended per pixel, at most {}", where,
+                                   streams, TRILLIUM_MAX_RHO_STREAMS));
+    }
+    if (mat.weight_texture >= 0) {
+      if (size_t(mat.weight_texture) >= object.weights.size()) {
+        throw SceneError(fmt::format("{}: weight texture {} of {}", where, mat.weight_texture,
+                                     object.weights.size()));
+      }
+      if (object.weights[size_t(mat.weight_texture)].lobe_count != mat.lobes.size()) {
+        throw SceneError(fmt::format("{}: weight texture has {} lobes, the material {}", where,
+                                     object.weights[size_t(mat.weight_texture)].lobe_count,
+                                     mat.lobes.size()));
+      }
+    } else if (mat.lobe_weights.size() != mat.lobes.size()) {
+      throw SceneError(fmt::format("{}: {} lobe weights for {} lobes", where,
+                                   mat.lobe_weights.size(), mat.lobes.size()));
+    }
+    material_records.push_back(
+        {static_cast<uint32_t>(material_lobe_records.size()),
+         static_cast<uint32_t>(mat.lobes.size()),
+         mat.weight_texture >= 0 ? uint32_t(mat.weight_texture) : TRILLIUM_RENDER_NONE, 0u});
+    for (size_t k = 0; k < mat.lobes.size(); ++k) {
+      const glm::vec3 w = mat.weight_texture >= 0 ? glm::vec3(0.0f) : mat.lobe_weights[k];
+      material_lobe_records.push_back(
+          {static_cast<uint32_t>(mat.lobes[k]), float_bits(w.r), float_bits(w.g), float_bits(w.b)});
+    }
+    s.material_names.push_back(mat.name);
+  }
+
+  // Words: item maps, weight textures, normal maps, rho nodes and floats.
+  auto& words = s.words;
+  for (size_t t = 0; t < s.visibility.size(); ++t) {
+    atlas_records[t].z = static_cast<uint32_t>(words.size());
+    words.insert(words.end(), s.visibility[t].item_map.begin(), s.visibility[t].item_map.end());
+  }
+  std::vector<glm::uvec4> weight_records;
+  for (size_t w = 0; w < object.weights.size(); ++w) {
+    const format::WeightTexture& wt = object.weights[w];
+    const size_t texels = size_t(wt.width) * wt.height;
+    if (wt.width == 0 || wt.height == 0 || wt.texels.size() != texels * wt.lobe_count * 4) {
+      throw SceneError(
+          fmt::format("object archive: weight texture {}: {} halves for {} x {} x {} lobes", w,
+                      wt.texels.size(), wt.width, wt.height, wt.lobe_count));
+    }
+    weight_records.push_back(
+        {wt.width, wt.height, wt.lobe_count, static_cast<uint32_t>(words.size())});
+    for (size_t i = 0; i < texels * wt.lobe_count; ++i) {
+      words.push_back(uint32_t(wt.texels[4 * i]) | (uint32_t(wt.texels[4 * i + 1]) << 16));
+      words.push_back(uint32_t(wt.texels[4 * i + 2]) | (uint32_t(wt.texels[4 * i + 3]) << 16));
+    }
+  }
+  std::vector<glm::uvec4> normal_records;
+  for (const NormalMapSource& nm : options.normal_maps) {
+    const auto it = std::find(s.material_names.begin(), s.material_names.end(), nm.material);
+    if (it == s.material_names.end()) {
+      if (options.ignore_unknown_materials) continue;
+      throw SceneError(fmt::format(
+          "normal map for material '{}': the object archive has no such material", nm.material));
+    }
+    if (!nm.image || nm.image->width < 1 || nm.image->height < 1 || nm.image->channels < 3) {
+      throw SceneError(
+          fmt::format("normal map for material '{}': expected an RGB image", nm.material));
+    }
+    const uint32_t index = static_cast<uint32_t>(normal_records.size());
+    normal_records.push_back({uint32_t(nm.image->width), uint32_t(nm.image->height),
+                              static_cast<uint32_t>(words.size()), float_bits(nm.scale)});
+    const image::Image& img = *nm.image;
+    for (int y = 0; y < img.height; ++y) {
+      for (int x = 0; x < img.width; ++x) {
+        uint32_t word = 0;
+        for (int c = 0; c < 3; ++c) {
+          const float v = std::clamp(img.at(x, y, c), 0.0f, 1.0f);
+          word |= uint32_t(std::lround(v * 255.0f)) << (8 * c);
+        }
+        words.push_back(word | (255u << 24));
+      }
+    }
+    const uint32_t material = static_cast<uint32_t>(it - s.material_names.begin());
+    for (glm::uvec4& pr : prim_records) {
+      if (pr.x == material) pr.w = index;
+    }
+  }
+  s.words_a = glm::uvec4(static_cast<uint32_t>(words.size()),
+                         static_cast<uint32_t>(s.visibility.size()), 0u, 0u);
+  std::vector<glm::uvec4> rho_records;
+  {
+    uint32_t entry = 0;
+    for (const basis::SparseWaveletsF& f : rho) {
+      rho_records.push_back({0u, entry, static_cast<uint32_t>(f.nodes.size()), 0u});
+      words.insert(words.end(), f.nodes.begin(), f.nodes.end());
+      entry += static_cast<uint32_t>(f.nodes.size());
+    }
+    for (size_t i = 0; i < rho.size(); ++i) {
+      rho_records[i].x = static_cast<uint32_t>(words.size());
+      for (float r : rho[i].roots) words.push_back(float_bits(r));
+      rho_records[i].w = static_cast<uint32_t>(words.size());
+      for (const auto& d : rho[i].details) {
+        for (float c : d) words.push_back(float_bits(c));
+      }
+    }
+  }
+  // Records, table by table.
+  auto append = [&](const std::vector<glm::uvec4>& table) {
+    const uint32_t at = static_cast<uint32_t>(s.records.size());
+    s.records.insert(s.records.end(), table.begin(), table.end());
+    return at;
+  };
+  s.records_a.x = append(prim_records);
+  s.records_a.y = append(material_records);
+  s.records_a.z = append(material_lobe_records);
+  s.records_a.w = append(lobe_records);
+  s.records_b.x = append(atlas_records);
+  s.records_b.y = append(weight_records);
+  s.records_b.z = append(normal_records);
+  s.records_b.w = append(rho_records);
+  s.rho_functions = std::move(rho);
+
+  // Lights.
+  for (size_t i = 0; i < lights.size(); ++i) {
+    format::LightArchive& la = lights[i];
+    const std::string where = light_names[i];
+    LightData d;
+    d.name = where;
+    d.default_intensity = la.intensity;
+    d.default_rotation_deg = la.rotation_deg;
+    if (la.prefiltered) {
+      const format::PrefilteredEnvironment& pe = *la.prefiltered;
+      if (pe.mapping != conventions::kOctahedralMappingName) {
+        throw SceneError(fmt::format("{}: prefiltered mapping '{}' (expected '{}')", where,
+                                     pe.mapping, conventions::kOctahedralMappingName));
+      }
+      if (pe.base_size == 0 || (pe.base_size & (pe.base_size - 1)) != 0 || pe.mip_count == 0 ||
+          pe.texels.size() != pe.texel_value_count()) {
+        throw SceneError(
+            fmt::format("{}: prefiltered environment of base {} with {} mips and {} values", where,
+                        pe.base_size, pe.mip_count, pe.texels.size()));
+      }
+      d.has_prefiltered = true;
+      d.base_size = static_cast<int>(pe.base_size);
+      d.mip_count = static_cast<int>(pe.mip_count);
+      d.prefiltered = pe.texels;
+      d.chain = lighting::OctahedralMipChain::from_half(d.base_size, d.mip_count, d.prefiltered);
+    }
+    if (la.table) {
+      const format::RotationTable& rt = *la.table;
+      conventions::RotationGrid grid = conventions::RotationGrid::euler(1, 2, 1);
+      try {
+        grid = conventions::RotationGrid::from_name(rt.grid, rt.dims);
+      } catch (const std::invalid_argument& e) {
+        throw SceneError(fmt::format("{}: rotation table: {}", where, e.what()));
+      }
+      const CoefficientSet& set = rt.coefficients;
+      if (!set.dense || set.item_count != 3u * grid.size()) {
+        throw SceneError(
+            fmt::format("{}: rotation table needs a dense set of 3 x {} items, has {}{}", where,
+                        grid.size(), set.item_count, set.dense ? "" : " (sparse)"));
+      }
+      d.has_table = true;
+      d.table_level = set.level;
+      d.rotations = build_rotation_tables(grid);
+      d.table_set = set;
+    }
+    if (!d.has_prefiltered && !d.has_table) {
+      throw SceneError(
+          fmt::format("{}: neither a prefiltered environment nor a rotation table", where));
+    }
+    s.lights.push_back(std::move(d));
+  }
+  if (s.lights.empty()) throw SceneError("no light archive");
+
+  const int resident = resident_bands < 0 ? TRILLIUM_MAX_BANDS : resident_bands;
+  for (size_t t = 0; t < s.visibility.size(); ++t) {
+    s.ensure_bands(t, std::min<int>(resident, s.visibility[t].layout.band_total));
+  }
+  return s;
+}
+
+void ResidentScene::ensure_bands(size_t texture, int count) {
+  VisibilityData& v = visibility.at(texture);
+  count = std::min(count, v.layout.band_total);
+  for (int b = v.resident_bands(); b < count; ++b) {
+    if (!band_source) throw SceneError("visibility bands requested without a band source");
+    fill_band(v.layout, b, band_source->band(texture, b));
+    v.layout.header.band_count = static_cast<uint32_t>(b + 1);
+  }
+}
+
+void ResidentScene::ensure_all_bands() {
+  for (size_t t = 0; t < visibility.size(); ++t) ensure_bands(t, TRILLIUM_MAX_BANDS);
+}
+
+const PackedTable& ResidentScene::wavelet_table(int light) const {
+  if (light < 0 || size_t(light) >= lights.size()) {
+    throw SceneError(fmt::format("light {} of {}", light, lights.size()));
+  }
+  if (auto it = wavelet_tables_.find(light); it != wavelet_tables_.end()) return it->second;
+  const LightData& d = lights[size_t(light)];
+  if (!d.has_table) {
+    throw SceneError(fmt::format(
+        "{}: wavelet-table mode needs a rotation table (this archive has none)", d.name));
+  }
+  if (d.table_level < level) {
+    throw SceneError(
+        fmt::format("{}: the rotation table is at level {}, wavelet-table mode needs level {} "
+                    "(the object's) or finer",
+                    d.name, d.table_level, level));
+  }
+  const uint32_t wavelets = level > 0 ? basis::TreeShape{level - 1}.node_count() : 0u;
+  const std::vector<uint32_t> to_shading = wavelet_level_map(d.table_level, level);
+  PackedTable p;
+  p.level = level;
+  p.stride = 60u + 9u * wavelets;
+  const uint32_t samples = d.rotations.samples;
+  p.floats.assign(size_t(samples) * p.stride, 0.0f);
+  for (uint32_t item = 0; item < 3u * samples; ++item) {
+    const uint32_t sample = item / 3u, c = item % 3u;
+    const basis::SparseWaveletsF f = d.table_set.decode(item);
+    float* e = p.floats.data() + size_t(sample) * p.stride;
+    for (int r = 0; r < basis::kRootCount; ++r) e[3 * r + int(c)] = f.roots[size_t(r)];
+    for (size_t j = 0; j < f.nodes.size(); ++j) {
+      const uint32_t w = to_shading[f.nodes[j]];
+      if (w == TRILLIUM_RENDER_NONE) continue;
+      for (int l = 0; l < 3; ++l)
+        e[60 + 9 * size_t(w) + 3 * size_t(l) + c] = f.details[j][size_t(l)];
+    }
+  }
+  return wavelet_tables_.emplace(light, std::move(p)).first->second;
+}
+
+const PackedTable& ResidentScene::paper_table(int light, int p_level) const {
+  if (light < 0 || size_t(light) >= lights.size()) {
+    throw SceneError(fmt::format("light {} of {}", light, lights.size()));
+  }
+  const auto key = std::make_pair(light, p_level);
+  if (auto it = paper_tables_.find(key); it != paper_tables_.end()) return it->second;
+  const LightData& d = lights[size_t(light)];
+  if (!d.has_table) {
+    throw SceneError(
+        fmt::format("{}: paper mode needs a rotation table (this archive has none)", d.name));
+  }
+  if (d.table_level < p_level) {
+    throw SceneError(
+        fmt::format("{}: the rotation table is at level {}, paper mode at level {} needs it "
+                    "at that level or finer",
+                    d.name, d.table_level, p_level));
+  }
+  const basis::HaarBasis& hb = basis::HaarBasis::at_level(p_level);
+  const uint32_t leaves = hb.size();
+  PackedTable p;
+  p.level = p_level;
+  p.stride = 3u * leaves;
+  const uint32_t samples = d.rotations.samples;
+  p.floats.assign(size_t(samples) * p.stride, 0.0f);
+  for (uint32_t item = 0; item < 3u * samples; ++item) {
+    const std::vector<float> leaf =
+        leaf_scaling_at(d.table_set.decode(item), d.table_level, p_level);
+    float* e = p.floats.data() + size_t(item / 3u) * p.stride;
+    for (uint32_t t = 0; t < leaves; ++t) e[3 * size_t(t) + item % 3u] = leaf[t];
+  }
+  return paper_tables_.emplace(key, std::move(p)).first->second;
+}
+
+const PaperData& ResidentScene::paper_data(int p_level) const {
+  if (auto it = paper_data_.find(p_level); it != paper_data_.end()) return it->second;
+  if (p_level < 1 || p_level > level) {
+    throw SceneError(
+        fmt::format("paper mode at level {} needs an object baked at that level or finer "
+                    "(this one is level {})",
+                    p_level, level));
+  }
+  const basis::HaarBasis& hb = basis::HaarBasis::at_level(p_level);
+  PaperData pd;
+  pd.level = p_level;
+  pd.leaves = hb.size();
+  const auto& tree = hb.tree();
+  for (uint32_t t = 0; t < pd.leaves; ++t) {
+    pd.inv_sqrt_area.push_back(static_cast<float>(1.0 / std::sqrt(tree.leaf_areas()[t])));
+  }
+  // Header: per atlas its V base, then the rho base, then the 1 / sqrt(a_t) base.
+  pd.words.assign(visibility.size() + 2, 0u);
+  for (size_t tex = 0; tex < visibility.size(); ++tex) {
+    const VisibilityData& v = visibility[tex];
+    // The bands holding depths < p_level; fetched from the source if not resident.
+    int needed = 0;
+    while (needed < v.layout.band_total && v.bands[size_t(needed)].depth_begin < p_level) ++needed;
+    gpu::SparseSetLayout tmp;
+    const gpu::SparseSetLayout* layout = &v.layout;
+    if (v.resident_bands() < needed) {
+      tmp = v.layout;
+      for (int b = tmp.header.band_count; b < needed; ++b)
+        fill_band(tmp, b, band_source->band(tex, b));
+      tmp.header.band_count = static_cast<uint32_t>(needed);
+      layout = &tmp;
+    }
+    pd.words[tex] = static_cast<uint32_t>(pd.words.size());
+    for (uint32_t item = 0; item < v.items; ++item) {
+      basis::SparseWaveletsF f = gpu::decode_item(*layout, item);
+      const std::vector<float> leaf = leaf_scaling_at(f, level, p_level);
+      for (uint32_t t = 0; t < pd.leaves; t += 2) {
+        pd.words.push_back(uint32_t(format::float_to_half(leaf[t])) |
+                           (uint32_t(format::float_to_half(leaf[t + 1])) << 16));
+      }
+    }
+  }
+  pd.words[visibility.size()] = static_cast<uint32_t>(pd.words.size());
+  for (const basis::SparseWaveletsF& f : rho_functions) {
+    const std::vector<float> leaf = leaf_scaling_at(f, level, p_level);
+    for (float x : leaf) pd.words.push_back(float_bits(x));
+  }
+  pd.words[visibility.size() + 1] = static_cast<uint32_t>(pd.words.size());
+  for (float x : pd.inv_sqrt_area) pd.words.push_back(float_bits(x));
+  return paper_data_.emplace(p_level, std::move(pd)).first->second;
+}
+
+MemoryReport ResidentScene::packed_parts() const {
+  MemoryReport m;
+  m.add_cpu("geometry", vertices.size() * sizeof(gpu::RenderVertex) + triangles.size() * 16);
+  uint64_t item_maps = 0, weights = 0, normals = 0;
+  for (const VisibilityData& v : visibility) item_maps += v.item_map.size() * 4;
+  for (uint32_t i = records_b.y; i < records_b.z; ++i)
+    weights += uint64_t(records[i].x) * records[i].y * records[i].z * 8;
+  for (uint32_t i = records_b.z; i < records_b.w; ++i)
+    normals += uint64_t(records[i].x) * records[i].y * 4;
+  m.add_cpu("visibility/item-map", item_maps);
+  m.add_cpu("weights", weights);
+  m.add_cpu("normal-maps", normals);
+  m.add_cpu("brdf/slices", (words.size() - words_a.x) * 4 + (records.size() - records_b.w) * 16);
+  m.add_cpu("records", uint64_t(records_b.w) * 16);
+  return m;
+}
+
+MemoryReport ResidentScene::cpu_memory() const {
+  MemoryReport m = packed_parts();
+  for (const VisibilityData& v : visibility) {
+    m.add_cpu("visibility/item-map", v.item_map.size() * 4);  // the copy kept beside the words
+    m.add_cpu("visibility/roots+scales", (v.layout.scales.end) * 4 + sizeof(v.layout.header));
+    for (int b = 0; b < v.resident_bands(); ++b) {
+      m.add_cpu(fmt::format("visibility/band{}", b), v.layout.bands[size_t(b)].bytes());
+    }
+  }
+  uint64_t light = 0, table = 0;
+  for (const LightData& d : lights) {
+    light += d.prefiltered.size() * 2;
+    for (int lv = 0; lv < d.chain.levels(); ++lv)
+      light += d.chain.level(lv).size() * sizeof(glm::vec3);
+    table += d.table_set.roots.size() + d.table_set.root_scales.size() * 4 +
+             d.table_set.scales.size() * 4;
+    for (const auto& b : d.table_set.bands)
+      table += b.offsets.size() * 4 + b.nodes.size() * 4 + b.codes.size();
+    table += d.rotations.records.size() * sizeof(glm::vec4);
+  }
+  uint64_t rho = 0;
+  for (const basis::SparseWaveletsF& f : rho_functions)
+    rho += sizeof(f.roots) + f.nodes.size() * 16;
+  m.add_cpu("brdf/slices (decoded)", rho);
+  m.add_cpu("lighting/prefiltered", light);
+  m.add_cpu("lighting/table", table);
+  for (const auto& [k, p] : wavelet_tables_)
+    m.add_cpu("lighting/table (wavelet, float)", p.floats.size() * 4);
+  for (const auto& [k, p] : paper_tables_)
+    m.add_cpu("lighting/table (paper, float)", p.floats.size() * 4);
+  for (const auto& [k, p] : paper_data_) m.add_cpu("paper/V+rho", p.words.size() * 4);
+  return m;
+}
+
+}  // namespace trillium::runtime

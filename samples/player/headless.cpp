@@ -1,0 +1,162 @@
+// trillium-player --headless: the window's renderer through EGL, timed over --frames frames.
+//
+// Timings: load (archives read and decoded), first frame (renderer construction, the resident
+// bands uploaded and the first frame finished on the GPU), upload (construction until every band
+// is resident), and per frame the GPU time of each pass from timer queries; FPS = 1000 / median
+// GPU frame time (what the GPU sustains; a window adds presentation).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "format/image/image.h"
+#include "format/image/tonemap.h"
+#include "runtime/gl/context.h"
+#include "runtime/render/renderer.h"
+#include "samples/player/player.h"
+
+namespace trillium::player {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+}  // namespace
+
+runtime::ResidentScene load_session(const PlayerArgs& a, const ResolvedSettings& s) {
+  return runtime::load_resident_scene(a.object, a.lights, s.scene_options,
+                                      std::max(a.resident_bands, 0));
+}
+
+int run_headless(const PlayerArgs& a) {
+  const auto t_load = Clock::now();
+  ResolvedSettings s = resolve_settings(a);
+  std::unique_ptr<gl::Context> context = gl::create_headless_context();
+  runtime::ResidentScene scene = load_session(a, s);
+  finish_settings(a, scene, s);
+  const double load_ms = ms_since(t_load);
+  if (!a.quiet && !a.json) {
+    fmt::print(stderr, "trillium-player: {}\n  {} triangles, level {}, {} light archive(s); {}\n",
+               context->info().summary(), scene.triangles.size(), scene.level, scene.lights.size(),
+               runtime::describe(s.shading));
+  }
+  const auto t_start = Clock::now();
+  render::RendererOptions ro;
+  ro.compute = a.shading == "compute";
+  ro.stream = !a.no_stream;
+  render::Renderer r(scene, ro);
+  r.render(s.shading, s.image);
+  glFinish();
+  const double first_frame_ms = ms_since(t_start);
+  const int first_frame_bands = r.frame_bands();
+  double upload_ms = r.streaming_done() ? first_frame_ms : -1.0;
+  std::vector<render::FrameTimes> times;
+  std::vector<double> cpu_ms;
+  auto collect = [&](bool wait) {
+    while (auto t = wait ? r.wait_times() : r.poll_times()) times.push_back(*t);
+  };
+  for (int f = 1; f < a.frames; ++f) {
+    const auto t0 = Clock::now();
+    r.render(s.shading, s.image);
+    cpu_ms.push_back(ms_since(t0));
+    if (upload_ms < 0 && r.streaming_done()) upload_ms = ms_since(t_start);
+    collect(false);
+  }
+  collect(true);
+  if (!r.streaming_done()) {
+    r.finish_uploads();
+    upload_ms = ms_since(t_start);
+  }
+  // The frames after the first measure steady state; the first includes the shader compile.
+  std::vector<double> gpu_total;
+  for (size_t i = times.size() > 1 ? 1 : 0; i < times.size(); ++i)
+    gpu_total.push_back(times[i].total_ms());
+  const double gpu_median = median(gpu_total);
+  if (!a.out.empty()) {
+    // The image of the last frame (fully refined once streaming is done).
+    r.render(s.shading, s.image);
+    const image::Image img = r.read_linear();
+    const std::filesystem::path out(a.out);
+    image::Metadata meta = {
+        {"software", "trillium-player"},
+        {"mode", std::string(runtime::shading_mode_name(s.shading.mode))},
+        {"content", "RGB linear radiance, A coverage"},
+        {"tonemap", std::string(image::tone_mapper_name(s.shading.tone_mapper))},
+        {"exposure", fmt::format("{}", s.shading.exposure_stops)},
+        {"ssaa", std::to_string(s.image.ssaa)}};
+    std::string ext = out.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    if (ext == ".exr") {
+      image::write_exr(out, img, meta);
+    } else if (ext == ".png") {
+      meta["transfer"] = "sRGB";
+      image::write_png(
+          out, image::tonemap_to_display(img, s.shading.tone_mapper, s.shading.exposure_stops),
+          meta);
+    } else {
+      throw std::invalid_argument(fmt::format("--out {}: expected a .png or .exr file", a.out));
+    }
+  }
+  runtime::MemoryReport mem = scene.cpu_memory();
+  mem.merge(r.gpu_memory());
+  if (a.json) {
+    nlohmann::json frames = nlohmann::json::array();
+    for (const render::FrameTimes& t : times) {
+      frames.push_back({{"ids_ms", t.ids_ms},
+                        {"shade_ms", t.shade_ms},
+                        {"resolve_ms", t.resolve_ms},
+                        {"total_ms", t.total_ms()}});
+    }
+    const nlohmann::json report = {
+        {"device", context->info().summary()},
+        {"software_renderer", context->info().software},
+        {"object", a.object},
+        {"lights", a.lights},
+        {"mode", std::string(runtime::shading_mode_name(s.shading.mode))},
+        {"settings", runtime::describe(s.shading)},
+        {"paper_level", s.shading.paper_level},
+        {"shading_pass", a.shading},
+        {"width", s.image.width},
+        {"height", s.image.height},
+        {"ssaa", s.image.ssaa},
+        {"level", scene.level},
+        {"triangles", scene.triangles.size()},
+        {"frames", frames},
+        {"gpu_ms_median", gpu_median},
+        {"gpu_ms_min",
+         gpu_total.empty() ? 0.0 : *std::min_element(gpu_total.begin(), gpu_total.end())},
+        {"fps", gpu_median > 0 ? 1000.0 / gpu_median : 0.0},
+        {"cpu_submit_ms_median", median(cpu_ms)},
+        {"load_ms", load_ms},
+        {"first_frame_ms", first_frame_ms},
+        {"first_frame_bands", first_frame_bands},
+        {"upload_ms", upload_ms},
+        {"bands", r.total_bands()},
+        {"upload_bytes", r.upload_stats().bytes},
+        {"memory", mem.to_json()},
+        {"out", a.out}};
+    std::printf("%s\n", report.dump(2).c_str());
+  } else if (!a.quiet) {
+    fmt::print(stderr,
+               "  first frame {:.1f} ms ({} of {} bands), all bands resident after {:.1f} ms\n",
+               first_frame_ms, first_frame_bands, r.total_bands(), upload_ms);
+    fmt::print(stderr, "  {} frames: GPU {:.3f} ms median ({:.1f} FPS)\n", times.size(), gpu_median,
+               gpu_median > 0 ? 1000.0 / gpu_median : 0.0);
+    fmt::print(stderr, "{}", mem.table());
+    if (!a.out.empty()) fmt::print(stderr, "  wrote {}\n", a.out);
+  }
+  return 0;
+}
+
+}  // namespace trillium::player

@@ -1,0 +1,16 @@
+// The two faces of trillium-player: a GLFW window with an ImGui panel (window.cpp) and the same
+// renderer headless through EGL (headless.cpp). Both load the archives the same way.
+#pragma once
+
+#include "runtime/scene/resident_scene.h"
+#include "samples/player/player_options.h"
+
+namespace trillium::player {
+
+// Loads the object (its first --resident-bands bands; the rest stream) and every light.
+runtime::ResidentScene load_session(const PlayerArgs& args, const ResolvedSettings& settings);
+
+int run_headless(const PlayerArgs& args);
+int run_window(const PlayerArgs& args);
+
+}  // namespace trillium::player

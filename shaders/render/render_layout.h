@@ -1,0 +1,134 @@
+// The renderer's data layout, one header for C++ and GLSL (after shaders/gpu_layout.h): the
+// per-frame block and the packed scene arrays that runtime/scene builds on the CPU, that
+// runtime/render uploads unchanged and that the CPU evaluator (runtime/cpu) reads, so GL and CPU
+// shade from the same bytes. In C++ it lives in namespace trillium::gpu with glm types; GLSL
+// includes it as `#include "render_layout.h"`. vec4 / uvec4 members only (std140 = std430).
+//
+// Buffers (bindings after gpu_layout.h's, which uses 0..4 for the basis tables and sparse sets):
+//
+// TRILLIUM_RENDER_BINDING_VERTICES   RenderVertex[]: every primitive's vertices, concatenated.
+// TRILLIUM_RENDER_BINDING_TRIANGLES  uvec4[]: (i0, i1, i2, primitive) with global vertex indices;
+//                                    the id pass writes triangle index + 1 (0: background).
+// TRILLIUM_RENDER_BINDING_RECORDS    uvec4[]: small fixed-size records, float fields as bits,
+//                                    in tables at the offsets of RenderFrame.records_a/_b:
+//   primitive p     (material, visibility texture, flags, normal map or NONE)
+//                   flags: bit 0 has uv0, bit 1 has tangents
+//   material m      (first material-lobe record, lobe count, weight texture or NONE, 0)
+//   material lobe   (lobe index, r, g, b): the constant weight (used without a weight texture)
+//   lobe k          (first rho item, view grid resolution (1: constant), paper slice word base,
+//                    0); the lobe's slices are rho items first .. first + res^2 - 1
+//                    (slice j * res + i, format/conventions/view_grid.h)
+//   atlas t         (width, height, item-map word base, paper V word base)
+//   weight texture  (width, height, lobe count, word base): per texel and lobe 2 words of packed
+//                   half floats (r | g << 16, b | a << 16), lobe-major as format's WeightTexture
+//   normal map      (width, height, word base, scale bits): 1 word RGBA8 per texel, row 0 = v 0
+//   rho item i      (root word base, first entry, entry count, coefficient word base): a BRDF
+//                   slice as one merged sparse function in float32 (node ids at RenderFrame
+//                   words_a.x + entry, 20 roots and 3 coefficients per entry as float bits)
+// TRILLIUM_RENDER_BINDING_WORDS      uint[]: item maps (per texel the covered item whose
+//                                    coefficients it uses, gutters dilated to their nearest
+//                                    covered texel), weight and normal-map texels, rho node ids
+//                                    and floats, paper-mode V (leaf scaling coefficients at the
+//                                    paper level, float16 pairs) and rho (float).
+// TRILLIUM_RENDER_BINDING_LIGHT_FLOATS float[]: the active light's table, at the offsets of
+//                                    RenderFrame.table_layout:
+//   wavelet table  entry s at base + s * stride: 20 root scaling coefficients RGB (60 floats),
+//                  then per wavelet id w of the shading level its three coefficients RGB at
+//                  60 + 9 w + 3 l + c (the light's coefficients re-indexed to the object's level)
+//   paper table    entry s at base + s * stride: leaf scaling coefficients RGB at the paper level,
+//                  3 t + c by leaf index t
+// TRILLIUM_RENDER_BINDING_LIGHT_RECORDS vec4[]: the rotation grid of the table: per sample its
+//                                    rotation (3 columns), and for "hopf-icosa" the point-location
+//                                    tables of the geodesic tree of depth D (RenderFrame.hopf).
+// TRILLIUM_RENDER_BINDING_PAPER      uint[]: paper mode at level p (leaves = 20 4^p):
+//   [t]              for atlas t the word base of its V: item i's leaf scaling coefficients as
+//                    float16 pairs at base + i leaves / 2 + t / 2 (low half: even t)
+//   [atlas count]    the rho base: rho item j's leaf scaling coefficients (float bits) at
+//                    base + j leaves + t
+//   [atlas count + 1] the base of 1 / sqrt(a_t) by leaf (float bits)
+//
+// The uniform block TRILLIUM_RENDER_UBO_FRAME holds RenderFrame.
+#ifndef TRILLIUM_RENDER_LAYOUT_H
+#define TRILLIUM_RENDER_LAYOUT_H
+
+#ifdef __cplusplus
+#include <cstddef>
+#include <cstdint>
+
+#include <glm/vec4.hpp>
+
+namespace trillium::gpu {
+using uint = uint32_t;
+using vec4 = glm::vec4;
+using uvec4 = glm::uvec4;
+#endif
+
+#define TRILLIUM_RENDER_BINDING_VERTICES 5
+#define TRILLIUM_RENDER_BINDING_TRIANGLES 6
+#define TRILLIUM_RENDER_BINDING_RECORDS 7
+#define TRILLIUM_RENDER_BINDING_WORDS 8
+#define TRILLIUM_RENDER_BINDING_LIGHT_FLOATS 9
+#define TRILLIUM_RENDER_BINDING_LIGHT_RECORDS 10
+#define TRILLIUM_RENDER_BINDING_PAPER 11
+#define TRILLIUM_RENDER_UBO_FRAME 0
+// Image units of the shading pass: the id buffer (r32ui) and the shaded samples (rgba32f).
+#define TRILLIUM_RENDER_IMAGE_IDS 0
+#define TRILLIUM_RENDER_IMAGE_SHADED 1
+#define TRILLIUM_RENDER_IMAGE_RESOLVED 2
+
+#define TRILLIUM_RENDER_NONE 0xffffffffu
+
+// Modes (RenderFrame.mode.x): values of runtime::ShadingMode.
+#define TRILLIUM_MODE_PAPER 0
+#define TRILLIUM_MODE_WAVELET_LOOKUP 1
+#define TRILLIUM_MODE_WAVELET_TABLE 2
+
+// Rotation grids (RenderFrame.table.x).
+#define TRILLIUM_GRID_EULER_ZYZ 0
+#define TRILLIUM_GRID_HOPF_ICOSA 1
+
+// Per-pixel limits: texels blended (bilinear: 4), rho streams (lobes x slices with a weight).
+#define TRILLIUM_MAX_TEXELS 4
+#define TRILLIUM_MAX_RHO_STREAMS 16
+// Rotation samples a table lookup blends (RotationWeights: 8).
+#define TRILLIUM_MAX_ROTATION_SAMPLES 8
+
+struct RenderVertex {  // 80 bytes
+  vec4 position;       // xyz world (metres)
+  vec4 normal;         // xyz shading normal
+  vec4 frame_tangent;  // xyz local-frame tangent reference
+  vec4 uv;             // xy atlas uv (TEXCOORD_1), zw uv0 (TEXCOORD_0, 0 when absent)
+  vec4 tangent;        // glTF tangent (xyz, w = +-1; 0 when absent)
+};
+
+struct RenderFrame {
+  vec4 camera_position;  // xyz
+  vec4 camera_forward;   // xyz: f
+  vec4 camera_right;     // xyz: r
+  vec4 camera_up;        // xyz: u
+  vec4 image;            // (tan(fov_x / 2), tan(fov_y / 2), output width, output height)
+  vec4 env_rotation0;    // columns of R_y(phi) (xyz)
+  vec4 env_rotation1;
+  vec4 env_rotation2;
+  vec4 light;    // (intensity, 0, 0, 0)
+  uvec4 target;  // (ssaa N, sample width N W, sample height N H, 0)
+  uvec4 mode;    // (mode, table interpolate (0/1), texel bilinear (0/1), background env (0/1))
+  uvec4 budget;  // (V band limit, per-texel node cap (0: none), paper level, V level)
+  uvec4 table;   // (grid kind or NONE, dims[0], dims[1], dims[2])
+  uvec4 table_layout;  // (rotation samples, entry stride (floats), table base (floats), 0)
+  uvec4 hopf;          // light-record offsets: (root edge normals, inner normals, leaf corners,
+                       //  vertex frames); rotations start at light record 0
+  uvec4 records_a;     // record offsets: (primitives, materials, material lobes, lobes)
+  uvec4 records_b;     // record offsets: (atlases, weight textures, normal maps, rho items)
+  uvec4 words_a;       // (word offset of the rho node ids, atlas count, 0, 0)
+};
+
+#ifdef __cplusplus
+static_assert(sizeof(RenderVertex) == 80);
+static_assert(sizeof(RenderFrame) == 18 * 16);
+static_assert(offsetof(RenderFrame, target) == 9 * 16);
+static_assert(offsetof(RenderFrame, words_a) == 17 * 16);
+}  // namespace trillium::gpu
+#endif
+
+#endif  // TRILLIUM_RENDER_LAYOUT_H

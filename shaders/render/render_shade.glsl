@@ -1,0 +1,38 @@
+// One sample of the N x N-supersampled target (runtime/cpu/shading_kernel.cpp shade_sample):
+// id = triangle + 1 from the id pass (0: background). (x, y_down): the sample, y down.
+#ifndef TRILLIUM_RENDER_SHADE_GLSL
+#define TRILLIUM_RENDER_SHADE_GLSL
+
+#include "render_triple.glsl"
+
+vec4 trillium_shade_sample(uint id, uint x, uint y_down) {
+  float n = float(frame.target.x);
+  vec3 dir = trillium_camera_ray((float(x) + 0.5) / n, (float(y_down) + 0.5) / n);
+  if (id == 0u) {
+    if (frame.mode.w == 0u) return vec4(0.0);
+    vec3 m = frame.env_rotation0.xyz * dir.x + frame.env_rotation1.xyz * dir.y +
+             frame.env_rotation2.xyz * dir.z;
+    vec2 uv = trillium_octa_uv(m);
+    int size = textureSize(u_environment, 0).x;
+    int i = clamp(int(uv.x * float(size)), 0, size - 1);
+    int j = clamp(int(uv.y * float(size)), 0, size - 1);
+    return vec4(texelFetch(u_environment, ivec2(i, j), 0).rgb * frame.light.x, 0.0);
+  }
+  TrilliumSurface s = trillium_surface(id - 1u, dir);
+  TrilliumTexels tx = trillium_texel_blend(s);
+  TrilliumRho rb = trillium_rho_blend(s);
+#if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_PAPER
+  vec3 b = trillium_shade_paper(s, tx, rb);
+#else
+  vec3 b = trillium_shade_wavelet(s, tx, rb);
+#endif
+  return vec4(b * frame.light.x, 1.0);
+}
+
+// The atlas whose pass shades a sample (the background goes with atlas 0).
+uint trillium_sample_atlas(uint id) {
+  if (id == 0u) return 0u;
+  return records[frame.records_a.x + triangles[id - 1u].w].y;
+}
+
+#endif  // TRILLIUM_RENDER_SHADE_GLSL

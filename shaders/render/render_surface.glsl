@@ -1,0 +1,251 @@
+// The surface a sample sees, the texels and lobe slices it blends: mirrored line by line by
+// runtime/cpu/shading_kernel.cpp (see its header for the contract).
+#ifndef TRILLIUM_RENDER_SURFACE_GLSL
+#define TRILLIUM_RENDER_SURFACE_GLSL
+
+#include "render_math.glsl"
+#include "render_scene.glsl"
+
+struct TrilliumSurface {
+  uint primitive, material, atlas;
+  vec3 t, b, n;
+  vec3 view;
+  vec2 atlas_uv;
+  mat3 rotation;  // local -> map frame
+};
+
+struct TrilliumTexels {
+  int count;
+  uint item[TRILLIUM_MAX_TEXELS];
+  float weight[TRILLIUM_MAX_TEXELS];
+};
+
+struct TrilliumRho {
+  int count;
+  uint item[TRILLIUM_MAX_RHO_STREAMS];
+  vec3 weight[TRILLIUM_MAX_RHO_STREAMS];
+};
+
+vec3 trillium_camera_ray(float px, float py) {
+  float sx = (2.0 * px / frame.image.z - 1.0) * frame.image.x;
+  float sy = (1.0 - 2.0 * py / frame.image.w) * frame.image.y;
+  vec3 d = frame.camera_forward.xyz + sx * frame.camera_right.xyz + sy * frame.camera_up.xyz;
+  return trillium_unit(d);
+}
+
+vec3 trillium_hit_barycentrics(uint tri, vec3 origin, vec3 dir) {
+  uvec4 t = triangles[tri];
+  vec3 p0 = vertices[t.x].position.xyz, p1 = vertices[t.y].position.xyz,
+       p2 = vertices[t.z].position.xyz;
+  vec3 e1 = p1 - p0, e2 = p2 - p0;
+  vec3 pv = cross(dir, e2);
+  float det = dot(e1, pv);
+  if (det == 0.0) return vec3(1.0 / 3.0);
+  vec3 tv = origin - p0;
+  float u = dot(tv, pv) / det;
+  vec3 qv = cross(tv, e1);
+  float v = dot(dir, qv) / det;
+  u = clamp(u, 0.0, 1.0);
+  v = clamp(v, 0.0, 1.0);
+  if (u + v > 1.0) {
+    float s = u + v;
+    u = u / s;
+    v = v / s;
+  }
+  return vec3(1.0 - u - v, u, v);
+}
+
+vec3 trillium_rgb8(uint w) {
+  return vec3(float(w & 255u) / 255.0, float((w >> 8u) & 255u) / 255.0,
+              float((w >> 16u) & 255u) / 255.0);
+}
+
+int trillium_wrap(int i, int n) { return ((i % n) + n) % n; }
+
+vec3 trillium_normal_texel(uvec4 rec, vec2 uv) {
+  int w = int(rec.x), h = int(rec.y);
+  float x = uv.x * float(w) - 0.5, y = uv.y * float(h) - 0.5;
+  float fx0 = floor(x), fy0 = floor(y);
+  float fx = x - fx0, fy = y - fy0;
+  int i0 = trillium_wrap(int(fx0), w), i1 = trillium_wrap(int(fx0) + 1, w);
+  int j0 = trillium_wrap(int(fy0), h), j1 = trillium_wrap(int(fy0) + 1, h);
+  vec3 t00 = trillium_rgb8(words[rec.z + uint(j0 * w + i0)]);
+  vec3 t10 = trillium_rgb8(words[rec.z + uint(j0 * w + i1)]);
+  vec3 t01 = trillium_rgb8(words[rec.z + uint(j1 * w + i0)]);
+  vec3 t11 = trillium_rgb8(words[rec.z + uint(j1 * w + i1)]);
+  vec3 row0 = t00 * (1.0 - fx) + t10 * fx;
+  vec3 row1 = t01 * (1.0 - fx) + t11 * fx;
+  return row0 * (1.0 - fy) + row1 * fy;
+}
+
+int trillium_atlas_texels(uint w, uint h, vec2 uv, bool bilinear, out ivec2 tx[4], out float tw[4]) {
+  tx[1] = ivec2(0);
+  tx[2] = ivec2(0);
+  tx[3] = ivec2(0);
+  tw[1] = 0.0;
+  tw[2] = 0.0;
+  tw[3] = 0.0;
+  if (!bilinear) {
+    tx[0] = ivec2(clamp(int(floor(uv.x * float(w))), 0, int(w) - 1),
+                  clamp(int(floor(uv.y * float(h))), 0, int(h) - 1));
+    tw[0] = 1.0;
+    return 1;
+  }
+  float x = uv.x * float(w) - 0.5, y = uv.y * float(h) - 0.5;
+  float fx0 = floor(x), fy0 = floor(y);
+  float fx = x - fx0, fy = y - fy0;
+  int i0 = int(fx0), j0 = int(fy0);
+  int ia = clamp(i0, 0, int(w) - 1), ib = clamp(i0 + 1, 0, int(w) - 1);
+  int ja = clamp(j0, 0, int(h) - 1), jb = clamp(j0 + 1, 0, int(h) - 1);
+  tx[0] = ivec2(ia, ja);
+  tw[0] = (1.0 - fx) * (1.0 - fy);
+  tx[1] = ivec2(ib, ja);
+  tw[1] = fx * (1.0 - fy);
+  tx[2] = ivec2(ia, jb);
+  tw[2] = (1.0 - fx) * fy;
+  tx[3] = ivec2(ib, jb);
+  tw[3] = fx * fy;
+  return 4;
+}
+
+vec3 trillium_weight_value(uint texture_, uint lobe, vec2 uv) {
+  uvec4 rec = records[frame.records_b.y + texture_];
+  ivec2 tx[4];
+  float tw[4];
+  int n = trillium_atlas_texels(rec.x, rec.y, uv, frame.mode.z != 0u, tx, tw);
+  vec3 sum = vec3(0.0);
+  for (int q = 0; q < n; ++q) {
+    uint at = rec.w + 2u * ((lobe * rec.y + uint(tx[q].y)) * rec.x + uint(tx[q].x));
+    vec2 rg = unpackHalf2x16(words[at]);
+    vec2 ba = unpackHalf2x16(words[at + 1u]);
+    sum = sum + vec3(rg.x, rg.y, ba.x) * tw[q];
+  }
+  return sum;
+}
+
+vec2 trillium_hemi_oct_coords(vec3 w) {
+  w.z = max(w.z, 0.0);
+  float s = abs(w.x) + abs(w.y) + w.z;
+  if (s == 0.0) return vec2(0.5);
+  float x = w.x / s, y = w.y / s;
+  return vec2(clamp((x - y + 1.0) / 2.0, 0.0, 1.0), clamp((x + y + 1.0) / 2.0, 0.0, 1.0));
+}
+
+TrilliumSurface trillium_surface(uint tri, vec3 dir) {
+  TrilliumSurface s;
+  uvec4 t = triangles[tri];
+  vec3 w = trillium_hit_barycentrics(tri, frame.camera_position.xyz, dir);
+  uvec4 prim = records[frame.records_a.x + t.w];
+  s.primitive = t.w;
+  s.material = prim.x;
+  s.atlas = prim.y;
+  vec3 n = w.x * vertices[t.x].normal.xyz + w.y * vertices[t.y].normal.xyz +
+           w.z * vertices[t.z].normal.xyz;
+  vec3 tf = w.x * vertices[t.x].frame_tangent.xyz + w.y * vertices[t.y].frame_tangent.xyz +
+            w.z * vertices[t.z].frame_tangent.xyz;
+  vec4 uv = w.x * vertices[t.x].uv + w.y * vertices[t.y].uv + w.z * vertices[t.z].uv;
+  s.atlas_uv = uv.xy;
+  vec3 N = trillium_unit(n);
+  vec3 tt = tf - dot(tf, N) * N;
+  float len = sqrt(dot(tt, tt));
+  vec3 T = len > 1e-6 ? tt / len : trillium_any_perpendicular(N);
+  vec3 B = cross(N, T);
+  if (frame.target.w != 0u && prim.w != TRILLIUM_RENDER_NONE && (prim.z & 3u) == 3u) {
+    uvec4 rec = records[frame.records_b.z + prim.w];
+    float scale = uintBitsToFloat(rec.w);
+    vec3 c8 = trillium_normal_texel(rec, uv.zw);
+    vec3 nts = vec3((2.0 * c8.x - 1.0) * scale, (2.0 * c8.y - 1.0) * scale, 2.0 * c8.z - 1.0);
+    vec4 tg = w.x * vertices[t.x].tangent + w.y * vertices[t.y].tangent + w.z * vertices[t.z].tangent;
+    vec3 tgx = tg.xyz - dot(tg.xyz, N) * N;
+    float tl = sqrt(dot(tgx, tgx));
+    if (tl > 1e-6) {
+      vec3 Tg = tgx / tl;
+      vec3 Bg = (tg.w < 0.0 ? -1.0 : 1.0) * cross(N, Tg);
+      vec3 np = trillium_unit(nts.x * Tg + nts.y * Bg + nts.z * N);
+      float cosang = dot(N, np);
+      if (cosang > -0.999) {
+        vec3 ax = cross(N, np);
+        float inv = 1.0 / (1.0 + cosang);
+        T = T * cosang + cross(ax, T) + ax * (dot(ax, T) * inv);
+        B = B * cosang + cross(ax, B) + ax * (dot(ax, B) * inv);
+        N = np;
+      }
+    }
+  }
+  s.t = T;
+  s.b = B;
+  s.n = N;
+  vec3 wo = -dir;
+  s.view = vec3(dot(wo, T), dot(wo, B), dot(wo, N));
+  vec3 r0 = frame.env_rotation0.xyz, r1 = frame.env_rotation1.xyz, r2 = frame.env_rotation2.xyz;
+  s.rotation[0] = r0 * T.x + r1 * T.y + r2 * T.z;
+  s.rotation[1] = r0 * B.x + r1 * B.y + r2 * B.z;
+  s.rotation[2] = r0 * N.x + r1 * N.y + r2 * N.z;
+  return s;
+}
+
+TrilliumTexels trillium_texel_blend(TrilliumSurface s) {
+  uvec4 rec = records[frame.records_b.x + s.atlas];
+  ivec2 tx[4];
+  float tw[4];
+  int n = trillium_atlas_texels(rec.x, rec.y, s.atlas_uv, frame.mode.z != 0u, tx, tw);
+  TrilliumTexels t;
+  t.count = 0;
+  for (int q = 0; q < TRILLIUM_MAX_TEXELS; ++q) {
+    t.item[q] = 0u;
+    t.weight[q] = 0.0;
+  }
+  for (int q = 0; q < n; ++q) {
+    if (tw[q] == 0.0) continue;
+    uint item = words[rec.z + uint(tx[q].y) * rec.x + uint(tx[q].x)];
+    bool merged = false;
+    for (int p = 0; p < t.count; ++p) {
+      if (t.item[p] == item) {
+        t.weight[p] = t.weight[p] + tw[q];
+        merged = true;
+      }
+    }
+    if (merged) continue;
+    t.item[t.count] = item;
+    t.weight[t.count] = tw[q];
+    t.count += 1;
+  }
+  return t;
+}
+
+TrilliumRho trillium_rho_blend(TrilliumSurface s) {
+  uvec4 mat = records[frame.records_a.y + s.material];
+  TrilliumRho r;
+  r.count = 0;
+  for (uint q = 0u; q < mat.y; ++q) {
+    uvec4 ml = records[frame.records_a.z + mat.x + q];
+    vec3 w = mat.z == TRILLIUM_RENDER_NONE ? uintBitsToFloat(ml.yzw)
+                                           : trillium_weight_value(mat.z, q, s.atlas_uv);
+    if (w == vec3(0.0)) continue;
+    uvec4 lobe = records[frame.records_a.w + ml.x];
+    if (lobe.y == 1u) {
+      r.item[r.count] = lobe.x;
+      r.weight[r.count] = w;
+      r.count += 1;
+      continue;
+    }
+    uint res = lobe.y;
+    vec2 uv = trillium_hemi_oct_coords(s.view);
+    float x = uv.x * float(res - 1u), y = uv.y * float(res - 1u);
+    uint i0 = min(uint(x), res - 2u);
+    uint j0 = min(uint(y), res - 2u);
+    float fx = clamp(x - float(i0), 0.0, 1.0), fy = clamp(y - float(j0), 0.0, 1.0);
+    uint slice[4] = uint[4](j0 * res + i0, j0 * res + i0 + 1u, (j0 + 1u) * res + i0,
+                            (j0 + 1u) * res + i0 + 1u);
+    float beta[4] = float[4]((1.0 - fx) * (1.0 - fy), fx * (1.0 - fy), (1.0 - fx) * fy, fx * fy);
+    for (int j = 0; j < 4; ++j) {
+      if (beta[j] == 0.0) continue;
+      r.item[r.count] = lobe.x + slice[j];
+      r.weight[r.count] = w * beta[j];
+      r.count += 1;
+    }
+  }
+  return r;
+}
+
+#endif  // TRILLIUM_RENDER_SURFACE_GLSL

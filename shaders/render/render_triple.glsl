@@ -1,0 +1,329 @@
+// The shading integrals of one sample, mirrored line by line by runtime/cpu/shading_kernel.cpp:
+//
+//   trillium_shade_wavelet  the sparse triple product of ../shared/DESIGN.md section 3 fused over
+//                           the sample's blends: V = sum_i w_i V_texel_i (up to 4 texels, scalar
+//                           weights) and rho = sum_j c_j rho_slice_j (RGB weights), merged from
+//                           their sorted node lists in one depth-first pass, with L from the
+//                           prefiltered map (TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP)
+//                           or from the blended table entries (_WAVELET_TABLE). Since B is linear
+//                           in V and rho, this is sum_ij w_i c_j B(L, V_i, rho_j), computed once.
+//   trillium_shade_paper    sum over the level-p leaves of L_t V_t rho_t / sqrt(a_t).
+//
+// Define TRILLIUM_RENDER_MODE and TRILLIUM_SPARSE_BANDS (V's band count) before including.
+#ifndef TRILLIUM_RENDER_TRIPLE_GLSL
+#define TRILLIUM_RENDER_TRIPLE_GLSL
+
+#include "render_rotation.glsl"
+#include "render_surface.glsl"
+
+layout(binding = TRILLIUM_UNIT_ENVIRONMENT) uniform sampler2D u_environment;
+layout(std430, binding = TRILLIUM_RENDER_BINDING_PAPER) readonly restrict buffer TrilliumPaper {
+  uint paper[];
+};
+
+mat3 g_trillium_rotation = mat3(1.0);
+
+vec3 trillium_rotate(mat3 r, vec3 c) { return r[0] * c.x + r[1] * c.y + r[2] * c.z; }
+
+#if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
+#define TRILLIUM_TRIPLE_LOOKUP
+vec3 trillium_light_mean(uint tree_node, vec4 centre_area) {
+  return trillium_octa_mean(u_environment, trillium_rotate(g_trillium_rotation, centre_area.xyz),
+                            centre_area.w);
+}
+#endif
+#include "triple_product.glsl"
+
+struct TrilliumTableBlend {
+  int count;
+  uint base[TRILLIUM_MAX_ROTATION_SAMPLES];
+  float weight[TRILLIUM_MAX_ROTATION_SAMPLES];
+};
+
+TrilliumTableBlend trillium_table_blend(mat3 r) {
+  TrilliumRotationBlend rb;
+  trillium_rotation_lookup(r, frame.mode.y != 0u, rb);
+  TrilliumTableBlend t;
+  t.count = 0;
+  for (int i = 0; i < rb.count; ++i) {
+    if (rb.weight[i] == 0.0) continue;
+    t.base[t.count] = frame.table_layout.z + rb.sample_[i] * frame.table_layout.y;
+    t.weight[t.count] = rb.weight[i];
+    t.count += 1;
+  }
+  return t;
+}
+
+vec3 trillium_table_value(TrilliumTableBlend t, uint offset) {
+  vec3 s = vec3(0.0);
+  for (int e = 0; e < t.count; ++e) s = s + trillium_light_vec3(t.base[e] + offset) * t.weight[e];
+  return s;
+}
+
+// A wavelet node's three coefficients (RGB each) from the blended entries.
+void trillium_table_coeffs(TrilliumTableBlend t, uint node, out vec3 c0, out vec3 c1, out vec3 c2) {
+  c0 = vec3(0.0);
+  c1 = vec3(0.0);
+  c2 = vec3(0.0);
+  for (int e = 0; e < t.count; ++e) {
+    uint f = t.base[e] + 60u + 9u * node;
+    c0 = c0 + trillium_light_vec3(f) * t.weight[e];
+    c1 = c1 + trillium_light_vec3(f + 3u) * t.weight[e];
+    c2 = c2 + trillium_light_vec3(f + 6u) * t.weight[e];
+  }
+}
+
+// V's cursor: sparse_set.glsl's, limited to frame.budget.x bands and, with a cap, to the item's
+// first frame.budget.y nodes in band order.
+void trillium_v_cursor_init(uint item, out TrilliumCursor c) {
+  uint bands = min(trillium_sets[TRILLIUM_SET_V].header.band_count, frame.budget.x);
+  uint cap = frame.budget.y;
+  uint remaining = cap;
+  for (int b = 0; b < TRILLIUM_SPARSE_BANDS; ++b) {
+    c.npos[b] = 0u;
+    c.nend[b] = 0u;
+    c.cdelta[b] = 0u;
+    c.head[b] = TRILLIUM_END_OF_LIST;
+    if (uint(b) >= bands) continue;
+    uint ob = trillium_sets[TRILLIUM_SET_V].header.offsets_base[b];
+    uint nb = trillium_sets[TRILLIUM_SET_V].header.nodes_base[b];
+    uint origin;
+    if (ob == TRILLIUM_DENSE_BAND) {
+      uint n = trillium_sets[TRILLIUM_SET_V].header.dense_nodes[b];
+      c.npos[b] = nb;
+      c.nend[b] = nb + n;
+      origin = trillium_sets[TRILLIUM_SET_V].header.codes_base[b] + 3u * item * n;
+    } else {
+      uint e0 = trillium_sets[TRILLIUM_SET_V].words[ob + item];
+      uint e1 = trillium_sets[TRILLIUM_SET_V].words[ob + item + 1u];
+      c.npos[b] = nb + e0;
+      c.nend[b] = nb + e1;
+      origin = trillium_sets[TRILLIUM_SET_V].header.codes_base[b] + 3u * e0;
+    }
+    c.cdelta[b] = origin - 3u * c.npos[b];
+    if (cap > 0u) {
+      uint take = min(c.nend[b] - c.npos[b], remaining);
+      c.nend[b] = c.npos[b] + take;
+      remaining -= take;
+    }
+    if (c.npos[b] < c.nend[b]) c.head[b] = trillium_sets[TRILLIUM_SET_V].words[c.npos[b]];
+  }
+}
+
+vec3 trillium_node_term_rgb(uint node, vec3 f0, vec3 f1, vec3 f2, vec3 fm, vec3 g, float gm, vec3 h0,
+                            vec3 h1, vec3 h2, vec3 hm) {
+  vec3 s = f0 * (g.x * hm + h0 * gm) + f1 * (g.y * hm + h1 * gm) + f2 * (g.z * hm + h2 * gm) +
+           fm * (g.x * h0 + g.y * h1 + g.z * h2);
+  vec4 ta = trillium_haar_nodes[node].t_a;
+  vec4 tb = trillium_haar_nodes[node].t_b;
+  float t122 = trillium_haar_nodes[node].t_122;
+  float t222 = trillium_haar_nodes[node].t_222;
+  vec3 col[9] = vec3[9](vec3(ta.x, ta.y, ta.z), vec3(ta.y, ta.w, tb.x), vec3(ta.z, tb.x, tb.y),
+                        vec3(ta.y, ta.w, tb.x), vec3(ta.w, tb.z, tb.w), vec3(tb.x, tb.w, t122),
+                        vec3(ta.z, tb.x, tb.y), vec3(tb.x, tb.w, t122), vec3(tb.y, t122, t222));
+  vec3 hk[3] = vec3[3](h0, h1, h2);
+  float gv[3] = float[3](g.x, g.y, g.z);
+  for (int m = 0; m < 3; ++m) {
+    for (int q = 0; q < 3; ++q) {
+      vec3 gh = gv[m] * hk[q];
+      if (gh == vec3(0.0)) continue;
+      vec3 c = col[3 * m + q];
+      s = s + (f0 * c.x + f1 * c.y + f2 * c.z) * gh;
+    }
+  }
+  return s;
+}
+
+struct TrilliumFusedEntry {
+  uint id, span;
+  vec3 g;
+  float gm;
+  vec3 h0, h1, h2, hm;
+  vec3 f0, f1, f2, lm;
+};
+
+struct TrilliumRhoCursor {
+  uint pos, end_, first, coeffs, roots;
+  vec3 weight;
+};
+
+#if TRILLIUM_RENDER_MODE != TRILLIUM_MODE_PAPER
+vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb) {
+  const bool table = TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_TABLE;
+  g_trillium_rotation = s.rotation;
+  TrilliumCursor vc[TRILLIUM_MAX_TEXELS];
+  vec2 vs[TRILLIUM_MAX_TEXELS];
+  for (int i = 0; i < tx.count; ++i) {
+    vs[i] = trillium_set_scales(TRILLIUM_SET_V, tx.item[i]);
+    trillium_v_cursor_init(tx.item[i], vc[i]);
+  }
+  TrilliumRhoCursor rc[TRILLIUM_MAX_RHO_STREAMS];
+  for (int j = 0; j < rb.count; ++j) {
+    uvec4 rec = records[frame.records_b.w + rb.item[j]];
+    rc[j].roots = rec.x;
+    rc[j].first = rec.y;
+    rc[j].pos = rec.y;
+    rc[j].end_ = rec.y + rec.z;
+    rc[j].coeffs = rec.w;
+    rc[j].weight = rb.weight[j];
+  }
+  TrilliumTableBlend tb;
+  tb.count = 0;
+  if (table) tb = trillium_table_blend(s.rotation);
+  vec3 sum = vec3(0.0);
+  for (uint r = 0u; r < 20u; ++r) {
+    float g = 0.0;
+    for (int i = 0; i < tx.count; ++i) {
+      g = g + trillium_set_root(TRILLIUM_SET_V, tx.item[i], r, vs[i].x) * tx.weight[i];
+    }
+    vec3 h = vec3(0.0);
+    for (int j = 0; j < rb.count; ++j) h = h + rc[j].weight * trillium_word_float(rc[j].roots + r);
+    float inv = trillium_basis_roots[r].inv_sqrt_area;
+    if (table) {
+      sum = sum + trillium_table_value(tb, 3u * r) * (g * h * inv);
+    } else {
+      vec4 ca = trillium_basis_roots[r].centre_area;
+#if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
+      sum = sum + trillium_light_mean(0u, ca) * (ca.w * (g * inv) * (h * inv));
+#endif
+    }
+  }
+  TrilliumFusedEntry st[TRILLIUM_TRAVERSAL_STACK];
+  int top = 0;
+  uint root_span = trillium_basis_info.wavelet_root_span;
+  uint rho_nodes = frame.words_a.x;
+  for (;;) {
+    uint id = TRILLIUM_END_OF_LIST;
+    for (int i = 0; i < tx.count; ++i) id = min(id, trillium_cursor_head(vc[i]));
+    for (int j = 0; j < rb.count; ++j) {
+      if (rc[j].pos < rc[j].end_) id = min(id, words[rho_nodes + rc[j].pos]);
+    }
+    if (id == TRILLIUM_END_OF_LIST) break;
+    vec3 G = vec3(0.0);
+    for (int i = 0; i < tx.count; ++i) {
+      vec3 c;
+      if (trillium_cursor_take(TRILLIUM_SET_V, vc[i], id, vs[i].y, c)) G = G + c * tx.weight[i];
+    }
+    vec3 H0 = vec3(0.0), H1 = vec3(0.0), H2 = vec3(0.0);
+    for (int j = 0; j < rb.count; ++j) {
+      if (rc[j].pos >= rc[j].end_ || words[rho_nodes + rc[j].pos] != id) continue;
+      uint c = rc[j].coeffs + 3u * (rc[j].pos - rc[j].first);
+      H0 = H0 + rc[j].weight * trillium_word_float(c);
+      H1 = H1 + rc[j].weight * trillium_word_float(c + 1u);
+      H2 = H2 + rc[j].weight * trillium_word_float(c + 2u);
+      rc[j].pos += 1u;
+    }
+    while (top > 0 && !(id - st[top - 1].id < 4u * st[top - 1].span + 1u)) --top;
+    float gm;
+    vec3 hm;
+    if (top == 0) {
+      uint r = id / root_span;
+      float inv = trillium_basis_roots[r].inv_sqrt_area;
+      float g = 0.0;
+      for (int i = 0; i < tx.count; ++i) {
+        g = g + trillium_set_root(TRILLIUM_SET_V, tx.item[i], r, vs[i].x) * tx.weight[i];
+      }
+      vec3 h = vec3(0.0);
+      for (int j = 0; j < rb.count; ++j) h = h + rc[j].weight * trillium_word_float(rc[j].roots + r);
+      gm = g * inv;
+      hm = h * inv;
+    } else {
+      int a = top - 1;
+      uint c = (id - st[a].id - 1u) / st[a].span;
+      vec4 p = trillium_haar_nodes[st[a].id].psi[c];
+      gm = st[a].gm + st[a].g.x * p.x + st[a].g.y * p.y + st[a].g.z * p.z;
+      hm = st[a].hm + st[a].h0 * p.x + st[a].h1 * p.y + st[a].h2 * p.z;
+    }
+    uint span = trillium_haar_nodes[id].child_span;
+    vec3 F0, F1, F2, lm = vec3(0.0);
+    if (table) {
+      trillium_table_coeffs(tb, id, F0, F1, F2);
+      // L's mean on the node: pushed down from the nearest listed ancestor (or the root) through
+      // the unlisted nodes between, with their table coefficients.
+      uint at;
+      if (top == 0) {
+        uint r = id / root_span;
+        at = r * root_span;
+        lm = trillium_table_value(tb, 3u * r) * trillium_basis_roots[r].inv_sqrt_area;
+      } else {
+        int a = top - 1;
+        uint c = (id - st[a].id - 1u) / st[a].span;
+        vec4 p = trillium_haar_nodes[st[a].id].psi[c];
+        lm = st[a].lm + st[a].f0 * p.x + st[a].f1 * p.y + st[a].f2 * p.z;
+        at = st[a].id + 1u + c * st[a].span;
+      }
+      while (at != id) {
+        uint ns = trillium_haar_nodes[at].child_span;
+        uint c = (id - at - 1u) / ns;
+        vec3 a0, a1, a2;
+        trillium_table_coeffs(tb, at, a0, a1, a2);
+        vec4 p = trillium_haar_nodes[at].psi[c];
+        lm = lm + a0 * p.x + a1 * p.y + a2 * p.z;
+        at = at + 1u + c * ns;
+      }
+    } else {
+#if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
+      // Running sums (no local array indexed by the loop variable, which would force the
+      // compiler to unroll four copies of the map lookup).
+      F0 = vec3(0.0);
+      F1 = vec3(0.0);
+      F2 = vec3(0.0);
+      for (uint c = 0u; c < 4u; ++c) {
+        vec4 ca = trillium_lookup_nodes[id].child[c];
+        vec4 p = trillium_haar_nodes[id].psi[c];
+        vec3 cm = trillium_light_mean(0u, ca);
+        lm = lm + cm * p.w;
+        F0 = F0 + cm * (p.x * ca.w);
+        F1 = F1 + cm * (p.y * ca.w);
+        F2 = F2 + cm * (p.z * ca.w);
+      }
+#endif
+    }
+    sum = sum + trillium_node_term_rgb(id, F0, F1, F2, lm, G, gm, H0, H1, H2, hm);
+    if (top < TRILLIUM_TRAVERSAL_STACK) {
+      st[top].id = id;
+      st[top].span = span;
+      st[top].g = G;
+      st[top].gm = gm;
+      st[top].h0 = H0;
+      st[top].h1 = H1;
+      st[top].h2 = H2;
+      st[top].hm = hm;
+      st[top].f0 = F0;
+      st[top].f1 = F1;
+      st[top].f2 = F2;
+      st[top].lm = lm;
+      ++top;
+    }
+  }
+  return sum;
+}
+#endif
+
+#if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_PAPER
+vec3 trillium_shade_paper(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb) {
+  uint atlases = frame.words_a.y;
+  uint leaves = 20u << (2u * frame.budget.z);
+  uint v_base = paper[s.atlas];
+  uint rho_base = paper[atlases];
+  uint inv_base = paper[atlases + 1u];
+  TrilliumTableBlend tb = trillium_table_blend(s.rotation);
+  vec3 sum = vec3(0.0);
+  for (uint t = 0u; t < leaves; ++t) {
+    float v = 0.0;
+    for (int i = 0; i < tx.count; ++i) {
+      vec2 pair = unpackHalf2x16(paper[v_base + tx.item[i] * (leaves / 2u) + t / 2u]);
+      v = v + ((t & 1u) == 0u ? pair.x : pair.y) * tx.weight[i];
+    }
+    vec3 h = vec3(0.0);
+    for (int j = 0; j < rb.count; ++j) {
+      h = h + rb.weight[j] * uintBitsToFloat(paper[rho_base + rb.item[j] * leaves + t]);
+    }
+    vec3 l = trillium_table_value(tb, 3u * t);
+    sum = sum + l * (v * h * uintBitsToFloat(paper[inv_base + t]));
+  }
+  return sum;
+}
+#endif
+
+#endif  // TRILLIUM_RENDER_TRIPLE_GLSL

@@ -1,0 +1,4 @@
+trillium_test(runtime_cpu_tests
+  SOURCES rasterizer_test.cpp evaluator_test.cpp
+  LINKS trillium::runtime_cpu trillium::triple trillium_test_analytic_scene TBB::tbb
+  LABELS runtime cpu)
