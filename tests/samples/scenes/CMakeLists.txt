@@ -1,0 +1,9 @@
+# samples/scenes: every committed scene parses, imports and renders one tiny reference frame with
+# the real assets, which the test first puts into the build tree with samples/assets.sh (the
+# Debian packages come from ./run setup; a missing package fails the test).
+trillium_test(samples_scenes_tests
+  SOURCES scenes_test.cpp
+  LINKS trillium::pipeline_reference trillium::lighting trillium::import trillium::scene
+        trillium::image nlohmann_json::nlohmann_json
+  LABELS samples)
+add_dependencies(samples_scenes_tests trillium_cli)
