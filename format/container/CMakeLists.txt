@@ -18,6 +18,17 @@ add_custom_command(
   COMMENT "Embedding the TRILLIUM_prt_relighting JSON schemas"
   VERBATIM)
 
+# Draco in a shared library of its own, built from Debian's static libdraco.a with every Draco
+# symbol hidden: Debian's libdraco.so exports its own copy of TinyGLTF, which would replace the
+# importer's in any program linking both (pipeline/import/draco_codec.h tells the story).
+add_library(trillium_format_draco SHARED draco_codec.cpp)
+target_include_directories(trillium_format_draco PUBLIC "${TRILLIUM_SOURCE_ROOT}")
+target_link_libraries(trillium_format_draco PUBLIC trillium::basis glm::glm
+  PRIVATE trillium::warnings draco::draco_static)
+set_target_properties(trillium_format_draco PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_link_options(trillium_format_draco PRIVATE "LINKER:--exclude-libs,ALL" "LINKER:--no-undefined")
+
 trillium_library(trillium_format_container
   SOURCES
     archive.cpp
@@ -30,13 +41,12 @@ trillium_library(trillium_format_container
     byte_source.cpp
     coefficient_set.cpp
     diagnostics.cpp
-    draco_codec.cpp
     glb.cpp
     half_float.cpp
     json_io.cpp
     json_schema.cpp
     "${TRILLIUM_EMBEDDED_SCHEMAS}"
   PUBLIC trillium::basis glm::glm nlohmann_json::nlohmann_json
-  PRIVATE draco::draco PkgConfig::TRILLIUM_XXHASH PkgConfig::TRILLIUM_ZSTD)
+  PRIVATE trillium_format_draco PkgConfig::TRILLIUM_XXHASH PkgConfig::TRILLIUM_ZSTD)
 target_compile_definitions(trillium_format_container PRIVATE TRILLIUM_VERSION="${PROJECT_VERSION}")
 add_library(trillium::container ALIAS trillium_format_container)

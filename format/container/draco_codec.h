@@ -23,6 +23,9 @@
 
 #include "format/container/archive.h"
 
+// The library's exported entry points (it is built with hidden visibility).
+#define TRILLIUM_FORMAT_DRACO_API __attribute__((visibility("default")))
+
 namespace trillium::format {
 
 struct DracoSettings {
@@ -42,7 +45,8 @@ inline constexpr const char* kFrameTangentSemantic = "_FRAME_TANGENT";
 // The primitive with every attribute quantized as its Draco payload stores it (the values a
 // reader decodes), in the original vertex order, without the vertices no triangle uses (Draco
 // drops them). Throws std::invalid_argument on an invalid primitive (see encode_draco).
-Primitive quantize_geometry(const Primitive& p, const DracoSettings& settings = {});
+TRILLIUM_FORMAT_DRACO_API Primitive quantize_geometry(const Primitive& p,
+                                                      const DracoSettings& settings = {});
 
 struct DracoPayload {
   std::vector<uint8_t> bytes;
@@ -54,16 +58,19 @@ struct DracoPayload {
 // below the vertex count, no triangle repeating a vertex. `atlas_semantic` is "TEXCOORD_1", or
 // "TEXCOORD_0" when the primitive has no uv0. Throws std::invalid_argument otherwise, or
 // std::runtime_error when Draco fails.
-DracoPayload encode_draco(const Primitive& p, const DracoSettings& settings = {});
-std::string atlas_semantic(const Primitive& p);
+TRILLIUM_FORMAT_DRACO_API DracoPayload encode_draco(const Primitive& p,
+                                                    const DracoSettings& settings = {});
+TRILLIUM_FORMAT_DRACO_API std::string atlas_semantic(const Primitive& p);
 
 // Decodes a payload into the geometry arrays of `out` (name, material, visibility and draco are
 // left alone). `attributes` maps semantics to Draco ids; POSITION, NORMAL, the atlas semantic and
 // _FRAME_TANGENT are required. Returns false with a reason when the payload does not decode to
 // a triangle mesh with those attributes (float, with the right component counts, finite) and at
 // most max_vertices vertices and max_triangles triangles.
-bool decode_draco(std::span<const uint8_t> payload, const std::map<std::string, int>& attributes,
-                  const std::string& atlas_semantic, Primitive* out, std::string* reason,
-                  uint64_t max_vertices, uint64_t max_triangles);
+TRILLIUM_FORMAT_DRACO_API bool decode_draco(std::span<const uint8_t> payload,
+                                            const std::map<std::string, int>& attributes,
+                                            const std::string& atlas_semantic, Primitive* out,
+                                            std::string* reason, uint64_t max_vertices,
+                                            uint64_t max_triangles);
 
 }  // namespace trillium::format

@@ -13,3 +13,9 @@ trillium_test(pipeline_import_link_guard_tests
   SOURCES link_guard_test.cpp
   LINKS draco::draco trillium::import
   LABELS pipeline)
+
+# The trillium tool bakes a Draco-compressed glTF (importer and container in one program).
+add_test(NAME pipeline_import_bake_gltf_draco
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/bake_gltf_draco.sh" $<TARGET_FILE:trillium_cli>
+          $<TARGET_FILE:trillium_validate>)
+set_tests_properties(pipeline_import_bake_gltf_draco PROPERTIES LABELS pipeline TIMEOUT 300)
