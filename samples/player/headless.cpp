@@ -16,6 +16,7 @@
 #include "format/image/tonemap.h"
 #include "runtime/gl/context.h"
 #include "runtime/render/renderer.h"
+#include "samples/player/frame_output.h"
 #include "samples/player/player.h"
 
 namespace trillium::player {
@@ -83,30 +84,13 @@ int run_headless(const PlayerArgs& a) {
   for (size_t i = times.size() > 1 ? 1 : 0; i < times.size(); ++i)
     gpu_total.push_back(times[i].total_ms());
   const double gpu_median = median(gpu_total);
+  std::string preview;  // the PNG beside an EXR --out
   if (!a.out.empty()) {
     // The image of the last frame (fully refined once streaming is done).
     r.render(s.shading, s.image);
     const image::Image img = r.read_linear();
     const std::filesystem::path out(a.out);
-    image::Metadata meta = {
-        {"software", "trillium-player"},
-        {"mode", std::string(runtime::shading_mode_name(s.shading.mode))},
-        {"content", "RGB linear radiance, A coverage"},
-        {"tonemap", std::string(image::tone_mapper_name(s.shading.tone_mapper))},
-        {"exposure", fmt::format("{}", s.shading.exposure_stops)},
-        {"ssaa", std::to_string(s.image.ssaa)}};
-    std::string ext = out.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    if (ext == ".exr") {
-      image::write_exr(out, img, meta);
-    } else if (ext == ".png") {
-      meta["transfer"] = "sRGB";
-      image::write_png(
-          out, image::tonemap_to_display(img, s.shading.tone_mapper, s.shading.exposure_stops),
-          meta);
-    } else {
-      throw std::invalid_argument(fmt::format("--out {}: expected a .png or .exr file", a.out));
-    }
+    preview = write_frame(out, img, s.shading, s.image.ssaa, "trillium-player");
   }
   runtime::MemoryReport mem = scene.cpu_memory();
   mem.merge(r.gpu_memory());
@@ -145,7 +129,8 @@ int run_headless(const PlayerArgs& a) {
         {"bands", r.total_bands()},
         {"upload_bytes", r.upload_stats().bytes},
         {"memory", mem.to_json()},
-        {"out", a.out}};
+        {"out", a.out},
+        {"preview", preview}};
     std::printf("%s\n", report.dump(2).c_str());
   } else if (!a.quiet) {
     fmt::print(stderr,
@@ -154,7 +139,8 @@ int run_headless(const PlayerArgs& a) {
     fmt::print(stderr, "  {} frames: GPU {:.3f} ms median ({:.1f} FPS)\n", times.size(), gpu_median,
                gpu_median > 0 ? 1000.0 / gpu_median : 0.0);
     fmt::print(stderr, "{}", mem.table());
-    if (!a.out.empty()) fmt::print(stderr, "  wrote {}\n", a.out);
+    if (!a.out.empty())
+      fmt::print(stderr, "  wrote {}{}\n", a.out, preview.empty() ? "" : " and " + preview);
   }
   return 0;
 }

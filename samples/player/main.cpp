@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    return args.headless ? trillium::player::run_headless(args)
+    return args.headless ? (args.cpu ? trillium::player::run_headless_cpu(args)
+                                     : trillium::player::run_headless(args))
                          : trillium::player::run_window(args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "trillium-player: error: %s\n", e.what());

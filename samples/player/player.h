@@ -11,6 +11,8 @@ namespace trillium::player {
 runtime::ResidentScene load_session(const PlayerArgs& args, const ResolvedSettings& settings);
 
 int run_headless(const PlayerArgs& args);
+// --headless --cpu: the same frames from cpu::CpuEvaluator, wall-clock timed (headless_cpu.cpp).
+int run_headless_cpu(const PlayerArgs& args);
 int run_window(const PlayerArgs& args);
 
 }  // namespace trillium::player

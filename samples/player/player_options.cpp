@@ -22,6 +22,8 @@ void add_flags(CLI::App& app, PlayerArgs& a) {
   app.add_option("--scene", a.scene,
                  "Scene file: camera, image size, environment rotation and intensity");
   app.add_flag("--headless", a.headless, "Render through EGL without a window");
+  app.add_flag("--cpu", a.cpu,
+               "Headless: render with the CPU evaluator instead of OpenGL (wall ms per frame)");
   app.add_option("--camera", a.camera, "px,py,pz,tx,ty,tz[,fov_y_deg] (up +Y)");
   app.add_option("--size", a.size, "Image size WxH (default: the scene's, else 512x512)");
   app.add_option("--mode", a.mode, "paper, wavelet-lookup or wavelet-table")->capture_default_str();
@@ -183,6 +185,7 @@ ResolvedSettings resolve_settings(const PlayerArgs& a) {
   if (a.cap < 0) throw std::invalid_argument(fmt::format("--cap {}: expected >= 0", a.cap));
   if (a.frames < 1)
     throw std::invalid_argument(fmt::format("--frames {}: expected >= 1", a.frames));
+  if (a.cpu && !a.headless) throw std::invalid_argument("--cpu needs --headless");
   if (a.shading != "compute" && a.shading != "fragment") {
     throw std::invalid_argument(
         fmt::format("--shading '{}': expected compute or fragment", a.shading));

@@ -30,6 +30,7 @@ struct PlayerArgs {
   int ssaa = 1, frames = 1, paper_level = 1, light_index = 0, bands = 8, cap = 0,
       resident_bands = 1;
   bool no_normal_maps = false, no_stream = false, json = false, quiet = false;
+  bool cpu = false;  // headless on the CPU evaluator (runtime/cpu), timed by wall clock
   std::string out;
   std::vector<std::string> normal_maps;  // MATERIAL=FILE[:SCALE]
   // Window only.
