@@ -34,6 +34,25 @@ vec3 trillium_light_mean(uint tree_node, vec4 centre_area) {
 #endif
 #include "triple_product.glsl"
 
+#if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
+// A root's mean of L for the scaling term: the area-weighted mean of its four children's lookups
+// (the samples its wavelet node reads too), not one lookup over the whole root. A root spans
+// 0.63 sr, where one trilinear tap of a 4 x 4 octahedral mip is far from the triangle's mean,
+// and the wavelet terms below only add detail to whatever mean the root term used, so that
+// error would not be corrected anywhere (it made a level-independent error floor). At level 0
+// there are no children: one lookup.
+vec3 trillium_root_light_mean(uint r, vec4 ca) {
+  if (trillium_basis_info.level == 0u) return trillium_light_mean(0u, ca);
+  uint id = r * trillium_basis_info.wavelet_root_span;
+  vec3 m = vec3(0.0);
+  for (uint c = 0u; c < 4u; ++c) {
+    vec4 cc = trillium_lookup_nodes[id].child[c];
+    m = m + trillium_light_mean(0u, cc) * cc.w;
+  }
+  return m / ca.w;
+}
+#endif
+
 struct TrilliumTableBlend {
   int count;
   uint base[TRILLIUM_MAX_ROTATION_SAMPLES];
@@ -184,7 +203,7 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
     } else {
       vec4 ca = trillium_basis_roots[r].centre_area;
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
-      sum = sum + trillium_light_mean(0u, ca) * (ca.w * (g * inv) * (h * inv));
+      sum = sum + trillium_root_light_mean(r, ca) * (ca.w * (g * inv) * (h * inv));
 #endif
     }
   }

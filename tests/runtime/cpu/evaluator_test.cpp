@@ -146,10 +146,19 @@ Reference reference(const runtime::ResidentScene& scene, const KernelData& k,
       glm::dvec3 b(0.0);
       std::vector<glm::dvec3> lmeans;  // |L| leaf means for the scale
       if (o.mode == ShadingMode::kWaveletLookup) {
-        auto mean = [&](uint32_t node) {
+        auto lookup = [&](uint32_t node) {
           const glm::vec3 dir = glm::vec3(glm::normalize(tree.centre(node)));
           const glm::vec3 m = s.rotation[0] * dir.x + s.rotation[1] * dir.y + s.rotation[2] * dir.z;
           return glm::dvec3(k.environment->mean(m, float(tree.area(node))));
+        };
+        // The renderer's definition: one lookup per node, but a root's mean (its scaling term)
+        // is the area-weighted mean of its children's lookups when it has children.
+        auto mean = [&](uint32_t node) {
+          if (tree.node_depth(node) != 0 || tree.depth() == 0) return lookup(node);
+          glm::dvec3 m(0.0);
+          for (int c = 0; c < 4; ++c)
+            m += lookup(tree.child(node, c)) * tree.area(tree.child(node, c));
+          return m / tree.area(node);
         };
         b = runtime::triple_sparse_lookup<glm::dvec3, double>(hb, mean, V, R);
         for (uint32_t t = 0; t < tree.leaf_count(); ++t)
