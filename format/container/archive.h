@@ -24,7 +24,7 @@ namespace trillium::format {
 
 inline constexpr const char* kExtensionName = "TRILLIUM_prt_relighting";
 inline constexpr int kFormatMajor = 1;
-inline constexpr int kFormatMinor = 0;
+inline constexpr int kFormatMinor = 1;  // 1.1: prefiltered.scale
 
 // Names the basis a coefficient refers to; object and light archives must agree on all of it.
 struct BasisId {
@@ -138,12 +138,15 @@ struct RotationTable {
 
 // Prefiltered environment for the per-pixel lookup: an equal-area octahedral map (Clarberg 2008)
 // of size base x base with a full mip chain; each texel is the exact mean radiance over its
-// (equal) solid angle. RGB float16, level-major, rows top to bottom.
+// (equal) solid angle. RGB float16, level-major, rows top to bottom; radiance = texel * scale.
+// The scale (finite, > 0; 1 unless the radiance exceeds float16's 65504, e.g. a sun of 1e6 times
+// the sky at the base level) keeps all-frequency maps representable (format/spec/README.md).
 struct PrefilteredEnvironment {
   std::string mapping = "equal-area-octahedral";
   uint32_t base_size = 0;
   uint32_t mip_count = 0;
   std::vector<uint16_t> texels;
+  float scale = 1.0f;
   // 3 * sum over mip m of max(1, base_size >> m)^2.
   uint64_t texel_value_count() const;
   bool operator==(const PrefilteredEnvironment&) const = default;

@@ -1101,6 +1101,15 @@ void ArchiveParser::cross_check(Diagnostics& diag) {
       L.prefiltered.base_size = (*e)["baseSize"].get<uint32_t>();
       L.prefiltered.mip_count = (*e)["mipCount"].get<uint32_t>();
       L.prefiltered_view = (*e)["bufferView"].get<int64_t>();
+      // The schema asks for a number > 0; a float32 must also hold it (1e39 would be infinite).
+      const double scale = e->value("scale", 1.0);
+      L.prefiltered.scale = static_cast<float>(scale);
+      if (!(std::isfinite(L.prefiltered.scale) && L.prefiltered.scale > 0.0f)) {
+        diag.report("TRL_DATA_PREFILTERED_SCALE", lptr + "/prefiltered/scale",
+                    "scale " + json(scale).dump() +
+                        " is not a finite positive float32 (radiance = texel * scale)");
+        L.prefiltered.scale = 1.0f;
+      }
       const uint32_t full =
           static_cast<uint32_t>(std::floor(std::log2(L.prefiltered.base_size))) + 1;
       if (L.prefiltered.mip_count > full) {

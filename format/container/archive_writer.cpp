@@ -395,6 +395,8 @@ void build_light(const LightArchive& a, Document& doc) {
     json j = {{"mapping", a.prefiltered->mapping},
               {"baseSize", a.prefiltered->base_size},
               {"mipCount", a.prefiltered->mip_count}};
+    // Written only when it is not 1, so an archive that needs no scale stays what 1.0 wrote.
+    if (a.prefiltered->scale != 1.0f) j["scale"] = a.prefiltered->scale;
     const int64_t view = doc.bin.add(as_bytes(a.prefiltered->texels), 2, "prefiltered");
     if (view >= 0) j["bufferView"] = view;
     lighting["prefiltered"] = j;

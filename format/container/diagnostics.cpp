@@ -25,6 +25,9 @@ constexpr std::array kCodes = {
     CodeInfo{"TRL_CHECKSUM_MISSING", S::kError, "a bufferView the archive reads has no checksum"},
     CodeInfo{"TRL_COMPAT_BASIS", S::kError,
              "object and light archives name different bases (level, names or checksum)"},
+    CodeInfo{"TRL_COMPAT_LEVELS", S::kInfo,
+             "object and light archives use different levels of the same basis (which modes the "
+             "light's table serves)"},
     CodeInfo{"TRL_COMPAT_PAIR", S::kInfo,
              "files given together are not one object and one light archive"},
     CodeInfo{"TRL_COMPRESSION_INVALID", S::kError,
@@ -42,6 +45,8 @@ constexpr std::array kCodes = {
     CodeInfo{"TRL_DATA_NON_FINITE", S::kError, "a stored value is NaN or infinite"},
     CodeInfo{"TRL_DATA_OFFSETS", S::kError,
              "band offsets do not start at 0, decrease, or do not end at entryCount"},
+    CodeInfo{"TRL_DATA_PREFILTERED_SCALE", S::kError,
+             "the prefiltered environment's scale is not a finite positive float32"},
     CodeInfo{"TRL_DATA_SCALE", S::kError, "a snorm scale is not finite and positive"},
     CodeInfo{"TRL_DATA_SNORM_MIN", S::kWarning,
              "a snorm code holds the most negative value, which decodes as -1 like its neighbour"},

@@ -246,10 +246,27 @@ void check_compatibility(Report& report) {
       const format::BasisId &a = *o->basis, &b = *l->basis;
       if (a == b) continue;
       std::string what;
-      if (a.level != b.level) {
-        what = "level " + std::to_string(a.level) + " vs " + std::to_string(b.level);
-      } else if (a.orientation != b.orientation || a.numbering != b.numbering ||
-                 a.wavelet != b.wavelet) {
+      if (a.orientation == b.orientation && a.numbering == b.numbering && a.wavelet == b.wavelet &&
+          a.level != b.level) {
+        // The levels of one hierarchy nest (a level-l tree is the first levels of every finer
+        // one), so a light table at another level is still usable: the paper's mode reads it at
+        // levels up to its own, the wavelet-table mode needs it at the object's level or finer,
+        // and the per-pixel lookup does not read the table at all. Each file's areaChecksum is
+        // checked against this build's basis at its own level (TRL_BASIS_CHECKSUM).
+        const std::string levels =
+            "object level " + std::to_string(a.level) + ", light level " + std::to_string(b.level);
+        report.compatibility.push_back(
+            {"TRL_COMPAT_LEVELS", Severity::kInfo, ptr, std::nullopt,
+             o->path + " and " + l->path + ": " + levels +
+                 (b.level >= a.level
+                      ? " (the light's table serves every mode)"
+                      : " (the light's table serves the paper mode at levels <= " +
+                            std::to_string(b.level) +
+                            "; the wavelet-table mode needs a table at level >= " +
+                            std::to_string(a.level) + "; the lookup mode reads no table)")});
+        continue;
+      }
+      if (a.orientation != b.orientation || a.numbering != b.numbering || a.wavelet != b.wavelet) {
         what = "basis names (" + a.orientation + ", " + a.numbering + ", " + a.wavelet + ") vs (" +
                b.orientation + ", " + b.numbering + ", " + b.wavelet + ")";
       } else {

@@ -10,7 +10,9 @@ std::vector<int> BakeSettings::bands() const {
   const int l = stored_level();
   if (!band_edges.empty()) return band_edges;
   std::vector<int> edges;
-  if (l == 0) return edges;
+  // Level 0 has no wavelets: the single edge {0} (format/container/coefficient_set.h). An empty
+  // list made every level-0 bake fail with "band edges must start at 0" (issue 7).
+  if (l == 0) return {0};
   for (int d = 0; d < l; d += 2) edges.push_back(d);
   edges.push_back(l);
   return edges;

@@ -18,7 +18,8 @@ namespace trillium::cli {
 namespace {
 
 struct BakeArgs {
-  std::string scene, output, shard, encoding = "snorm16", bands;
+  std::string scene, output, shard, encoding = "snorm16", bands, preset = "paper";
+  bool level_given = false, budget_given = false;
   int level = 5, rays_per_side = 2, atlas_res = 256, subdiv = -1, threads = 0, views = 8;
   int dense = -1;
   size_t coeffs = 128;
@@ -43,9 +44,26 @@ nlohmann::json sizes_json(const format::ArchiveStats& stats) {
 
 void run_bake(const BakeArgs& a) {
   pipeline::BakeSettings s;
-  s.level = a.level;
+  // Presets (README.md, "Choosing settings"): explicit --level and budget flags override them.
+  //   paper          level 1, dense (the paper's 80 coefficients): on the default sample's
+  //                  speed/accuracy front (trillium sweep), the most accurate per ms and per MB
+  //   all-frequency  level 4, 64 kept wavelet nodes per texel: sharp shadows of small lights
+  int preset_level = 1, preset_dense = 1;
+  size_t preset_coeffs = 0;
+  if (a.preset == "all-frequency") {
+    preset_level = 4;
+    preset_dense = -1;
+    preset_coeffs = 64;
+  } else if (a.preset != "paper") {
+    throw std::invalid_argument("--preset: '" + a.preset + "' is not paper or all-frequency");
+  }
+  s.level = a.level_given ? a.level : preset_level;
   s.rays_per_side = a.rays_per_side;
-  if (a.dense >= 0) {
+  if (!a.budget_given && preset_dense >= 0) {
+    s.visibility = {pipeline::Budget::Kind::kDense, 0, 0, preset_dense};
+  } else if (!a.budget_given) {
+    s.visibility = {pipeline::Budget::Kind::kKeep, preset_coeffs, 0, 1};
+  } else if (a.dense >= 0) {
     s.visibility = {pipeline::Budget::Kind::kDense, 0, 0, a.dense};
   } else if (a.error >= 0) {
     s.visibility = {pipeline::Budget::Kind::kError, 0, a.error, 1};
@@ -142,12 +160,17 @@ void register_bake(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", a->output, "Object archive to write (.glb)")->required();
-  cmd->add_option("--level", a->level, "Basis level of the visibility (20 * 4^L leaves)")
-      ->check(CLI::Range(0, 7))
+  cmd->add_option("--preset", a->preset,
+                  "paper (level 1, dense: the default, chosen from the sweep's front on the "
+                  "default sample) or all-frequency (level 4, 64 kept nodes); --level and the "
+                  "budget flags override it")
       ->capture_default_str();
+  auto* level = cmd->add_option("--level", a->level,
+                                "Basis level of the visibility (20 * 4^L leaves; default: the "
+                                "preset's)")
+                    ->check(CLI::Range(0, 7));
   auto* coeffs = cmd->add_option("--coeffs", a->coeffs,
-                                 "Kept wavelet nodes per texel (3 coefficients each, + 20 roots)")
-                     ->capture_default_str();
+                                 "Kept wavelet nodes per texel (3 coefficients each, + 20 roots)");
   auto* error = cmd->add_option("--error", a->error,
                                 "Keep the fewest nodes reaching this relative L2 error per texel")
                     ->check(CLI::Range(0.0, 1.0));
@@ -184,7 +207,11 @@ void register_bake(CLI::App& app) {
   cmd->add_option("--shard", a->shard, "Bake only shard I of N (I/N), for `trillium merge`");
   cmd->add_flag("--json", a->json, "Print a JSON report");
   cmd->add_flag("-q,--quiet", a->quiet, "No progress bars or report");
-  cmd->callback([a] { run_bake(*a); });
+  cmd->callback([a, level, coeffs, error, dense] {
+    a->level_given = level->count() > 0;
+    a->budget_given = coeffs->count() + error->count() + dense->count() > 0;
+    run_bake(*a);
+  });
 }
 
 void register_merge(CLI::App& app) {

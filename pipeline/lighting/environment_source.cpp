@@ -43,10 +43,15 @@ glm::dvec3 EnvironmentSource::total_power() const {
 
 void validate_environment_map(image::Image& map, const std::string& name,
                               const EnvironmentLoadOptions& opt) {
-  if (map.width != 2 * map.height || map.height < 1) {
+  // A single texel is a constant-radiance patch covering the whole sphere: a constant map, exact
+  // under the texel convention (../shared/DESIGN.md section 1), as `trillium generate constant
+  // --size 1x1` writes it and `trillium reference` reads it.
+  const bool single_texel = map.width == 1 && map.height == 1;
+  if (!single_texel && (map.width != 2 * map.height || map.height < 1)) {
     throw std::invalid_argument(fmt::format(
         "{}: a {}x{} image is not a supported environment layout; supported: equirectangular "
-        "(latitude-longitude) maps of aspect 2:1 (width = 2 x height), as OpenEXR or Radiance .hdr",
+        "(latitude-longitude) maps of aspect 2:1 (width = 2 x height) or a single texel, as "
+        "OpenEXR or Radiance .hdr",
         name, map.width, map.height));
   }
   if (map.channels < 3) {

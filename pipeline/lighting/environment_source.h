@@ -12,8 +12,8 @@
 //
 // Validation (issue #4): a map with a NaN, an infinity or a negative value is refused, naming
 // the first bad pixel, unless clamping is asked for (NaN and negatives become 0, +inf the largest
-// finite half float, 65504, and a warning counts them); a map that is not 2:1 is refused with the
-// supported layouts listed.
+// finite half float, 65504, and a warning counts them); a map that is not 2:1 (or 1 x 1, a
+// constant) is refused with the supported layouts listed.
 #pragma once
 
 #include <filesystem>

@@ -10,6 +10,7 @@
 // sub-patches that straddle its border (a fraction ~1/s of its edge patches), with s chosen so
 // that sub-patches are at most an eighth of an octahedral texel across: on smooth maps a base texel
 // is within ~2% of its exact mean (measured), its mips within ~1%.
+// Maps coarser than the base (down to 1 x 1) are cut as finely as that rule asks.
 #pragma once
 
 #include <vector>
@@ -37,8 +38,17 @@ std::vector<glm::dvec3> octahedral_base_means(const EnvironmentSource& env, int 
 std::vector<std::vector<glm::dvec3>> octahedral_mip_chain(std::vector<glm::dvec3> base,
                                                           int base_size);
 
-// The format's PrefilteredEnvironment (float16 RGB, full mip chain). Throws if a value exceeds
-// the float16 range (65504).
+// The largest stored texel of a scaled map: half of float16's 65504, so the largest stored
+// value keeps a factor 2 of headroom.
+inline constexpr double kScaledPeak = 32768.0;
+
+// The archive's scale for a map whose largest radiance is `peak`: 1 when it fits float16
+// (so the archive is what format 1.0 wrote), else the smallest power of two that brings it to
+// at most kScaledPeak.
+double prefiltered_scale(double peak);
+
+// The format's PrefilteredEnvironment (float16 RGB, full mip chain, radiance = texel * scale
+// with scale = prefiltered_scale(the largest radiance)). Throws for a non-finite value.
 format::PrefilteredEnvironment build_prefiltered(const EnvironmentSource& env,
                                                  const PrefilterOptions& opt = {});
 

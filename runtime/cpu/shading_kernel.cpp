@@ -125,6 +125,18 @@ vec3 light_mean(const KernelData& k, const glm::mat3& r, const vec4& centre_area
   return k.environment->mean(rotate(r, vec3(centre_area)), centre_area.w);
 }
 
+// A root's mean of L for the scaling term: the area-weighted mean of its four children's lookups
+// (shaders/render/render_triple.glsl, trillium_root_light_mean, says why; same order of sums).
+vec3 root_light_mean(const KernelData& k, const gpu::BasisTables& bt, const glm::mat3& rot,
+                     uint32_t r) {
+  const vec4 ca = bt.roots[r].centre_area;
+  if (bt.info.level == 0u) return light_mean(k, rot, ca);
+  const gpu::TrilliumLookupNode& ln = bt.lookup[r * bt.info.wavelet_root_span];
+  vec3 m(0.0f);
+  for (int c = 0; c < 4; ++c) m = m + light_mean(k, rot, ln.child[c]) * ln.child[c].w;
+  return m / ca.w;
+}
+
 struct TableBlend {
   int count = 0;
   uint32_t base[TRILLIUM_MAX_ROTATION_SAMPLES] = {};
@@ -465,7 +477,7 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
       sum = sum + table_value(k, tb, 3u * r) * (g * h * inv);
     } else {
       const vec4 ca = bt.roots[r].centre_area;
-      sum = sum + light_mean(k, s.rotation, ca) * (ca.w * (g * inv) * (h * inv));
+      sum = sum + root_light_mean(k, bt, s.rotation, r) * (ca.w * (g * inv) * (h * inv));
     }
   }
   StackEntry st[TRILLIUM_TRAVERSAL_STACK];
@@ -598,7 +610,7 @@ glm::vec4 shade_sample(const KernelData& k, uint32_t id, uint32_t x, uint32_t y_
     const int size = k.environment->size(0);
     const int i = std::clamp(int(uv.x * float(size)), 0, size - 1);
     const int j = std::clamp(int(uv.y * float(size)), 0, size - 1);
-    return vec4(k.environment->level(0)[size_t(j) * size_t(size) + size_t(i)] * f.light.x, 0.0f);
+    return vec4(k.environment->level(0)[size_t(j) * size_t(size) + size_t(i)] * f.light.y, 0.0f);
   }
   const SurfaceSample s = surface_sample(k, id - 1u, dir);
   const TexelBlend tx = texel_blend(k, s);

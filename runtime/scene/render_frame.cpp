@@ -69,10 +69,14 @@ gpu::RenderFrame make_render_frame(const ResidentScene& scene, const ShadingOpti
       glm::vec4(glm::vec3(conventions::rotate_y({0, 1, 0}, o.env_rotation_deg)), 0.0f);
   f.env_rotation2 =
       glm::vec4(glm::vec3(conventions::rotate_y({0, 0, 1}, o.env_rotation_deg)), 0.0f);
-  f.light = glm::vec4(float(o.intensity), 0.0f, 0.0f, 0.0f);
   const uint32_t n = static_cast<uint32_t>(image.ssaa);
   f.target = glm::uvec4(n, n * uint32_t(image.width), n * uint32_t(image.height), 0u);
   const LightData& light = scene.lights[size_t(o.light)];
+  // The stored prefiltered map is radiance / scale: the lookup mode's shading (linear in L) and
+  // the background, which read it, multiply the scale back with the intensity.
+  const double map_factor = light.has_prefiltered ? light.prefiltered_scale : 1.0;
+  const double surface = o.mode == ShadingMode::kWaveletLookup ? map_factor : 1.0;
+  f.light = glm::vec4(float(o.intensity * surface), float(o.intensity * map_factor), 0.0f, 0.0f);
   const bool env_background = o.background == Background::kEnvironment && light.has_prefiltered;
   f.mode = glm::uvec4(uint32_t(o.mode), o.table_lookup == TableLookup::kInterpolate ? 1u : 0u,
                       o.texel_filter == TexelFilter::kBilinear ? 1u : 0u, env_background ? 1u : 0u);

@@ -422,7 +422,11 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
             fmt::format("{}: prefiltered environment of base {} with {} mips and {} values", where,
                         pe.base_size, pe.mip_count, pe.texels.size()));
       }
+      if (!(std::isfinite(pe.scale) && pe.scale > 0.0f)) {
+        throw SceneError(fmt::format("{}: prefiltered scale {} (finite and > 0)", where, pe.scale));
+      }
       d.has_prefiltered = true;
+      d.prefiltered_scale = pe.scale;
       d.base_size = static_cast<int>(pe.base_size);
       d.mip_count = static_cast<int>(pe.mip_count);
       d.prefiltered = pe.texels;

@@ -98,8 +98,9 @@ struct LightData {
   // Prefiltered environment: float16 RGB, level-major (format::PrefilteredEnvironment).
   bool has_prefiltered = false;
   int base_size = 0, mip_count = 0;
-  std::vector<uint16_t> prefiltered;
+  std::vector<uint16_t> prefiltered;   // as stored: radiance / prefiltered_scale
   lighting::OctahedralMipChain chain;  // the same values in float, for the CPU evaluator
+  double prefiltered_scale = 1.0;      // applied through RenderFrame::light (render_frame.cpp)
   // Rotation table: items 3 per sample, dense, at table_level.
   bool has_table = false;
   int table_level = 0;

@@ -110,7 +110,9 @@ struct RenderFrame {
   vec4 env_rotation0;    // columns of R_y(phi) (xyz)
   vec4 env_rotation1;
   vec4 env_rotation2;
-  vec4 light;    // (intensity, 0, 0, 0)
+  // (surface factor, background factor, 0, 0): the intensity, times the prefiltered map's scale
+  // where the prefiltered map is what is read (format PrefilteredEnvironment::scale).
+  vec4 light;
   uvec4 target;  // (ssaa N, sample width N W, sample height N H, 0)
   uvec4 mode;    // (mode, table interpolate (0/1), texel bilinear (0/1), background env (0/1))
   uvec4 budget;  // (V band limit, per-texel node cap (0: none), paper level, V level)

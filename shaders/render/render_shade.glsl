@@ -16,7 +16,7 @@ vec4 trillium_shade_sample(uint id, uint x, uint y_down) {
     int size = textureSize(u_environment, 0).x;
     int i = clamp(int(uv.x * float(size)), 0, size - 1);
     int j = clamp(int(uv.y * float(size)), 0, size - 1);
-    return vec4(texelFetch(u_environment, ivec2(i, j), 0).rgb * frame.light.x, 0.0);
+    return vec4(texelFetch(u_environment, ivec2(i, j), 0).rgb * frame.light.y, 0.0);
   }
   TrilliumSurface s = trillium_surface(id - 1u, dir);
   TrilliumTexels tx = trillium_texel_blend(s);

@@ -174,7 +174,10 @@ TEST(Versioning, NewerMajorIsRefusedNamingBothVersions) {
     EXPECT_EQ(e.code(), "TRL_VERSION_UNSUPPORTED");
     const std::string what = e.what();
     EXPECT_NE(what.find("2.3"), std::string::npos) << what;
-    EXPECT_NE(what.find("1.0"), std::string::npos) << what;
+    // This reader's version (1.1 since the prefiltered scale, issue 7).
+    EXPECT_NE(what.find(std::to_string(kFormatMajor) + "." + std::to_string(kFormatMinor)),
+              std::string::npos)
+        << what;
     EXPECT_NE(what.find("future.glb"), std::string::npos) << what;
     EXPECT_EQ(e.finding().pointer, "/extensions/TRILLIUM_prt_relighting/version");
   }

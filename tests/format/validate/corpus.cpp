@@ -389,8 +389,15 @@ std::vector<Variant> damaged_corpus(const SyntheticOptions& base) {
       "a light archive without lighting", "TRL_SCHEMA_REQUIRED",
       [](json& j) { j["extensions"][kExt].erase("lighting"); }, Severity::kError, light);
   {
-    Variant pair{"object and light of different basis levels", object, "TRL_COMPAT_BASIS",
-                 Severity::kError, format::light_archive_bytes(synthetic_light(base.level - 1))};
+    // Another level of the same basis nests (TRL_COMPAT_LEVELS, info); another construction
+    // does not.
+    Variant levels{"object and light of different basis levels", object, "TRL_COMPAT_LEVELS",
+                   Severity::kInfo, format::light_archive_bytes(synthetic_light(base.level - 1))};
+    v.push_back(std::move(levels));
+    json j = glb_json(light);
+    j["extensions"][kExt]["basis"]["wavelet"] = "another-haar-v1";
+    Variant pair{"object and light of different wavelet constructions", object, "TRL_COMPAT_BASIS",
+                 Severity::kError, with_json(light, j)};
     v.push_back(std::move(pair));
   }
   return v;

@@ -57,11 +57,13 @@ TEST(Validator, PairsAreCheckedForTheirBasis) {
   bad.files = {good.files[0],
                validate_bytes(format::light_archive_bytes(testing::synthetic_light(2)), "l2.glb")};
   check_compatibility(bad);
+  // Another level of the same basis nests: a note on which modes the table serves, no error.
   ASSERT_EQ(bad.compatibility.size(), 1u);
-  EXPECT_EQ(bad.compatibility[0].code, "TRL_COMPAT_BASIS");
-  EXPECT_NE(bad.compatibility[0].message.find("level 3 vs 2"), std::string::npos)
+  EXPECT_EQ(bad.compatibility[0].code, "TRL_COMPAT_LEVELS");
+  EXPECT_EQ(bad.compatibility[0].severity, format::Severity::kInfo);
+  EXPECT_NE(bad.compatibility[0].message.find("object level 3, light level 2"), std::string::npos)
       << bad.compatibility[0].message;
-  EXPECT_EQ(bad.exit_status(), 1);
+  EXPECT_EQ(bad.exit_status(), 0);
 }
 
 TEST(Validator, JsonReportHasKhronosShape) {
@@ -103,7 +105,8 @@ TEST(Tool, ExitStatusesAndJson) {
   testing::write_bytes(dir / "bad.glb", bad);
   const std::string o = (dir / "o.glb").string(), l = (dir / "l.glb").string();
   EXPECT_EQ(run_tool(o + " " + l).first, 0);
-  EXPECT_EQ(run_tool(o + " " + (dir / "l2.glb").string()).first, 1);
+  // Another level of the same basis is an info (TRL_COMPAT_LEVELS), not an error.
+  EXPECT_EQ(run_tool(o + " " + (dir / "l2.glb").string()).first, 0);
   EXPECT_EQ(run_tool((dir / "bad.glb").string()).first, 1);
   EXPECT_EQ(run_tool(o + " " + (dir / "missing.glb").string()).first, 2);
   const auto [status, out] = run_tool("--json " + (dir / "bad.glb").string());

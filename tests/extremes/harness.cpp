@@ -1,0 +1,170 @@
+#include "tests/extremes/harness.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "format/scene/scene.h"
+#include "runtime/cpu/evaluator.h"
+#include "runtime/scene/resident_scene.h"
+
+namespace trillium::extremes {
+
+std::string tool(const std::string& name) {
+  return std::string(TRILLIUM_BINARY_DIR) + "/bin/" + name;
+}
+
+Result run(const std::string& command) {
+  Result r;
+  FILE* p = popen((command + " 2>&1").c_str(), "r");
+  if (!p) throw std::runtime_error("popen failed: " + command);
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+  const int status = pclose(p);
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TempDir::TempDir(const std::string& name) {
+  path_ = fs::temp_directory_path() / fmt::format("trillium-extremes-{}-{}", name, getpid());
+  fs::remove_all(path_);
+  fs::create_directories(path_);
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  if (!std::getenv("TRILLIUM_KEEP_TEMP")) fs::remove_all(path_, ec);
+}
+
+void write_text(const fs::path& file, const std::string& text) {
+  std::ofstream f(file, std::ios::binary);
+  f << text;
+  if (!f) throw std::runtime_error("cannot write " + file.string());
+}
+
+std::string quad_obj(double h, bool texcoords, bool normals) {
+  std::string s = fmt::format("v {0} 0 {0}\nv {1} 0 {0}\nv {1} 0 {1}\nv {0} 0 {1}\n", -h, h);
+  if (texcoords) s += "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n";
+  if (normals) s += "vn 0 1 0\n";
+  auto corner = [&](int i) {
+    if (texcoords && normals) return fmt::format("{0}/{0}/1", i);
+    if (texcoords) return fmt::format("{0}/{0}", i);
+    if (normals) return fmt::format("{0}//1", i);
+    return std::to_string(i);
+  };
+  s += "f " + corner(1) + " " + corner(4) + " " + corner(3) + " " + corner(2) + "\n";
+  return s;
+}
+
+std::string box_obj(double h) {
+  std::string s;
+  const double c[8][3] = {{-h, 0, -h},     {h, 0, -h},     {h, 0, h},     {-h, 0, h},
+                          {-h, 2 * h, -h}, {h, 2 * h, -h}, {h, 2 * h, h}, {-h, 2 * h, h}};
+  for (const auto& v : c) s += fmt::format("v {} {} {}\n", v[0], v[1], v[2]);
+  s += "vn 0 -1 0\nvn 0 1 0\nvn 0 0 1\nvn 0 0 -1\nvn 1 0 0\nvn -1 0 0\n";
+  // Counter-clockwise seen from outside (checked by the cross products of the first edges).
+  const int quads[6][4] = {{1, 2, 3, 4}, {5, 8, 7, 6}, {4, 3, 7, 8},
+                           {2, 1, 5, 6}, {3, 2, 6, 7}, {1, 4, 8, 5}};
+  for (int f = 0; f < 6; ++f) {
+    const int n = f + 1;
+    s += fmt::format("f {}//{} {}//{} {}//{} {}//{}\n", quads[f][0], n, quads[f][1], n, quads[f][2],
+                     n, quads[f][3], n);
+  }
+  return s;
+}
+
+void write_scene(const fs::path& file, const SceneSpec& s) {
+  std::string meshes;
+  for (const std::string& m : s.meshes) {
+    const size_t a = m.find('|'), b = m.rfind('|');
+    if (!meshes.empty()) meshes += ",\n";
+    meshes += fmt::format(R"(    {{"file": "{}", "material": "{}", "transform": {{"scale": {}}}}})",
+                          m.substr(0, a), m.substr(a + 1, b - a - 1), m.substr(b + 1));
+  }
+  write_text(file, fmt::format(R"({{
+  "meshes": [
+{}
+  ],
+  "materials": {},
+  "camera": {},
+  "image": {{"width": {}, "height": {}}},
+  "environment": {}
+}}
+)",
+                               meshes, s.materials, s.camera, s.width, s.height, s.environment));
+}
+
+image::Image render_runtime(const fs::path& object, const fs::path& light, const fs::path& scene,
+                            runtime::ShadingMode mode) {
+  const scene::Scene sc = scene::load_scene(scene);
+  runtime::ResidentScene rs = runtime::load_resident_scene(object.string(), {light.string()});
+  cpu::CpuEvaluator eval(rs);
+  runtime::ShadingOptions o;
+  o.mode = mode;
+  o.background = runtime::Background::kBlack;
+  o.env_rotation_deg = sc.environment.rotation_deg;
+  o.intensity = sc.environment.intensity;
+  runtime::ImageSpec spec;
+  spec.width = sc.width;
+  spec.height = sc.height;
+  spec.camera.position = sc.camera.position;
+  spec.camera.target = sc.camera.target;
+  spec.camera.up = sc.camera.up;
+  spec.camera.fov_y_deg = sc.camera.fov_y_deg;
+  return eval.render(o, spec);
+}
+
+Outcome bake_light_compare(const TempDir& dir, const fs::path& scene, const std::string& bake_args,
+                           const std::string& light_args, int spp) {
+  const fs::path obj = dir / "object.glb", light = dir / "light.glb", ref = dir / "reference.exr";
+  for (const std::string& cmd :
+       {fmt::format("{} bake {} -o {} -q --threads 2 {}", tool("trillium"), scene.string(),
+                    obj.string(), bake_args),
+        fmt::format("{} light {} -o {} -q --threads 2 {}", tool("trillium"), scene.string(),
+                    light.string(), light_args),
+        fmt::format("{} reference {} -o {} -q --threads 2 --spp {}", tool("trillium"),
+                    scene.string(), ref.string(), spp)}) {
+    const Result r = run(cmd);
+    if (r.rc != 0)
+      throw std::runtime_error(cmd + " failed (" + std::to_string(r.rc) + "): " + r.output);
+  }
+  Outcome o;
+  o.runtime = render_runtime(obj, light, scene);
+  o.reference = image::read_image(ref);
+  o.report = metrics::compare(o.runtime, o.reference);
+  return o;
+}
+
+bool all_finite(const image::Image& img) {
+  for (float v : img.data)
+    if (!std::isfinite(v)) return false;
+  return true;
+}
+
+double covered_mean(const image::Image& img, int c) {
+  double sum = 0;
+  size_t n = 0;
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      if (img.channels == 4 && img.at(x, y, 3) < 1.0f) continue;
+      sum += img.at(x, y, c);
+      ++n;
+    }
+  }
+  return n ? sum / double(n) : 0.0;
+}
+
+std::string describe(const metrics::Report& r) {
+  return fmt::format(
+      "relmse {:.3e}, mean ratio {:.5f} ({:.5g} / {:.5g}), psnr {:.2f} dB over {} pixels", r.relmse,
+      r.mean_ratio, r.mean_test_rgb, r.mean_reference_rgb, r.psnr_db, r.pixels);
+}
+
+}  // namespace trillium::extremes
