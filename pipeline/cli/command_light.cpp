@@ -93,11 +93,7 @@ void run_light(const LightArgs& a) {
   const int n = a.lookup_size > 0 ? a.lookup_size : pipeline::default_base_size(env);
   const auto chain = pipeline::octahedral_mip_chain(pipeline::octahedral_base_means(env, n), n);
   nlohmann::json info = {{"environment", env.name}, {"prefiltered_size", n}};
-  if (lookup) {
-    pipeline::PrefilterOptions po;
-    po.base_size = n;
-    archive.prefiltered = pipeline::build_prefiltered(env, po);
-  }
+  if (lookup) archive.prefiltered = pipeline::encode_prefiltered(chain, n, env.name);
   if (table) {
     pipeline::LightTableOptions to;
     to.level = a.table_level;

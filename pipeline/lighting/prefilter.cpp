@@ -157,7 +157,11 @@ std::vector<std::vector<glm::dvec3>> octahedral_mip_chain(std::vector<glm::dvec3
 format::PrefilteredEnvironment build_prefiltered(const EnvironmentSource& env,
                                                  const PrefilterOptions& opt) {
   const int n = opt.base_size > 0 ? opt.base_size : default_base_size(env);
-  const auto chain = octahedral_mip_chain(octahedral_base_means(env, n), n);
+  return encode_prefiltered(octahedral_mip_chain(octahedral_base_means(env, n), n), n, env.name);
+}
+
+format::PrefilteredEnvironment encode_prefiltered(const std::vector<std::vector<glm::dvec3>>& chain,
+                                                  int n, const std::string& name) {
   format::PrefilteredEnvironment out;
   out.mapping = conventions::kOctahedralMappingName;
   out.base_size = static_cast<uint32_t>(n);
@@ -168,7 +172,7 @@ format::PrefilteredEnvironment build_prefiltered(const EnvironmentSource& env,
       for (int c = 0; c < 3; ++c) {
         if (!std::isfinite(v[c])) {
           throw std::invalid_argument(
-              fmt::format("{}: prefiltered radiance {} is not finite", env.name, v[c]));
+              fmt::format("{}: prefiltered radiance {} is not finite", name, v[c]));
         }
         peak = std::max(peak, std::abs(v[c]));
       }
@@ -177,7 +181,7 @@ format::PrefilteredEnvironment build_prefiltered(const EnvironmentSource& env,
   out.scale = static_cast<float>(prefiltered_scale(peak));
   if (!std::isfinite(out.scale)) {
     throw std::invalid_argument(fmt::format(
-        "{}: prefiltered radiance {} is beyond what the archive can scale", env.name, peak));
+        "{}: prefiltered radiance {} is beyond what the archive can scale", name, peak));
   }
   for (const auto& level : chain) {
     for (const glm::dvec3& v : level) {

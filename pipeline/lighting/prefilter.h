@@ -13,6 +13,7 @@
 // Maps coarser than the base (down to 1 x 1) are cut as finely as that rule asks.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -51,5 +52,9 @@ double prefiltered_scale(double peak);
 // with scale = prefiltered_scale(the largest radiance)). Throws for a non-finite value.
 format::PrefilteredEnvironment build_prefiltered(const EnvironmentSource& env,
                                                  const PrefilterOptions& opt = {});
+// The same from a chain already computed by octahedral_mip_chain() (so a caller that also needs
+// the chain, e.g. for the rotation table, filters the map once); `name` names it in errors.
+format::PrefilteredEnvironment encode_prefiltered(const std::vector<std::vector<glm::dvec3>>& chain,
+                                                  int base_size, const std::string& name);
 
 }  // namespace trillium::pipeline
