@@ -6,14 +6,13 @@
 #
 # Steps (each timed; the table at the end gives the error, sizes and times):
 #   1. assets     samples/assets.sh: meshes and maps from the Debian packages
-#   2. sweep      trillium sweep over samples/demo-grid.json: one bake (level 4, 64 kept wavelet
-#                 nodes per texel, 128^2 atlases: the demo preset; the default preset, level 5 /
-#                 128 nodes / 256^2, takes about three minutes to bake on two cores), the light
-#                 archives (rotation table and prefiltered map), the paper's mode (level 1, 80
-#                 coefficients) and the all-frequency mode (sparse level 4, per-pixel lookup)
-#                 rendered headless on the GL device and on the CPU, the Monte Carlo reference,
-#                 the metrics, the baselines (SH PRT, IBL without shadows, Monte Carlo at equal
-#                 time) and the trade-off plots
+#   2. sweep      trillium sweep over samples/demo-grid.json: one bake (the all-frequency preset,
+#                 level 4 with 64 kept wavelet nodes per texel, on 128^2 atlases), the light
+#                 archives (rotation table and prefiltered map), the paper's mode (the same
+#                 visibility projected to level 1: 80 coefficients) and the all-frequency mode
+#                 (sparse level 4, per-pixel lookup) rendered headless on the GL device and on
+#                 the CPU, the Monte Carlo reference, the metrics, the baselines (SH PRT, IBL
+#                 without shadows, Monte Carlo at equal time) and the trade-off plots
 #   3. validate   trillium-validate on the object archive and both light archives, together
 #   4. compare    trillium compare: an error picture per mode
 # Then, with a display (and without --no-window), the player opens on the same archives.
