@@ -50,7 +50,8 @@ step() {
   local log="$out/logs/$name.log" t0 t1
   say "$name: $*"
   t0=$(date +%s.%N)
-  if ! "$@" > "$log" 2> "$log.err"; then
+  # stderr (progress lines) shows on the terminal and stays in the log.
+  if ! "$@" > "$log" 2> >(tee "$log.err" >&2); then
     cat "$log.err" >&2
     echo "demo: step '$name' failed (log: $log, $log.err)" >&2
     exit 1
@@ -61,7 +62,7 @@ step() {
 
 step assets "$root/samples/assets.sh" --trillium "$bin/trillium"
 step sweep "$bin/trillium" sweep "$scene" --grid "$root/samples/demo-grid.json" -o "$out" \
-  --size "${size}x${size}" --reference-spp "$spp" --gl-frames 2 --cpu-frames 2 --json -q
+  --size "${size}x${size}" --reference-spp "$spp" --gl-frames 2 --cpu-frames 2 --json
 # The archives the sweep baked: the demo grid has one bake and two light archives (its cache
 # names them by a hash of their flags, which do not depend on --size or --spp).
 object=("$out"/cache/bake-*.glb)
