@@ -27,7 +27,12 @@ target_link_libraries(trillium_format_draco PUBLIC trillium::basis glm::glm
   PRIVATE trillium::warnings draco::draco_static)
 set_target_properties(trillium_format_draco PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_link_options(trillium_format_draco PRIVATE "LINKER:--exclude-libs,ALL" "LINKER:--no-undefined")
+target_link_options(trillium_format_draco PRIVATE "LINKER:--exclude-libs,ALL")
+# Every symbol resolved inside the library; not under the sanitizers, whose runtime the
+# executable provides.
+if(NOT TRILLIUM_FUZZ)
+  target_link_options(trillium_format_draco PRIVATE "LINKER:--no-undefined")
+endif()
 
 trillium_library(trillium_format_container
   SOURCES
