@@ -124,9 +124,15 @@ image::Image render_runtime(const fs::path& object, const fs::path& light, const
 Outcome bake_light_compare(const TempDir& dir, const fs::path& scene, const std::string& bake_args,
                            const std::string& light_args, int spp) {
   const fs::path obj = dir / "object.glb", light = dir / "light.glb", ref = dir / "reference.exr";
+  // The tolerances here were measured with sparse budgets: without a budget flag, 128 kept nodes
+  // (not the bake's default preset, a dense level-1 projection).
+  const bool budget = bake_args.find("--coeffs") != std::string::npos ||
+                      bake_args.find("--dense") != std::string::npos ||
+                      bake_args.find("--error") != std::string::npos;
+  const std::string args = budget ? bake_args : bake_args + " --coeffs 128";
   for (const std::string& cmd :
        {fmt::format("{} bake {} -o {} -q --threads 2 {}", tool("trillium"), scene.string(),
-                    obj.string(), bake_args),
+                    obj.string(), args),
         fmt::format("{} light {} -o {} -q --threads 2 {}", tool("trillium"), scene.string(),
                     light.string(), light_args),
         fmt::format("{} reference {} -o {} -q --threads 2 --spp {}", tool("trillium"),

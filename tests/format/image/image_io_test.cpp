@@ -189,7 +189,7 @@ TEST_F(ImageFiles, ReadsTheEnvironmentsAndGoldenImagesTheProjectUses) {
     }
     EXPECT_GT(sum, 0.0) << name;
   }
-  const fs::path golden = fs::path(TRILLIUM_SOURCE_DIR) / "../shared/golden";
+  const fs::path golden = fs::path(TRILLIUM_SOURCE_DIR) / "tests/data/golden";
   const Image cycles = read_image(golden / "bunny-forest/cycles.exr");
   EXPECT_EQ(cycles.width, 256);
   EXPECT_EQ(cycles.channels, 4);  // RGBA, A = coverage

@@ -187,7 +187,7 @@ TEST(Transform, ScaleThenXYZEulerThenTranslate) {
 
 TEST_F(SceneFormat, GoldenScenesParseUnchanged) {
   const std::filesystem::path golden =
-      std::filesystem::path(TRILLIUM_SOURCE_DIR) / "../shared/golden";
+      std::filesystem::path(TRILLIUM_SOURCE_DIR) / "tests/data/golden";
   for (const char* name : {"bunny-forest", "sphere-sun"}) {
     const Scene s = load_scene(golden / name / "scene.json");
     ASSERT_EQ(s.meshes.size(), 1u) << name;

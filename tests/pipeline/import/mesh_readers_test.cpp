@@ -109,7 +109,7 @@ TEST_F(Readers, OffErrorsNameTheFaceOrVertex) {
 
 TEST_F(Readers, GoldenBinaryPlyWithNormals) {
   const std::filesystem::path golden =
-      std::filesystem::path(TRILLIUM_SOURCE_DIR) / "../shared/golden";
+      std::filesystem::path(TRILLIUM_SOURCE_DIR) / "tests/data/golden";
   for (const char* name : {"bunny-forest", "sphere-sun"}) {
     const std::filesystem::path f = golden / name / "mesh.ply";
     const auto [nv, nf] = ply_header_counts(f);

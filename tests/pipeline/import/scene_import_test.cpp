@@ -23,7 +23,7 @@ const char* kCubeObj =
 
 TEST_F(SceneImport, GoldenScenesImport) {
   const std::filesystem::path golden =
-      std::filesystem::path(TRILLIUM_SOURCE_DIR) / "../shared/golden";
+      std::filesystem::path(TRILLIUM_SOURCE_DIR) / "tests/data/golden";
   for (const char* name : {"bunny-forest", "sphere-sun"}) {
     const LoadedScene ls = import_scene(scene::load_scene(golden / name / "scene.json"));
     ASSERT_EQ(ls.meshes.size(), 2u) << name;

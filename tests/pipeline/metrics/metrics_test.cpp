@@ -225,7 +225,7 @@ TEST(Compare, GoldenPeakDefinition) {
   // ../shared/golden/README.md states P = 1.0665 (bunny-forest) and 0.8295 (sphere-sun); those
   // are the 99.5th percentiles over every pixel (mask channel R), which this reproduces.
   const std::filesystem::path golden =
-      std::filesystem::path(TRILLIUM_SOURCE_DIR) / "../shared/golden";
+      std::filesystem::path(TRILLIUM_SOURCE_DIR) / "tests/data/golden";
   for (const auto& [name, stated] :
        {std::pair{"bunny-forest", 1.0665}, std::pair{"sphere-sun", 0.8295}}) {
     const image::Image ref = image::read_image(golden / name / "cycles.exr");
