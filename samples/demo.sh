@@ -22,7 +22,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:?usage: samples/demo.sh BUILD_DIR [--out DIR] [--size N] [--spp N] [--no-window]}"
 shift
-out="$root/out/demo" size=160 spp=512 window=1
+out="$root/out/demo" size=128 spp=512 window=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out="$2"; shift 2 ;;
