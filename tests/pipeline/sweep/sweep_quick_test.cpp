@@ -24,27 +24,16 @@
 #include "format/image/image.h"
 #include "pipeline/sweep/tables.h"
 #include "tests/pipeline/sweep/xml_check.h"
+#include "tests/support/run_command.h"
 
 namespace trillium::sweep {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string out;
-};
-
+using Result = testing::CommandResult;
 Result run(const std::string& cmd) {
-  Result r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int s = pclose(p);
-  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-  return r;
+  return testing::run_command(cmd, true);
 }
 
 std::string slurp(const fs::path& p) {
