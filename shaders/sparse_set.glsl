@@ -73,8 +73,13 @@ struct TrilliumCursor {
   uint head[TRILLIUM_SPARSE_BANDS];
 };
 
-void trillium_cursor_init(uint s, uint item, out TrilliumCursor c) {
-  uint bands = trillium_sets[s].header.band_count;
+// The cursor over bands [0, min(band_count, max_bands)) of an item and, with cap > 0, only its
+// first cap nodes in band order (coarse bands whole, then a prefix of the band where the cap
+// falls): the renderer's budgets.
+void trillium_cursor_init_budget(uint s, uint item, uint max_bands, uint cap,
+                                 out TrilliumCursor c) {
+  uint bands = min(trillium_sets[s].header.band_count, max_bands);
+  uint remaining = cap;
   for (int b = 0; b < TRILLIUM_SPARSE_BANDS; ++b) {
     c.npos[b] = 0u;
     c.nend[b] = 0u;
@@ -97,8 +102,17 @@ void trillium_cursor_init(uint s, uint item, out TrilliumCursor c) {
       origin = trillium_sets[s].header.codes_base[b] + 3u * e0;
     }
     c.cdelta[b] = origin - 3u * c.npos[b];
+    if (cap > 0u) {
+      uint take = min(c.nend[b] - c.npos[b], remaining);
+      c.nend[b] = c.npos[b] + take;
+      remaining -= take;
+    }
     if (c.npos[b] < c.nend[b]) c.head[b] = trillium_sets[s].words[c.npos[b]];
   }
+}
+
+void trillium_cursor_init(uint s, uint item, out TrilliumCursor c) {
+  trillium_cursor_init_budget(s, item, 0xffffffffu, 0u, c);
 }
 
 uint trillium_cursor_head(TrilliumCursor c) {

@@ -95,38 +95,7 @@ void trillium_table_coeffs(TrilliumTableBlend t, uint node, out vec3 c0, out vec
 // V's cursor: sparse_set.glsl's, limited to frame.budget.x bands and, with a cap, to the item's
 // first frame.budget.y nodes in band order.
 void trillium_v_cursor_init(uint item, out TrilliumCursor c) {
-  uint bands = min(trillium_sets[TRILLIUM_SET_V].header.band_count, frame.budget.x);
-  uint cap = frame.budget.y;
-  uint remaining = cap;
-  for (int b = 0; b < TRILLIUM_SPARSE_BANDS; ++b) {
-    c.npos[b] = 0u;
-    c.nend[b] = 0u;
-    c.cdelta[b] = 0u;
-    c.head[b] = TRILLIUM_END_OF_LIST;
-    if (uint(b) >= bands) continue;
-    uint ob = trillium_sets[TRILLIUM_SET_V].header.offsets_base[b];
-    uint nb = trillium_sets[TRILLIUM_SET_V].header.nodes_base[b];
-    uint origin;
-    if (ob == TRILLIUM_DENSE_BAND) {
-      uint n = trillium_sets[TRILLIUM_SET_V].header.dense_nodes[b];
-      c.npos[b] = nb;
-      c.nend[b] = nb + n;
-      origin = trillium_sets[TRILLIUM_SET_V].header.codes_base[b] + 3u * item * n;
-    } else {
-      uint e0 = trillium_sets[TRILLIUM_SET_V].words[ob + item];
-      uint e1 = trillium_sets[TRILLIUM_SET_V].words[ob + item + 1u];
-      c.npos[b] = nb + e0;
-      c.nend[b] = nb + e1;
-      origin = trillium_sets[TRILLIUM_SET_V].header.codes_base[b] + 3u * e0;
-    }
-    c.cdelta[b] = origin - 3u * c.npos[b];
-    if (cap > 0u) {
-      uint take = min(c.nend[b] - c.npos[b], remaining);
-      c.nend[b] = c.npos[b] + take;
-      remaining -= take;
-    }
-    if (c.npos[b] < c.nend[b]) c.head[b] = trillium_sets[TRILLIUM_SET_V].words[c.npos[b]];
-  }
+  trillium_cursor_init_budget(TRILLIUM_SET_V, item, frame.budget.x, frame.budget.y, c);
 }
 
 vec3 trillium_node_term_rgb(uint node, vec3 f0, vec3 f1, vec3 f2, vec3 fm, vec3 g, float gm, vec3 h0,
