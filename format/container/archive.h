@@ -24,7 +24,7 @@ namespace trillium::format {
 
 inline constexpr const char* kExtensionName = "TRILLIUM_prt_relighting";
 inline constexpr int kFormatMajor = 1;
-inline constexpr int kFormatMinor = 1;  // 1.1: prefiltered.scale
+inline constexpr int kFormatMinor = 2;  // 1.1: prefiltered.scale; 1.2: lobe albedo
 
 // Names the basis a coefficient refers to; object and light archives must agree on all of it.
 struct BasisId {
@@ -88,6 +88,10 @@ struct BrdfLobe {
   double roughness = 0.0;  // perceptual roughness the lobe was projected at (0 if none)
   ViewGrid views;
   CoefficientSet slices;  // item = slice
+  // Directional albedo E(theta_k) at theta_k = 90 k / (m - 1) degrees, m = albedo.size() (since
+  // 1.2; empty: unknown, the slices are blended as they are). The runtime scales the blend of
+  // slices to E at the view: format/conventions/view_grid.h, energy correction.
+  std::vector<float> albedo;
   bool operator==(const BrdfLobe&) const = default;
 };
 

@@ -1034,6 +1034,26 @@ void ArchiveParser::cross_check(Diagnostics& diag) {
       info.lobe.roughness = l.value("roughness", 0.0);
       info.lobe.views.kind = l["views"]["kind"].get<std::string>();
       info.lobe.views.resolution = l["views"].value("resolution", 1u);
+      if (const json* albedo = member(l, "albedo")) {
+        // The schema asks for 2..1024 numbers >= 0; a float32 must also hold each one.
+        const std::string aptr = info.pointer + "/albedo";
+        if (info.lobe.views.kind == "constant") {
+          diag.report("TRL_DATA_LOBE_ALBEDO", aptr,
+                      "a constant lobe has one slice and no view to correct: albedo is for "
+                      "view grids");
+        }
+        for (size_t k = 0; k < albedo->size(); ++k) {
+          const double a = (*albedo)[k].get<double>();
+          const float f = static_cast<float>(a);
+          if (!(std::isfinite(f) && f >= 0.0f)) {
+            diag.report("TRL_DATA_LOBE_ALBEDO", json_pointer(aptr, k),
+                        "albedo " + json(a).dump() + " is not a finite float32 >= 0");
+            info.lobe.albedo.clear();
+            break;
+          }
+          info.lobe.albedo.push_back(f);
+        }
+      }
       info.set = l["slices"].get<int64_t>();
       if (!set_ref(info.set, info.pointer + "/slices", SetOwner::kLobe, i)) {
         info.set = -1;

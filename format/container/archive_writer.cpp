@@ -338,8 +338,11 @@ void build_object(const ObjectArchive& a, const WriteOptions& o, Document& doc) 
     json views = {{"kind", l.views.kind}};
     if (l.views.resolution != 1 || l.views.kind != "constant")
       views["resolution"] = l.views.resolution;
-    lobes.push_back(
-        {{"kind", l.kind}, {"roughness", l.roughness}, {"views", views}, {"slices", sets.size()}});
+    json lj = {
+        {"kind", l.kind}, {"roughness", l.roughness}, {"views", views}, {"slices", sets.size()}};
+    if (!l.albedo.empty())
+      lj["albedo"] = vec_json(l.albedo.data(), static_cast<int>(l.albedo.size()));
+    lobes.push_back(std::move(lj));
     sets.push_back({&l.slices, "lobes"});
   }
   ext["coefficientSets"] = add_sets(sets, doc.bin);

@@ -10,6 +10,18 @@
 // is blending BRDFs). Views below the horizon (possible with shading normals) are first lifted to
 // it; slices at the horizon itself are projected at a grazing angle of 89.9 degrees (the
 // lifted view), where every BRDF of pipeline/brdf is finite.
+//
+// Energy correction (since format 1.2). A bilinear blend of slices has the blend of the slices'
+// energies, which is not the lobe's energy at the view in between: a rough GGX metal's directional
+// albedo climbs from 0.38 at 45 degrees to 0.99 at the horizon, and at n = 4 the blend of a
+// 26.6-degree slice with three horizon slices is 46% too bright at 45 degrees. A view-dependent
+// lobe may carry its directional albedo E(theta) = integral of P(w; w_o) cos(theta) dw sampled at
+// theta_k = 90 k / (m - 1) degrees (k = 0..m-1, the last one evaluated at 89.9 degrees like the
+// horizon slices); the shading then scales the blend by
+//   E(theta_view) / sum_j beta_j E_j,   E_j = the energy of slice j (its root coefficients),
+// so the blended lobe has the right energy at every view: exact in a white furnace at any n,
+// and the same interpolation at the nodes (where the factor is 1 to the projection's accuracy).
+// E(theta_view) is linear in theta between samples; views below the horizon count as 90 degrees.
 #pragma once
 
 #include <algorithm>
@@ -76,6 +88,33 @@ inline SliceWeights slice_weights(const glm::dvec3& view, uint32_t n) {
   s.slice = {j0 * n + i0, j0 * n + i0 + 1, (j0 + 1) * n + i0, (j0 + 1) * n + i0 + 1};
   s.weight = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
   return s;
+}
+
+// The view angle (degrees from the normal) of albedo sample k of m: 90 k / (m - 1), the horizon
+// sample tilted to 89.9 degrees.
+inline double albedo_sample_angle_deg(uint32_t k, uint32_t m) {
+  if (m < 2) return 0.0;
+  return std::min(90.0 * double(k) / double(m - 1), kMaxViewAngleDeg);
+}
+
+// E(theta) of a view from m albedo samples, linear in theta between them.
+inline double albedo_at(const float* albedo, uint32_t m, const glm::dvec3& view) {
+  if (m == 0) return 0.0;
+  if (m == 1) return albedo[0];
+  const double z = std::clamp(view.z / glm::length(view), 0.0, 1.0);
+  const double t = std::acos(z) / (3.14159265358979323846 / 2) * double(m - 1);
+  const uint32_t k = std::min<uint32_t>(static_cast<uint32_t>(t), m - 2);
+  const double f = std::clamp(t - double(k), 0.0, 1.0);
+  return (1 - f) * albedo[k] + f * albedo[k + 1];
+}
+
+// The factor that gives a slice blend the lobe's energy at the view: E(view) / sum_j w_j E_j
+// (slice_energy[j] by slice index); 1 when the blend has no energy to scale.
+inline double energy_correction(const float* albedo, uint32_t m, const float* slice_energy,
+                                const SliceWeights& s, const glm::dvec3& view) {
+  double blended = 0;
+  for (int q = 0; q < 4; ++q) blended += s.weight[q] * slice_energy[s.slice[q]];
+  return blended > 0 ? albedo_at(albedo, m, view) / blended : 1.0;
 }
 
 }  // namespace trillium::conventions

@@ -12,6 +12,8 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <glm/gtc/packing.hpp>
+#include <glm/mat2x2.hpp>
+#include <glm/matrix.hpp>
 
 #include "format/basis/haar_basis.h"
 #include "format/conventions/view_grid.h"
@@ -91,12 +93,33 @@ format::WeightTexture make_weights(const parameterize::Atlas& atlas,
   const bool has_uv = !m.uvs.empty();
   for (const auto& s : atlas.samples) {
     glm::dvec2 uv(0.0);
+    // d uv / d atlas texel of the sample's face (affine on the face, extended over the texel).
+    glm::dmat2 j(0.0);
     if (has_uv) {
       const glm::uvec3 t = m.triangles[s.face];
       uv = glm::dvec2(s.barycentric.x * m.uvs[t.x] + s.barycentric.y * m.uvs[t.y] +
                       s.barycentric.z * m.uvs[t.z]);
+      const glm::dvec2 size(atlas.width, atlas.height);
+      const glm::dvec2 p0 = glm::dvec2(atlas.atlas_uv[t.x]) * size;
+      const glm::dmat2 a(glm::dvec2(atlas.atlas_uv[t.y]) * size - p0,
+                         glm::dvec2(atlas.atlas_uv[t.z]) * size - p0);
+      const glm::dmat2 u(glm::dvec2(m.uvs[t.y] - m.uvs[t.x]), glm::dvec2(m.uvs[t.z] - m.uvs[t.x]));
+      const double det = glm::determinant(a);
+      if (std::isfinite(det) && std::abs(det) > 1e-12) j = u * glm::inverse(a);
     }
-    const std::vector<glm::vec3> wk = texel_weights(material, plan, uv, has_uv);
+    // The texel's weights are the mean over its footprint (4 x 4 stratified points): B is linear
+    // in the weights, so this is the box-filtered texture, where one point at the centre would
+    // alias detail finer than a texel (thin metal grout between tiles) into wrong means.
+    std::vector<glm::vec3> wk(w.lobe_count, glm::vec3(0.0f));
+    constexpr int kSide = 4;
+    const int side = has_uv ? kSide : 1;
+    for (int sy = 0; sy < side; ++sy) {
+      for (int sx = 0; sx < side; ++sx) {
+        const glm::dvec2 d((sx + 0.5) / side - 0.5, (sy + 0.5) / side - 0.5);
+        const std::vector<glm::vec3> p = texel_weights(material, plan, uv + j * d, has_uv);
+        for (uint32_t k = 0; k < w.lobe_count; ++k) wk[k] += p[k] / float(side * side);
+      }
+    }
     for (uint32_t k = 0; k < w.lobe_count; ++k) {
       uint16_t* px = &w.texels[(size_t(k) * texels + s.texel) * 4];
       for (int c = 0; c < 3; ++c) px[c] = glm::packHalf1x16(wk[k][c]);
@@ -178,7 +201,7 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
             energy[i] = b.energy;
             dropped[i] = b.dropped_energy;
             rays[i] = counters.rays;
-        unoccluded[i] = counters.blocked == 0;
+            unoccluded[i] = counters.blocked == 0;
             progress.advance();
           }
         });
@@ -213,8 +236,10 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
     }
     // What an uncovered texel would cost if stored like the average covered one.
     const uint64_t uncovered = uint64_t(vt.width) * vt.height - items.size();
-    uint64_t set_bytes = vt.coefficients.roots.size() + vt.coefficients.root_scales.size() * 4 + vt.coefficients.scales.size() * 4;
-    for (const auto& b : vt.coefficients.bands) set_bytes += b.offsets.size() * 4 + b.nodes.size() * 4 + b.codes.size();
+    uint64_t set_bytes = vt.coefficients.roots.size() + vt.coefficients.root_scales.size() * 4 +
+                         vt.coefficients.scales.size() * 4;
+    for (const auto& b : vt.coefficients.bands)
+      set_bytes += b.offsets.size() * 4 + b.nodes.size() * 4 + b.codes.size();
     rep.uncovered_texels += uncovered;
     if (!items.empty()) rep.bytes_saved_uncovered += uncovered * set_bytes / items.size();
     archive.visibility.push_back(std::move(vt));
@@ -226,9 +251,12 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
   rep.visibility_truncation_error = sum_energy > 0 ? std::sqrt(sum_dropped / sum_energy) : 0;
   rep.visibility_error = sum_energy > 0 ? std::sqrt((sum_dropped + sum_quant) / sum_energy) : 0;
   rep.mean_kept_nodes = rep.texels_baked ? kept / double(rep.texels_baked) : 0;
-  rep.mean_kept_nodes_unoccluded = rep.unoccluded_texels ? kept_open / double(rep.unoccluded_texels) : 0;
+  rep.mean_kept_nodes_unoccluded =
+      rep.unoccluded_texels ? kept_open / double(rep.unoccluded_texels) : 0;
   rep.mean_kept_nodes_occluded =
-      rep.texels_baked > rep.unoccluded_texels ? (kept - kept_open) / double(rep.texels_baked - rep.unoccluded_texels) : 0;
+      rep.texels_baked > rep.unoccluded_texels
+          ? (kept - kept_open) / double(rep.texels_baked - rep.unoccluded_texels)
+          : 0;
 
   // BRDF lobes: every (lobe, view slice) projected independently.
   t0 = Clock::now();
@@ -264,6 +292,26 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
     });
     check_interrupt();
   }
+  // Directional albedo of each view-dependent lobe (format 1.2): the runtime scales every slice
+  // blend to it, so the grid's interpolation does not change a lobe's energy.
+  std::vector<std::vector<float>> albedo(plans.lobes.size());
+  {
+    std::vector<std::pair<size_t, uint32_t>> samples;
+    for (size_t k = 0; k < plans.lobes.size(); ++k) {
+      if (!plans.lobes[k].view_dependent()) continue;
+      albedo[k].resize(kAlbedoSamples);
+      for (uint32_t i = 0; i < kAlbedoSamples; ++i) samples.push_back({k, i});
+    }
+    Progress progress(fmt::format("brdf: albedo of {} lobes", samples.size() / kAlbedoSamples),
+                      samples.size());
+    tbb::parallel_for(size_t(0), samples.size(), [&](size_t j) {
+      check_interrupt();
+      const auto [k, i] = samples[j];
+      albedo[k][i] = static_cast<float>(albedo_sample(plans.lobes[k], i));
+      progress.advance();
+    });
+    check_interrupt();
+  }
   size_t at = 0;
   for (size_t k = 0; k < plans.lobes.size(); ++k) {
     format::BrdfLobe lobe;
@@ -272,6 +320,7 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
     if (plans.lobes[k].view_dependent()) {
       lobe.views.kind = "octahedral-hemisphere";
       lobe.views.resolution = s.view_resolution;
+      lobe.albedo = std::move(albedo[k]);
     }
     lobe.slices = format::encode_set(stored, std::span(slices.data() + at, slice_counts[k]),
                                      s.encoding, bands, dense);
@@ -300,7 +349,8 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
     };
     if (!plan.spatially_varying) {
       // A weight texture would hold 4 half floats per texel and lobe.
-      rep.bytes_saved_uniform_materials += uint64_t(atlases[a].width) * atlases[a].height * plan.lobes.size() * 8;
+      rep.bytes_saved_uniform_materials +=
+          uint64_t(atlases[a].width) * atlases[a].height * plan.lobes.size() * 8;
       if (uniform_record[mi] < 0) {
         uniform_record[mi] = static_cast<int>(archive.materials.size());
         archive.materials.push_back(record());

@@ -3,7 +3,8 @@
 //   import (pipeline/import) -> subdivide (pipeline/subdivide) -> atlases (pipeline/parameterize)
 //   -> per texel: visibility leaf means (pipeline/visibility) -> budget (pipeline/quantize)
 //   -> per material: lobes and weights (material_plan.h), each lobe's view slices
-//      (pipeline/slices) -> budget -> the archive.
+//      (pipeline/slices) -> budget, and each view-dependent lobe's albedo samples (the runtime's
+//      energy correction, format/conventions/view_grid.h) -> the archive.
 //
 // Texels are independent, so they run in parallel (oneTBB) into fixed slots: the archive's bytes
 // depend only on the scene and BakeSettings::to_json(), never on the thread count. With

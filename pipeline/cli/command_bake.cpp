@@ -199,7 +199,9 @@ void register_bake(CLI::App& app) {
   cmd->add_option("--bands", a->bands, "Band depth edges, comma separated (default 0,2,4,..,L)");
   cmd->add_option("--brdf-error", a->brdf_error, "Relative L2 error target of each BRDF slice")
       ->capture_default_str();
-  cmd->add_option("--views", a->views, "View slices per side for view-dependent lobes")
+  cmd->add_option("--views", a->views,
+                  "View slices per side for view-dependent lobes (n x n over the hemisphere; "
+                  "an odd n has one at the normal, n = 2 horizon ones only)")
       ->check(CLI::Range(2, 32))
       ->capture_default_str();
   cmd->add_flag("--no-lossless", a->no_lossless, "Skip the zstd stage");

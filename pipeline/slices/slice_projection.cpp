@@ -4,6 +4,7 @@
 
 #include "format/basis/geodesic_tree.h"
 #include "format/basis/projection.h"
+#include "format/conventions/view_grid.h"
 
 namespace trillium::pipeline {
 namespace {
@@ -79,6 +80,12 @@ double directional_albedo(const LobeModel& lobe, const glm::dvec3& wo, int n) {
     }
   }
   return sum / (double(n) * n);
+}
+
+double albedo_sample(const LobeModel& lobe, uint32_t k, uint32_t m, int n) {
+  // The view in the x-z plane: every lobe of LobeModel is isotropic about the normal.
+  const double t = conventions::albedo_sample_angle_deg(k, m) * 3.14159265358979323846 / 180.0;
+  return directional_albedo(lobe, glm::dvec3(std::sin(t), 0.0, std::cos(t)), n);
 }
 
 }  // namespace trillium::pipeline

@@ -14,6 +14,7 @@
 // sum_t a_t mean_t is its directional albedo (tested to 1% at roughness 0.02).
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -34,5 +35,12 @@ std::vector<double> project_slice(const LobeModel& lobe, const glm::dvec3& wo, i
 // Directional albedo integral of P(wo, w) cos over the hemisphere by importance sampling with
 // n x n strata (the yardstick for the energy tests and reports).
 double directional_albedo(const LobeModel& lobe, const glm::dvec3& wo, int n = 1024);
+
+// The albedo samples an archive's view-dependent lobe carries (format 1.2, brdfLobe.albedo):
+// directional_albedo at the m angles of conventions::albedo_sample_angle_deg, with n x n strata
+// each (the default n = 256 is within 6e-4 of 2048^2 strata for the metallic-roughness lobes at
+// roughness 0.01 to 1: 3e-5 for sharp lobes, the worst at roughness 0.3; tested to 1e-3).
+inline constexpr uint32_t kAlbedoSamples = 91;  // one per degree
+double albedo_sample(const LobeModel& lobe, uint32_t k, uint32_t m = kAlbedoSamples, int n = 256);
 
 }  // namespace trillium::pipeline

@@ -115,6 +115,24 @@ vec2 hemi_oct_coords(vec3 w) {
           std::clamp((x + y + 1.0f) / 2.0f, 0.0f, 1.0f)};
 }
 
+// E(theta_view) / sum_j beta_j E_j for a lobe record with albedo samples, else 1
+// (format/conventions/view_grid.h energy correction; render_surface.glsl, same order of sums).
+float energy_correction(const KernelData& k, const uvec4& lobe, const uint32_t slice[4],
+                        const float beta[4], const vec3& view) {
+  const uint32_t m = lobe.w;
+  if (m < 2u) return 1.0f;
+  float blended = 0.0f;
+  for (int j = 0; j < 4; ++j) blended = blended + beta[j] * bits_float(k.words[lobe.z + slice[j]]);
+  if (!(blended > 0.0f)) return 1.0f;
+  const uint32_t at = lobe.z + lobe.y * lobe.y;
+  const float z = std::clamp(view.z / glm::length(view), 0.0f, 1.0f);
+  const float t = std::acos(z) * (2.0f / 3.14159265f) * float(m - 1u);
+  const uint32_t i = std::min(static_cast<uint32_t>(t), m - 2u);
+  const float f = std::clamp(t - float(i), 0.0f, 1.0f);
+  const float e = (1.0f - f) * bits_float(k.words[at + i]) + f * bits_float(k.words[at + i + 1u]);
+  return e / blended;
+}
+
 // ---- The lighting of the sample.
 
 vec3 rotate(const glm::mat3& r, const vec3& c) {
@@ -425,10 +443,11 @@ RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s) {
     const uint32_t slice[4] = {j0 * res + i0, j0 * res + i0 + 1u, (j0 + 1u) * res + i0,
                                (j0 + 1u) * res + i0 + 1u};
     const float beta[4] = {(1.0f - fx) * (1.0f - fy), fx * (1.0f - fy), (1.0f - fx) * fy, fx * fy};
+    const float c = energy_correction(k, lobe, slice, beta, s.view);
     for (int j = 0; j < 4; ++j) {
       if (beta[j] == 0.0f) continue;
       r.item[r.count] = lobe.x + slice[j];
-      r.weight[r.count++] = w * beta[j];
+      r.weight[r.count++] = w * (beta[j] * c);
     }
   }
   return r;

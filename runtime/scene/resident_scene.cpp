@@ -9,6 +9,7 @@
 
 #include <fmt/core.h>
 
+#include "format/basis/geodesic_tree.h"
 #include "format/basis/haar_basis.h"
 #include "format/basis/tree_shape.h"
 #include "format/container/half_float.h"
@@ -268,7 +269,25 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
     }
     d.first_item = static_cast<uint32_t>(rho.size());
     for (uint32_t i = 0; i < lobe.slices.item_count; ++i) rho.push_back(lobe.slices.decode(i));
-    lobe_records.push_back({d.first_item, d.view_resolution, 0u, 0u});
+    if (d.view_resolution > 1 && !lobe.albedo.empty()) {
+      if (lobe.albedo.size() < 2) {
+        throw SceneError(
+            fmt::format("{}: {} albedo sample (at least 2)", where, lobe.albedo.size()));
+      }
+      d.albedo = lobe.albedo;
+      // A slice's energy is its integral: sum over the 20 roots of c_r sqrt(a_r) (haar_basis.h).
+      const basis::GeodesicTree& tree = basis::GeodesicTree::at_level(0);
+      for (uint32_t i = 0; i < lobe.slices.item_count; ++i) {
+        double e = 0;
+        for (int r = 0; r < basis::kRootCount; ++r) {
+          e += double(rho[d.first_item + i].roots[size_t(r)]) *
+               std::sqrt(tree.area(tree.shape().root_id(r)));
+        }
+        d.slice_energy.push_back(static_cast<float>(e));
+      }
+    }
+    lobe_records.push_back(
+        {d.first_item, d.view_resolution, 0u, static_cast<uint32_t>(d.albedo.size())});
     s.lobes.push_back(std::move(d));
   }
 
@@ -384,6 +403,12 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
       for (const auto& d : rho[i].details) {
         for (float c : d) words.push_back(float_bits(c));
       }
+    }
+    for (size_t k = 0; k < s.lobes.size(); ++k) {
+      if (s.lobes[k].albedo.empty()) continue;
+      lobe_records[k].z = static_cast<uint32_t>(words.size());
+      for (float e : s.lobes[k].slice_energy) words.push_back(float_bits(e));
+      for (float a : s.lobes[k].albedo) words.push_back(float_bits(a));
     }
   }
   // Records, table by table.

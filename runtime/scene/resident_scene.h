@@ -81,6 +81,10 @@ struct LobeData {
   double roughness = 0.0;
   uint32_t view_resolution = 1;  // 1: constant (one slice)
   uint32_t first_item = 0;       // rho items of its slices
+  // Energy correction (format/conventions/view_grid.h): the archive's albedo samples (empty:
+  // none, the blend is used as it is) and each slice's energy sum_r c_r sqrt(a_r).
+  std::vector<float> albedo;
+  std::vector<float> slice_energy;
   uint32_t slice_count() const { return view_resolution * view_resolution; }
 };
 

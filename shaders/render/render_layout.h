@@ -15,9 +15,11 @@
 //                   flags: bit 0 has uv0, bit 1 has tangents
 //   material m      (first material-lobe record, lobe count, weight texture or NONE, 0)
 //   material lobe   (lobe index, r, g, b): the constant weight (used without a weight texture)
-//   lobe k          (first rho item, view grid resolution (1: constant), paper slice word base,
-//                    0); the lobe's slices are rho items first .. first + res^2 - 1
-//                    (slice j * res + i, format/conventions/view_grid.h)
+//   lobe k          (first rho item, view grid resolution (1: constant), energy word base,
+//                    albedo sample count m (0: blend uncorrected)); the lobe's slices are rho
+//                    items first .. first + res^2 - 1 (slice j * res + i,
+//                    format/conventions/view_grid.h); at the energy word base res^2 slice
+//                    energies then m albedo samples, float bits (view_grid.h energy correction)
 //   atlas t         (width, height, item-map word base, paper V word base)
 //   weight texture  (width, height, lobe count, word base): per texel and lobe 2 words of packed
 //                   half floats (r | g << 16, b | a << 16), lobe-major as format's WeightTexture
@@ -88,8 +90,10 @@ using uvec4 = glm::uvec4;
 #define TRILLIUM_GRID_HOPF_ICOSA 1
 
 // Per-pixel limits: texels blended (bilinear: 4), rho streams (lobes x slices with a weight).
+// 40 streams: the bake's largest material, a textured metallic-roughness one with three sampled
+// roughnesses (1 + 3 x 3 view-dependent lobes, 4 slices each; pipeline/bake/material_plan.h).
 #define TRILLIUM_MAX_TEXELS 4
-#define TRILLIUM_MAX_RHO_STREAMS 16
+#define TRILLIUM_MAX_RHO_STREAMS 40
 // Rotation samples a table lookup blends (RotationWeights: 8).
 #define TRILLIUM_MAX_ROTATION_SAMPLES 8
 

@@ -4,9 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
+#include "format/image/image.h"
+#include "runtime/scene/resident_scene.h"
 #include "tests/extremes/harness.h"
 
 namespace trillium::extremes {
@@ -22,8 +26,8 @@ std::string metal(double roughness) {
 // A metal quad of the given roughness under a constant environment of 1, seen at 45 degrees:
 // the answer is the GGX lobe's directional albedo (1 for the mirror, < 1 for roughness 1: GGX
 // without multiple scattering loses energy).
-Outcome metal_quad(const std::string& name, double roughness, const std::string& camera,
-                   int level) {
+Outcome metal_quad(const std::string& name, double roughness, const std::string& camera, int level,
+                   int spp = 64) {
   TempDir dir(name);
   write_text(dir / "quad.obj", quad_obj(1.0));
   SceneSpec s;
@@ -33,7 +37,7 @@ Outcome metal_quad(const std::string& name, double roughness, const std::string&
   write_scene(dir / "scene.json", s);
   return bake_light_compare(dir, dir / "scene.json",
                             fmt::format("--level {} --atlas-res 8 --views 4", level),
-                            fmt::format("--level {}", level), 64);
+                            fmt::format("--level {}", level), spp);
 }
 
 TEST(ExtremeScenes, Roughness001IsAFiniteMirror) {
@@ -53,22 +57,21 @@ TEST(ExtremeScenes, Roughness001IsAFiniteMirror) {
 TEST(ExtremeScenes, Roughness1) {
   const Outcome o = metal_quad("rough1", 1.0, R"({"position": [0, 2, 2], "target": [0, 0, 0],
       "fov_y_deg": 30})",
-                               4);
+                               4, 2048);
   ASSERT_TRUE(all_finite(o.runtime));
   std::cout << "roughness 1: " << describe(o.report) << "\n";
   // The reference against an independent value: GGX alpha = 1, height-correlated Smith, F0 = 1,
   // directional albedo at 45 degrees = 0.3768 (400 x 400 midpoint quadrature over the
-  // hemisphere, outside this code base). Tolerance 2 % (64 spp noise and the 30 degree field).
+  // hemisphere, outside this code base). Tolerance 2 % (the 30 degree field and edge pixels).
   EXPECT_NEAR(covered_mean(o.reference), 0.3768, 0.02 * 0.3768);
-  // KNOWN BUG (issue 7 report): the runtime gives 0.552, 1.46 x the answer, at roughness 1
-  // while roughness 0.5 (the grazing test) and 0.01 agree to 0.5 %. Not fixed here: the cause is
-  // in the slice projection or lobe split of rough metals and needs its own investigation. The
-  // comparison that should hold is kept, and reported as a skip until it does.
-  if (std::abs(o.report.mean_ratio - 1.0) > 0.02) {
-    GTEST_SKIP() << "known bug: roughness-1 metal runtime/reference = " << o.report.mean_ratio
-                 << " (" << describe(o.report) << ")";
-  }
-  EXPECT_LT(o.report.relmse, 1e-3) << describe(o.report);
+  // The view grid here is 4 x 4: three of the four slices around a 45-degree view are horizon
+  // slices, whose albedo (0.99) is far from the 0.38 at 45 degrees. Without the lobes' energy
+  // correction (format 1.2, conventions/view_grid.h) this rendered 1.46 x the reference; with
+  // it, 0.99 x. Tolerance 1.5 % on the mean: the correction makes the energy exact at every
+  // view, what is left is the reference's noise and the quad's edge pixels. Relative MSE below
+  // 2e-3: the 2048 spp reference's own noise is about 5e-4 of it (1.5e-2 at 64 spp).
+  EXPECT_NEAR(o.report.mean_ratio, 1.0, 0.015) << describe(o.report);
+  EXPECT_LT(o.report.relmse, 2e-3) << describe(o.report);
 }
 
 TEST(ExtremeScenes, GrazingViewAt89point9Degrees) {
@@ -81,7 +84,59 @@ TEST(ExtremeScenes, GrazingViewAt89point9Degrees) {
   ASSERT_TRUE(all_finite(o.runtime));
   std::cout << "grazing 89.9: " << describe(o.report) << "\n";
   EXPECT_GT(o.report.pixels, 200u);
-  EXPECT_NEAR(o.report.mean_ratio, 1.0, 0.05) << describe(o.report);
+  // Measured: mean ratio 1.016, relative MSE 0.048 (the 32-texel atlas across a 16 m floor
+  // blurs the checker, the error is at its edges). Point-sampled weights gave 0.948: the texel
+  // weights are now the mean over the texel (object_bake.cpp make_weights), which keeps the thin
+  // metal grout. Tolerances 3 % on the mean and 0.1 relative MSE.
+  EXPECT_NEAR(o.report.mean_ratio, 1.0, 0.03) << describe(o.report);
+  EXPECT_LT(o.report.relmse, 0.1) << describe(o.report);
+}
+
+// The generated textured floor (`trillium generate textured-floor`): base colour, metallic and
+// roughness from textures become 10 lobes (the diffuse one and three per sampled roughness),
+// 40 view slices blended per pixel, the most a bake writes (render_layout.h); the runtime took
+// at most 16 before, so the sample scene with this floor (tiles-city) did not load. Both
+// renderers must load it and agree, and the image must be near the reference.
+TEST(ExtremeScenes, TexturedFloorOfTenLobesRendersOnCpuAndGl) {
+  TempDir dir("textured-floor");
+  ASSERT_EQ(run(fmt::format("{} generate textured-floor -o {} -q --size 32 --texture-size 64 "
+                            "--env-size 256",
+                            tool("trillium"), dir.path().string()))
+                .rc,
+            0);
+  // Under a constant environment (the generated sky's sun would need level 5 and the checker a
+  // finer atlas to be compared pixel by pixel), the picture is each texel's lobe energies.
+  {
+    std::ifstream in(dir / "scene.json");
+    nlohmann::json j = nlohmann::json::parse(in);
+    j["environment"] = {{"constant", {1, 1, 1}}};
+    write_text(dir / "scene.json", j.dump(2));
+  }
+  const Outcome o = bake_light_compare(dir, dir / "scene.json",
+                                       "--level 3 --atlas-res 32 --views 4", "--level 3", 256);
+  const runtime::ResidentScene rs =
+      runtime::load_resident_scene((dir / "object.glb").string(), {(dir / "light.glb").string()});
+  size_t most = 0;
+  for (const runtime::LobeData& l : rs.lobes) most += l.kind.rfind("mr-", 0) == 0 ? 1 : 0;
+  EXPECT_GE(most, 10u);
+  ASSERT_TRUE(all_finite(o.runtime));
+  std::cout << "textured floor: " << describe(o.report) << "\n";
+  // Measured: mean ratio 1.016, relative MSE 0.048 (the 32-texel atlas across a 16 m floor
+  // blurs the checker, the error is at its edges). Point-sampled weights gave 0.948: the texel
+  // weights are now the mean over the texel (object_bake.cpp make_weights), which keeps the thin
+  // metal grout. Tolerances 3 % on the mean and 0.1 relative MSE.
+  EXPECT_NEAR(o.report.mean_ratio, 1.0, 0.03) << describe(o.report);
+  EXPECT_LT(o.report.relmse, 0.1) << describe(o.report);
+  // The GL player on the same files: the CPU evaluator's image (parity floor).
+  const fs::path gl = dir / "gl.exr";
+  const Result r =
+      run(fmt::format("{} {} --light {} --scene {} --headless -q --background black "
+                      "--out {}",
+                      tool("trillium-player"), (dir / "object.glb").string(),
+                      (dir / "light.glb").string(), (dir / "scene.json").string(), gl.string()));
+  ASSERT_EQ(r.rc, 0) << r.output;
+  const metrics::Report p = metrics::compare(image::read_image(gl), o.runtime);
+  EXPECT_LT(p.relmse, 1e-6) << describe(p);
 }
 
 // A box of 0.5 m on a 4 m quad, Lambert 1, under a constant 1: ambient occlusion with contact

@@ -212,6 +212,7 @@ format::ObjectArchive synthetic_object(const SyntheticOptions& o) {
       }
     }
     spec.slices = format::encode_set(o.level, slices, Encoding::kFloat32, edges, false);
+    spec.albedo = {0.95f, 0.94f, 0.9f, 0.85f, 0.9f, 1.0f};  // every 18 degrees (format 1.2)
     a.lobes.push_back(std::move(spec));
   }
   format::Material m0;

@@ -247,6 +247,15 @@ std::vector<Variant> damaged_corpus(const SyntheticOptions& base) {
        [](json& j) { j["meshes"][0]["primitives"][0]["extensions"][kExt]["visibility"] = 99; });
   edit("view grid slices differ from the set", "TRL_COUNT_MISMATCH",
        [](json& j) { j["extensions"][kExt]["lobes"][1]["views"]["resolution"] = 5; });
+  edit("albedo on a constant lobe", "TRL_DATA_LOBE_ALBEDO", [](json& j) {
+    j["extensions"][kExt]["lobes"][0]["albedo"] = {0.5, 0.5};
+  });
+  edit("albedo beyond float32", "TRL_DATA_LOBE_ALBEDO",
+       [](json& j) { j["extensions"][kExt]["lobes"][1]["albedo"][3] = 1e39; });
+  edit("negative albedo", "TRL_SCHEMA_VALUE_RANGE",
+       [](json& j) { j["extensions"][kExt]["lobes"][1]["albedo"][0] = -0.1; });
+  edit("albedo of one sample", "TRL_SCHEMA_ARRAY_LENGTH",
+       [](json& j) { j["extensions"][kExt]["lobes"][1]["albedo"] = {0.5}; });
   edit("wrong checksum", "TRL_CHECKSUM_MISMATCH",
        [](json& j) { j["bufferViews"][5]["extensions"][kExt]["checksum"] = "00000000deadbeef"; });
   edit("checksum removed", "TRL_CHECKSUM_MISSING",

@@ -15,6 +15,7 @@
 //   determinism       1 thread and all threads give the same bytes
 #include <cmath>
 #include <functional>
+#include <iostream>
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -23,6 +24,7 @@
 #include "format/basis/haar_basis.h"
 #include "format/conventions/environment_mapping.h"
 #include "format/conventions/octahedral_map.h"
+#include "format/conventions/view_grid.h"
 #include "runtime/cpu/evaluator.h"
 #include "runtime/cpu/shading_kernel.h"
 #include "runtime/scene/render_frame.h"
@@ -298,6 +300,47 @@ TEST(Evaluator, PaperModeEqualsTheDenseScalingProduct) {
     }
     EXPECT_GT(checked, 10);
   }
+}
+
+// The energy correction (format/conventions/view_grid.h): the blend of a lobe's slices has,
+// whatever the view, the lobe's weight times its albedo at the view (the sphere's constant
+// Phong weight 0.25), where the bare bilinear blend has the blend of the slice energies.
+TEST(Evaluator, SliceBlendHasTheLobesAlbedoAtTheView) {
+  Fixture& fx = fixture();
+  ShadingOptions o;
+  const gpu::RenderFrame f = runtime::make_render_frame(fx.scene, o, small_spec());
+  const KernelData k = kernel(fx.scene, fx.basis, f, o);
+  const IdBuffer ids = rasterize(fx.scene.vertices, fx.scene.triangles, f, near_plane(fx.scene));
+  const runtime::LobeData& phong = fx.scene.lobes.at(1);
+  ASSERT_EQ(phong.albedo.size(), 19u);
+  ASSERT_EQ(phong.slice_energy.size(), phong.slice_count());
+  int checked = 0;
+  double corrected = 0;
+  for (int y = 0; y < ids.height; y += 2) {
+    for (int x = 0; x < ids.width; x += 2) {
+      const uint32_t id = ids.at(x, y);
+      if (id == 0) continue;
+      const SurfaceSample s = surface_sample(k, id - 1, camera_ray(f, x + 0.5f, y + 0.5f));
+      if (s.material != 0) continue;  // the sphere: constant weights
+      const RhoBlend rb = rho_blend(k, s);
+      double got = 0, bare = 0;
+      for (int j = 0; j < rb.count; ++j) {
+        if (rb.item[j] < phong.first_item) continue;
+        got += double(rb.weight[j].x) * phong.slice_energy[rb.item[j] - phong.first_item];
+      }
+      const conventions::SliceWeights sw = conventions::slice_weights(glm::dvec3(s.view), 3);
+      for (int q = 0; q < 4; ++q) bare += 0.25 * sw.weight[q] * phong.slice_energy[sw.slice[q]];
+      const double want =
+          0.25 * conventions::albedo_at(phong.albedo.data(), 19, glm::dvec3(s.view));
+      EXPECT_NEAR(got, want, 2e-5 * want) << x << "," << y;
+      corrected = std::max(corrected, std::fabs(bare / want - 1));
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 30);
+  // The correction does something here: the crude 3 x 3 grid's bare blend is off by percents.
+  EXPECT_GT(corrected, 0.01);
+  std::cout << "3 x 3 Phong grid: bare blend up to " << corrected * 100 << " % off the albedo\n";
 }
 
 TEST(Evaluator, WhiteFurnaceGivesTheAlbedoInEveryMode) {

@@ -259,6 +259,24 @@ AnalyticScene build(const AnalyticSceneOptions& o) {
       }
     }
     phong.slices = format::encode_set(o.level, slices, format::Encoding::kSnorm16, edges, false);
+    // Its directional albedo every 5 degrees (format 1.2; midpoint rule over the hemisphere, 1e-4
+    // here), so the renderers' energy correction runs in every test that shades this lobe.
+    const int nt = 96, np = 192;
+    for (uint32_t k = 0; k < 19; ++k) {
+      const double th = conventions::albedo_sample_angle_deg(k, 19) * kPi / 180.0;
+      const glm::dvec3 wo(std::sin(th), 0.0, std::cos(th));
+      const glm::dvec3 r = 2.0 * wo.z * glm::dvec3(0, 0, 1) - wo;
+      double a = 0;
+      for (int it = 0; it < nt; ++it) {
+        const double ct = (it + 0.5) / nt, st = std::sqrt(1 - ct * ct);
+        for (int ip = 0; ip < np; ++ip) {
+          const double ph = 2.0 * kPi * (ip + 0.5) / np;
+          const glm::dvec3 w(st * std::cos(ph), st * std::sin(ph), ct);
+          a += (e + 2.0) / (2.0 * kPi) * std::pow(std::max(0.0, glm::dot(r, w)), e) * ct;
+        }
+      }
+      phong.albedo.push_back(static_cast<float>(a * (2.0 * kPi) / (double(nt) * np)));
+    }
     obj.lobes.push_back(std::move(phong));
   }
   // Materials: the sphere's constant, the ground's per texel.

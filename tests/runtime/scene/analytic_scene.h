@@ -12,7 +12,8 @@
 //               are left uncovered (gutters)
 //   BRDF        "lambert" max(cos, 0) / pi (constant view grid) and a Phong-like lobe
 //               (e + 2) / (2 pi) max(0, r . w)^e cos (octahedral-hemisphere, 3 x 3 views), both
-//               projected crudely (leaf means, k largest)
+//               projected crudely (leaf means, k largest); the Phong lobe carries its
+//               directional albedo every 5 degrees (format 1.2 energy correction)
 //   materials   sphere: constant weights of both lobes; ground: per-texel weights (a checker)
 //   lighting    sky (blue-ish, brighter up) plus a sun disk, as a prefiltered equal-area
 //               octahedral chain (base 64) and rotation tables: light 0 hopf-icosa (1, 8) and
