@@ -1,10 +1,8 @@
 #include "tests/extremes/harness.h"
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <stdexcept>
 
@@ -13,6 +11,7 @@
 #include "format/scene/scene.h"
 #include "runtime/cpu/evaluator.h"
 #include "runtime/scene/resident_scene.h"
+#include "tests/support/run_command.h"
 
 namespace trillium::extremes {
 
@@ -21,15 +20,8 @@ std::string tool(const std::string& name) {
 }
 
 Result run(const std::string& command) {
-  Result r;
-  FILE* p = popen((command + " 2>&1").c_str(), "r");
-  if (!p) throw std::runtime_error("popen failed: " + command);
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int status = pclose(p);
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  const testing::CommandResult c = testing::run_command(command, true);
+  return {c.status, c.out};
 }
 
 TempDir::TempDir(const std::string& name) {

@@ -1,9 +1,6 @@
 // `trillium generate`, run as a program: --help lists every generator and flag, errors exit
 // non-zero with the reason, --json reports the files, and the bytes do not depend on --threads.
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdio>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -11,27 +8,17 @@
 
 #include "format/image/image.h"
 #include "tests/pipeline/generate/test_util.h"
+#include "tests/support/run_command.h"
 
 namespace trillium::testing {
 namespace {
 
 const std::string kTool = std::string(TRILLIUM_BINARY_DIR) + "/bin/trillium";
 
-struct ToolRun {
-  int status = -1;
-  std::string out;  // stdout and stderr
-};
+using ToolRun = testing::CommandResult;  // stdout and stderr
 
 ToolRun run(const std::string& args) {
-  ToolRun r;
-  FILE* p = popen((kTool + " " + args + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t k;
-  while ((k = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, k);
-  const int s = pclose(p);
-  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-  return r;
+  return testing::run_command(kTool + " " + args, true);
 }
 
 TEST(GenerateCli, HelpListsGeneratorsAndFlags) {

@@ -1,9 +1,7 @@
 // `trillium reference`, run as a program: flags and their defaults, errors, the JSON report,
 // the EXR + PNG pair with their metadata, and byte-identical output for 1 and 2 threads.
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -14,6 +12,7 @@
 
 #include "format/image/image.h"
 #include "tests/pipeline/reference/test_scenes.h"
+#include "tests/support/run_command.h"
 
 namespace trillium::testing {
 namespace {
@@ -22,21 +21,10 @@ namespace fs = std::filesystem;
 
 const std::string kTool = std::string(TRILLIUM_BINARY_DIR) + "/bin/trillium";
 
-struct ToolRun {
-  int status = -1;
-  std::string out;  // stdout
-};
+using ToolRun = testing::CommandResult;  // stdout
 
 ToolRun run(const std::string& args) {
-  ToolRun r;
-  FILE* p = popen((kTool + " " + args + " 2>/dev/null").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t k;
-  while ((k = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, k);
-  const int s = pclose(p);
-  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-  return r;
+  return testing::run_command(kTool + " " + args, false);
 }
 
 std::string slurp(const fs::path& f) {
