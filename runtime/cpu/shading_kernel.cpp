@@ -115,18 +115,24 @@ vec2 hemi_oct_coords(vec3 w) {
           std::clamp((x + y + 1.0f) / 2.0f, 0.0f, 1.0f)};
 }
 
+// theta_view / 90 degrees, in [0, 1]: where the view falls on a lobe's albedo samples.
+float albedo_position(const vec3& view) {
+  const float z = std::clamp(view.z / glm::length(view), 0.0f, 1.0f);
+  return std::acos(z) * (2.0f / 3.14159265f);
+}
+
 // E(theta_view) / sum_j beta_j E_j for a lobe record with albedo samples, else 1
 // (format/conventions/view_grid.h energy correction; render_surface.glsl, same order of sums).
+// `position` is albedo_position(view).
 float energy_correction(const KernelData& k, const uvec4& lobe, const uint32_t slice[4],
-                        const float beta[4], const vec3& view) {
+                        const float beta[4], float position) {
   const uint32_t m = lobe.w;
   if (m < 2u) return 1.0f;
   float blended = 0.0f;
   for (int j = 0; j < 4; ++j) blended = blended + beta[j] * bits_float(k.words[lobe.z + slice[j]]);
   if (!(blended > 0.0f)) return 1.0f;
   const uint32_t at = lobe.z + lobe.y * lobe.y;
-  const float z = std::clamp(view.z / glm::length(view), 0.0f, 1.0f);
-  const float t = std::acos(z) * (2.0f / 3.14159265f) * float(m - 1u);
+  const float t = position * float(m - 1u);
   const uint32_t i = std::min(static_cast<uint32_t>(t), m - 2u);
   const float f = std::clamp(t - float(i), 0.0f, 1.0f);
   const float e = (1.0f - f) * bits_float(k.words[at + i]) + f * bits_float(k.words[at + i + 1u]);
@@ -421,6 +427,9 @@ TexelBlend texel_blend(const KernelData& k, const SurfaceSample& s) {
 RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s) {
   const gpu::RenderFrame& f = *k.frame;
   const uvec4 mat = k.records[f.records_a.y + s.material];
+  // The view's place on the view grids and on the albedo samples: the same for every lobe.
+  const vec2 uv = hemi_oct_coords(s.view);
+  const float position = albedo_position(s.view);
   RhoBlend r;
   for (uint32_t q = 0; q < mat.y; ++q) {
     const uvec4 ml = k.records[f.records_a.z + mat.x + q];
@@ -434,7 +443,6 @@ RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s) {
       continue;
     }
     const uint32_t res = lobe.y;
-    const vec2 uv = hemi_oct_coords(s.view);
     const float x = uv.x * float(res - 1u), y = uv.y * float(res - 1u);
     const uint32_t i0 = std::min(static_cast<uint32_t>(x), res - 2u);
     const uint32_t j0 = std::min(static_cast<uint32_t>(y), res - 2u);
@@ -443,7 +451,7 @@ RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s) {
     const uint32_t slice[4] = {j0 * res + i0, j0 * res + i0 + 1u, (j0 + 1u) * res + i0,
                                (j0 + 1u) * res + i0 + 1u};
     const float beta[4] = {(1.0f - fx) * (1.0f - fy), fx * (1.0f - fy), (1.0f - fx) * fy, fx * fy};
-    const float c = energy_correction(k, lobe, slice, beta, s.view);
+    const float c = energy_correction(k, lobe, slice, beta, position);
     for (int j = 0; j < 4; ++j) {
       if (beta[j] == 0.0f) continue;
       r.item[r.count] = lobe.x + slice[j];

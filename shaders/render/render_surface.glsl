@@ -213,17 +213,23 @@ TrilliumTexels trillium_texel_blend(TrilliumSurface s) {
   return t;
 }
 
+// theta_view / 90 degrees, in [0, 1]: where the view falls on a lobe's albedo samples.
+float trillium_albedo_position(vec3 view) {
+  float z = clamp(view.z / length(view), 0.0, 1.0);
+  return acos(z) * (2.0 / 3.14159265);
+}
+
 // E(theta_view) / sum_j beta_j E_j for a lobe record with albedo samples, else 1
 // (format/conventions/view_grid.h energy correction; runtime/cpu/shading_kernel.cpp).
-float trillium_energy_correction(uvec4 lobe, uint slice[4], float beta[4], vec3 view) {
+// `position` is trillium_albedo_position(view).
+float trillium_energy_correction(uvec4 lobe, uint slice[4], float beta[4], float position) {
   uint m = lobe.w;
   if (m < 2u) return 1.0;
   float blended = 0.0;
   for (int j = 0; j < 4; ++j) blended = blended + beta[j] * uintBitsToFloat(words[lobe.z + slice[j]]);
   if (!(blended > 0.0)) return 1.0;
   uint at = lobe.z + lobe.y * lobe.y;
-  float z = clamp(view.z / length(view), 0.0, 1.0);
-  float t = acos(z) * (2.0 / 3.14159265) * float(m - 1u);
+  float t = position * float(m - 1u);
   uint i = min(uint(t), m - 2u);
   float f = clamp(t - float(i), 0.0, 1.0);
   float e = (1.0 - f) * uintBitsToFloat(words[at + i]) + f * uintBitsToFloat(words[at + i + 1u]);
@@ -232,6 +238,9 @@ float trillium_energy_correction(uvec4 lobe, uint slice[4], float beta[4], vec3 
 
 TrilliumRho trillium_rho_blend(TrilliumSurface s) {
   uvec4 mat = records[frame.records_a.y + s.material];
+  // The view's place on the view grids and on the albedo samples: the same for every lobe.
+  vec2 uv = trillium_hemi_oct_coords(s.view);
+  float position = trillium_albedo_position(s.view);
   TrilliumRho r;
   r.count = 0;
   for (uint q = 0u; q < mat.y; ++q) {
@@ -247,7 +256,6 @@ TrilliumRho trillium_rho_blend(TrilliumSurface s) {
       continue;
     }
     uint res = lobe.y;
-    vec2 uv = trillium_hemi_oct_coords(s.view);
     float x = uv.x * float(res - 1u), y = uv.y * float(res - 1u);
     uint i0 = min(uint(x), res - 2u);
     uint j0 = min(uint(y), res - 2u);
@@ -255,7 +263,7 @@ TrilliumRho trillium_rho_blend(TrilliumSurface s) {
     uint slice[4] = uint[4](j0 * res + i0, j0 * res + i0 + 1u, (j0 + 1u) * res + i0,
                             (j0 + 1u) * res + i0 + 1u);
     float beta[4] = float[4]((1.0 - fx) * (1.0 - fy), fx * (1.0 - fy), (1.0 - fx) * fy, fx * fy);
-    float c = trillium_energy_correction(lobe, slice, beta, s.view);
+    float c = trillium_energy_correction(lobe, slice, beta, position);
     for (int j = 0; j < 4; ++j) {
       if (beta[j] == 0.0) continue;
       r.item[r.count] = lobe.x + slice[j];

@@ -187,6 +187,19 @@ Reference reference(const runtime::ResidentScene& scene, const KernelData& k,
   return ref;
 }
 
+// Calls fn(x, y, sample) at every covered pixel of the grid x0, x0 + dx, ... by y0, y0 + dy, ...
+template <class Fn>
+void for_each_sample(const KernelData& k, const gpu::RenderFrame& f, const IdBuffer& ids, int x0,
+                     int y0, int dx, int dy, Fn&& fn) {
+  for (int y = y0; y < ids.height; y += dy) {
+    for (int x = x0; x < ids.width; x += dx) {
+      const uint32_t id = ids.at(x, y);
+      if (id == 0) continue;
+      fn(x, y, surface_sample(k, id - 1, camera_ray(f, x + 0.5f, y + 0.5f)));
+    }
+  }
+}
+
 void check_mode(ShadingOptions o) {
   Fixture& fx = fixture();
   const runtime::ImageSpec spec = small_spec();
@@ -195,25 +208,19 @@ void check_mode(ShadingOptions o) {
   const IdBuffer ids = rasterize(fx.scene.vertices, fx.scene.triangles, f, near_plane(fx.scene));
   int checked = 0;
   double worst = 0.0;
-  for (int y = 1; y < ids.height; y += 4) {
-    for (int x = 2; x < ids.width; x += 5) {
-      const uint32_t id = ids.at(x, y);
-      if (id == 0) continue;
-      const glm::vec3 dir = camera_ray(f, x + 0.5f, y + 0.5f);
-      const SurfaceSample s = surface_sample(k, id - 1, dir);
-      const TexelBlend tx = texel_blend(k, s);
-      const RhoBlend rb = rho_blend(k, s);
-      const glm::dvec3 got(shade_wavelet(k, s, tx, rb));
-      const Reference ref = reference(fx.scene, k, s, tx, rb, o);
-      for (int c = 0; c < 3; ++c) {
-        const double err = std::fabs(got[c] - ref.value[c]) / std::max(ref.scale[c], 1e-12);
-        worst = std::max(worst, err);
-        EXPECT_LE(err, 1e-4) << x << "," << y << " channel " << c << ": " << got[c] << " vs "
-                             << ref.value[c];
-      }
-      ++checked;
+  for_each_sample(k, f, ids, 2, 1, 5, 4, [&](int x, int y, const SurfaceSample& s) {
+    const TexelBlend tx = texel_blend(k, s);
+    const RhoBlend rb = rho_blend(k, s);
+    const glm::dvec3 got(shade_wavelet(k, s, tx, rb));
+    const Reference ref = reference(fx.scene, k, s, tx, rb, o);
+    for (int c = 0; c < 3; ++c) {
+      const double err = std::fabs(got[c] - ref.value[c]) / std::max(ref.scale[c], 1e-12);
+      worst = std::max(worst, err);
+      EXPECT_LE(err, 1e-4) << x << "," << y << " channel " << c << ": " << got[c] << " vs "
+                           << ref.value[c];
     }
-  }
+    ++checked;
+  });
   EXPECT_GT(checked, 20);
   ::testing::Test::RecordProperty("worst_relative_to_scale", std::to_string(worst));
 }
@@ -253,51 +260,46 @@ TEST(Evaluator, PaperModeEqualsTheDenseScalingProduct) {
     for (uint32_t t = 0; t < hb.size(); ++t) inv[t] = 1.0 / std::sqrt(hb.tree().leaf_areas()[t]);
     const runtime::PaperData& pd = fx.scene.paper_data(level);
     int checked = 0;
-    for (int y = 1; y < ids.height; y += 5) {
-      for (int x = 2; x < ids.width; x += 5) {
-        const uint32_t id = ids.at(x, y);
-        if (id == 0) continue;
-        const SurfaceSample s = surface_sample(k, id - 1, camera_ray(f, x + 0.5f, y + 0.5f));
-        const TexelBlend tx = texel_blend(k, s);
-        const RhoBlend rb = rho_blend(k, s);
-        const glm::dvec3 got(shade_paper(k, s, tx, rb));
-        // Blended leaf scaling coefficients, then the dense scaling form in double.
-        const runtime::RotationBlend rot = runtime::rotation_lookup(*k.rotations, s.rotation, true);
-        std::vector<glm::dvec3> L(hb.size(), glm::dvec3(0.0));
-        std::vector<double> V(hb.size(), 0.0);
-        std::vector<glm::dvec3> R(hb.size(), glm::dvec3(0.0));
-        glm::dvec3 scale(0.0);
-        for (uint32_t t = 0; t < hb.size(); ++t) {
-          for (int e = 0; e < rot.count; ++e) {
-            const float* lt =
-                k.light_floats.data() + size_t(rot.sample[size_t(e)]) * f.table_layout.y + 3 * t;
-            L[t] += glm::dvec3(lt[0], lt[1], lt[2]) * double(rot.weight[size_t(e)]);
-          }
-          for (int i = 0; i < tx.count; ++i) {
-            const uint32_t w = pd.words[pd.words[s.atlas] + tx.item[i] * (hb.size() / 2) + t / 2];
-            V[t] += double((t & 1) ? glm::unpackHalf2x16(w).y : glm::unpackHalf2x16(w).x) *
-                    tx.weight[i];
-          }
-          for (int j = 0; j < rb.count; ++j) {
-            const uint32_t w =
-                pd.words[pd.words[fx.scene.visibility.size()] + rb.item[j] * hb.size() + t];
-            R[t] += glm::dvec3(rb.weight[j]) * double(std::bit_cast<float>(w));
-          }
-          scale += glm::abs(L[t] * V[t] * R[t]) * inv[t];
+    for_each_sample(k, f, ids, 2, 1, 5, 5, [&](int x, int y, const SurfaceSample& s) {
+      const TexelBlend tx = texel_blend(k, s);
+      const RhoBlend rb = rho_blend(k, s);
+      const glm::dvec3 got(shade_paper(k, s, tx, rb));
+      // Blended leaf scaling coefficients, then the dense scaling form in double.
+      const runtime::RotationBlend rot = runtime::rotation_lookup(*k.rotations, s.rotation, true);
+      std::vector<glm::dvec3> L(hb.size(), glm::dvec3(0.0));
+      std::vector<double> V(hb.size(), 0.0);
+      std::vector<glm::dvec3> R(hb.size(), glm::dvec3(0.0));
+      glm::dvec3 scale(0.0);
+      for (uint32_t t = 0; t < hb.size(); ++t) {
+        for (int e = 0; e < rot.count; ++e) {
+          const float* lt =
+              k.light_floats.data() + size_t(rot.sample[size_t(e)]) * f.table_layout.y + 3 * t;
+          L[t] += glm::dvec3(lt[0], lt[1], lt[2]) * double(rot.weight[size_t(e)]);
         }
-        glm::dvec3 ref(0.0);
-        for (uint32_t t = 0; t < hb.size(); ++t) ref += L[t] * (V[t] * R[t] * inv[t]);
-        // The same sum through runtime/triple, channel by channel.
-        for (int c = 0; c < 3; ++c) {
-          std::vector<double> lc(hb.size()), rc(hb.size());
-          for (uint32_t t = 0; t < hb.size(); ++t) lc[t] = L[t][c], rc[t] = R[t][c];
-          const double r = runtime::triple_dense_scaling<double, double>(inv, lc, V, rc);
-          EXPECT_NEAR(r, ref[c], 1e-12 * std::max(1.0, scale[c]));
-          EXPECT_LE(std::fabs(got[c] - r), 1e-4 * std::max(scale[c], 1e-12)) << x << "," << y;
+        for (int i = 0; i < tx.count; ++i) {
+          const uint32_t w = pd.words[pd.words[s.atlas] + tx.item[i] * (hb.size() / 2) + t / 2];
+          V[t] +=
+              double((t & 1) ? glm::unpackHalf2x16(w).y : glm::unpackHalf2x16(w).x) * tx.weight[i];
         }
-        ++checked;
+        for (int j = 0; j < rb.count; ++j) {
+          const uint32_t w =
+              pd.words[pd.words[fx.scene.visibility.size()] + rb.item[j] * hb.size() + t];
+          R[t] += glm::dvec3(rb.weight[j]) * double(std::bit_cast<float>(w));
+        }
+        scale += glm::abs(L[t] * V[t] * R[t]) * inv[t];
       }
-    }
+      glm::dvec3 ref(0.0);
+      for (uint32_t t = 0; t < hb.size(); ++t) ref += L[t] * (V[t] * R[t] * inv[t]);
+      // The same sum through runtime/triple, channel by channel.
+      for (int c = 0; c < 3; ++c) {
+        std::vector<double> lc(hb.size()), rc(hb.size());
+        for (uint32_t t = 0; t < hb.size(); ++t) lc[t] = L[t][c], rc[t] = R[t][c];
+        const double r = runtime::triple_dense_scaling<double, double>(inv, lc, V, rc);
+        EXPECT_NEAR(r, ref[c], 1e-12 * std::max(1.0, scale[c]));
+        EXPECT_LE(std::fabs(got[c] - r), 1e-4 * std::max(scale[c], 1e-12)) << x << "," << y;
+      }
+      ++checked;
+    });
     EXPECT_GT(checked, 10);
   }
 }
@@ -316,27 +318,21 @@ TEST(Evaluator, SliceBlendHasTheLobesAlbedoAtTheView) {
   ASSERT_EQ(phong.slice_energy.size(), phong.slice_count());
   int checked = 0;
   double corrected = 0;
-  for (int y = 0; y < ids.height; y += 2) {
-    for (int x = 0; x < ids.width; x += 2) {
-      const uint32_t id = ids.at(x, y);
-      if (id == 0) continue;
-      const SurfaceSample s = surface_sample(k, id - 1, camera_ray(f, x + 0.5f, y + 0.5f));
-      if (s.material != 0) continue;  // the sphere: constant weights
-      const RhoBlend rb = rho_blend(k, s);
-      double got = 0, bare = 0;
-      for (int j = 0; j < rb.count; ++j) {
-        if (rb.item[j] < phong.first_item) continue;
-        got += double(rb.weight[j].x) * phong.slice_energy[rb.item[j] - phong.first_item];
-      }
-      const conventions::SliceWeights sw = conventions::slice_weights(glm::dvec3(s.view), 3);
-      for (int q = 0; q < 4; ++q) bare += 0.25 * sw.weight[q] * phong.slice_energy[sw.slice[q]];
-      const double want =
-          0.25 * conventions::albedo_at(phong.albedo.data(), 19, glm::dvec3(s.view));
-      EXPECT_NEAR(got, want, 2e-5 * want) << x << "," << y;
-      corrected = std::max(corrected, std::fabs(bare / want - 1));
-      ++checked;
+  for_each_sample(k, f, ids, 0, 0, 2, 2, [&](int x, int y, const SurfaceSample& s) {
+    if (s.material != 0) return;  // the sphere: constant weights
+    const RhoBlend rb = rho_blend(k, s);
+    double got = 0, bare = 0;
+    for (int j = 0; j < rb.count; ++j) {
+      if (rb.item[j] < phong.first_item) continue;
+      got += double(rb.weight[j].x) * phong.slice_energy[rb.item[j] - phong.first_item];
     }
-  }
+    const conventions::SliceWeights sw = conventions::slice_weights(glm::dvec3(s.view), 3);
+    for (int q = 0; q < 4; ++q) bare += 0.25 * sw.weight[q] * phong.slice_energy[sw.slice[q]];
+    const double want = 0.25 * conventions::albedo_at(phong.albedo.data(), 19, glm::dvec3(s.view));
+    EXPECT_NEAR(got, want, 2e-5 * want) << x << "," << y;
+    corrected = std::max(corrected, std::fabs(bare / want - 1));
+    ++checked;
+  });
   EXPECT_GT(checked, 30);
   // The correction does something here: the crude 3 x 3 grid's bare blend is off by percents.
   EXPECT_GT(corrected, 0.01);
