@@ -68,9 +68,19 @@ using uvec4 = glm::uvec4;
 #define TRILLIUM_SET_V 0
 #define TRILLIUM_SET_RHO 1
 #define TRILLIUM_BINDING_FIRST_FREE 5
+// After the renderer's (render_layout.h, 5..11): vec4[] point-location planes of the basis
+// (runtime/gpu/basis_tables.h `locate`).
+#define TRILLIUM_BINDING_LOCATE 12
+// Its regions: root r's edge normals at 3 r + k; root r's level-1 children (centre direction,
+// solid angle) at TRILLIUM_LOCATE_ROOT_CHILDREN + 4 r + c (every level, level 0 included);
+// wavelet w's inner normals at TRILLIUM_LOCATE_INNER + 3 w + k.
+#define TRILLIUM_LOCATE_ROOT_CHILDREN 60
+#define TRILLIUM_LOCATE_INNER 140
 
-// Texture unit of the prefiltered environment (octahedral_map.glsl).
+// Texture units: the prefiltered environment as stored (octahedral_map.glsl; the background),
+// and its remainder below the cap that the lookup strategy reads (runtime/lighting/light_split.h).
 #define TRILLIUM_UNIT_ENVIRONMENT 0
+#define TRILLIUM_UNIT_REMAINDER 1
 
 // Sparse sets: bands per set (depth ranges, coarse to fine), encodings (the values of
 // format::Encoding), and the offsets_base of a dense band.

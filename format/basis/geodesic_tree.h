@@ -69,6 +69,12 @@ class GeodesicTree {
   // Leaf index containing d, or kInvalidNode.
   uint32_t locate_leaf(const glm::dvec3& d) const;
 
+  // The planes locate() tests (layout below), for renderers that locate directions themselves:
+  // root r's edge k (k = 0..2), and the middle-child edge facing corner k of internal node w
+  // (by wavelet id, w < internal count).
+  const glm::dvec3& root_edge_normal(int r, int k) const { return root_edge_normals_[r][k]; }
+  const glm::dvec3& inner_normal(uint32_t w, int k) const { return inner_normals_[w][k]; }
+
  private:
   TreeShape shape_;
   std::vector<glm::dvec3> vertices_;

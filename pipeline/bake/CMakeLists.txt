@@ -1,7 +1,7 @@
 # The asset build step: scene -> object archive (and shard merging).
 trillium_library(trillium_pipeline_bake
-  SOURCES bake_settings.cpp material_plan.cpp object_bake.cpp
-  PUBLIC trillium::container trillium::scene trillium::quantize trillium::slices
+  SOURCES bake_settings.cpp material_plan.cpp object_bake.cpp preset.cpp
+  PUBLIC trillium::container trillium::scene trillium::lighting trillium::quantize trillium::slices
          trillium_pipeline_parameterize trillium_pipeline_import
   PRIVATE trillium::visibility trillium_pipeline_subdivide trillium_pipeline_reference
           trillium::pipeline_common fmt::fmt TBB::tbb)

@@ -33,6 +33,8 @@ nlohmann::json BakeSettings::to_json() const {
   }
   return {{"level", level},
           {"rays_per_leaf", rays_per_side * rays_per_side},
+          {"visibility_below_horizon",
+           visibility_fill == VisibilityFill::kOneBelowShadingHorizon ? "one" : "zero"},
           {"visibility_budget", budget},
           {"brdf_error", brdf_error},
           {"view_resolution", view_resolution},

@@ -11,12 +11,15 @@
 #include "pipeline/parameterize/atlas.h"
 #include "pipeline/quantize/coefficient_budget.h"
 #include "pipeline/slices/slice_projection.h"
+#include "pipeline/visibility/visibility_fill.h"
 
 namespace trillium::pipeline {
 
 struct BakeSettings {
   int level = 5;          // basis level the visibility is baked at (leaves)
   int rays_per_side = 2;  // m: m^2 stratified rays per leaf
+  // V below the shading horizon, where rho is 0 (visibility_bake.h): 1 (no coefficients) or 0.
+  VisibilityFill visibility_fill = VisibilityFill::kOneBelowShadingHorizon;
   Budget visibility{Budget::Kind::kKeep, 128, 0.01, 1};
   // BRDF slices keep what their own error target needs (they are few); for a dense visibility
   // budget they are dense at the same level.

@@ -195,7 +195,7 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
             const parameterize::TexelSample& ts = atlases[a].samples[i - first_item[a]];
             const SurfaceSample sample{ts.position, ts.geometric_normal, ts.frame.n, ts.frame.t};
             VisibilityCounters counters;
-            bake_visibility(embree, quadrature, sample, means, &counters);
+            bake_visibility(embree, quadrature, sample, means, &counters, s.visibility_fill);
             BudgetResult b = apply_budget(means, level, s.visibility);
             functions[i] = std::move(b.function);
             energy[i] = b.energy;

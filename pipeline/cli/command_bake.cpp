@@ -12,13 +12,15 @@
 #include "format/container/archive_io.h"
 #include "format/scene/scene.h"
 #include "pipeline/bake/object_bake.h"
+#include "pipeline/bake/preset.h"
 #include "pipeline/common/progress.h"
+#include "pipeline/lighting/environment_source.h"
 
 namespace trillium::cli {
 namespace {
 
 struct BakeArgs {
-  std::string scene, output, shard, encoding = "snorm16", bands, preset = "paper";
+  std::string scene, output, shard, encoding = "snorm16", bands, preset, horizon = "one";
   bool level_given = false, budget_given = false;
   int level = 5, rays_per_side = 2, atlas_res = 256, subdiv = -1, threads = 0, views = 8;
   int dense = -1;
@@ -42,23 +44,49 @@ nlohmann::json sizes_json(const format::ArchiveStats& stats) {
   return {{"file_bytes", stats.file_bytes}, {"parts", parts}};
 }
 
+// The preset named, or the one the scene's environment asks for (pipeline/bake/preset.h).
+pipeline::Preset resolve_preset(const BakeArgs& a, const scene::Scene& scene, std::string* why) {
+  if (!a.preset.empty()) {
+    *why = "preset " + a.preset + " (given)";
+    return pipeline::parse_preset(a.preset);
+  }
+  std::vector<std::string> warnings;
+  pipeline::EnvironmentLoadOptions lo;
+  lo.warnings = &warnings;
+  try {
+    const pipeline::PresetChoice c =
+        pipeline::choose_preset(pipeline::load_environment(scene.environment, lo));
+    *why = c.reason;
+    return c.preset;
+  } catch (const std::exception& e) {
+    *why = fmt::format("preset paper: the environment could not be read to choose ({})", e.what());
+    return pipeline::Preset::kPaper;
+  }
+}
+
 void run_bake(const BakeArgs& a) {
   pipeline::BakeSettings s;
+  const scene::Scene scene = scene::load_scene(a.scene);
+  std::string preset_reason;
+  const pipeline::Preset preset = resolve_preset(a, scene, &preset_reason);
   // Presets (README.md, "Choosing settings"): explicit --level and budget flags override them.
   //   paper          level 1, dense (the paper's 80 coefficients): on the default sample's
   //                  speed/accuracy front (trillium sweep), the most accurate per ms and per MB
   //   all-frequency  level 4, 64 kept wavelet nodes per texel: sharp shadows of small lights
   int preset_level = 1, preset_dense = 1;
   size_t preset_coeffs = 0;
-  if (a.preset == "all-frequency") {
+  if (preset == pipeline::Preset::kAllFrequency) {
     preset_level = 4;
     preset_dense = -1;
     preset_coeffs = 64;
-  } else if (a.preset != "paper") {
-    throw std::invalid_argument("--preset: '" + a.preset + "' is not paper or all-frequency");
   }
   s.level = a.level_given ? a.level : preset_level;
   s.rays_per_side = a.rays_per_side;
+  if (a.horizon == "zero") {
+    s.visibility_fill = pipeline::VisibilityFill::kZero;
+  } else if (a.horizon != "one") {
+    throw std::invalid_argument("--below-horizon: '" + a.horizon + "' is not one or zero");
+  }
   if (!a.budget_given && preset_dense >= 0) {
     s.visibility = {pipeline::Budget::Kind::kDense, 0, 0, preset_dense};
   } else if (!a.budget_given) {
@@ -92,7 +120,7 @@ void run_bake(const BakeArgs& a) {
     }
   }
   if (a.quiet) pipeline::Progress::set_default_mode(pipeline::Progress::Mode::kNever);
-  const scene::Scene scene = scene::load_scene(a.scene);
+  if (!a.quiet && !a.json) fmt::print(stderr, "trillium bake: {}\n", preset_reason);
   pipeline::BakeReport rep;
   const format::ObjectArchive archive = pipeline::bake_object(scene, s, &rep);
   format::WriteOptions wo;
@@ -100,6 +128,8 @@ void run_bake(const BakeArgs& a) {
   const format::ArchiveStats stats = format::write_object_archive(a.output, archive, wo);
   if (a.json) {
     nlohmann::json j = {{"output", a.output},
+                        {"preset", pipeline::preset_name(preset)},
+                        {"preset_reason", preset_reason},
                         {"settings", s.to_json()},
                         {"seconds",
                          {{"import", rep.seconds_import},
@@ -161,10 +191,10 @@ void register_bake(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", a->output, "Object archive to write (.glb)")->required();
   cmd->add_option("--preset", a->preset,
-                  "paper (level 1, dense: the default, chosen from the sweep's front on the "
-                  "default sample) or all-frequency (level 4, 64 kept nodes); --level and the "
-                  "budget flags override it")
-      ->capture_default_str();
+                  "paper (level 1, dense) or all-frequency (level 4, 64 kept nodes); default: "
+                  "all-frequency when at least 20% of the environment's power comes from "
+                  "directions brighter than 8x its mean (a sun), else paper; --level and the "
+                  "budget flags override it");
   auto* level = cmd->add_option("--level", a->level,
                                 "Basis level of the visibility (20 * 4^L leaves; default: the "
                                 "preset's)")
@@ -179,6 +209,10 @@ void register_bake(CLI::App& app) {
           ->check(CLI::Range(0, 7));
   coeffs->excludes(error)->excludes(dense);
   error->excludes(dense);
+  cmd->add_option("--below-horizon", a->horizon,
+                  "V below the shading horizon, where the cosine-weighted BRDF is 0: one (no "
+                  "coefficients: the budget goes to occluders) or zero (the hemisphere indicator)")
+      ->capture_default_str();
   cmd->add_option("--rays-per-side", a->rays_per_side, "m: m^2 stratified rays per leaf")
       ->check(CLI::Range(1, 16))
       ->capture_default_str();

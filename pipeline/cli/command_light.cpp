@@ -24,7 +24,7 @@ namespace trillium::cli {
 namespace {
 
 struct LightArgs {
-  std::string env, output, strategy = "lookup", grid = "hopf", dims, encoding = "snorm16";
+  std::string env, output, strategy = "both", grid = "hopf", dims, encoding = "snorm16";
   int level = 5, table_level = 1, lookup_size = 0, threads = 0;
   bool clamp = false, json = false, quiet = false;
 };
@@ -141,7 +141,9 @@ void register_light(CLI::App& app) {
                   "sun:DX,DY,DZ,RADIUS_DEG,RADIANCE[,SKY]")
       ->required();
   cmd->add_option("-o,--output", a->output, "Light archive to write (.glb)")->required();
-  cmd->add_option("--strategy", a->strategy, "table (the paper), lookup (per-pixel) or both")
+  cmd->add_option("--strategy", a->strategy,
+                  "table (the paper), lookup (per-pixel) or both (the default: an archive that "
+                  "serves both presets)")
       ->capture_default_str();
   cmd->add_option("--level", a->level, "Basis level the archive is marked for (lookup only)")
       ->check(CLI::Range(0, 7))

@@ -1,6 +1,7 @@
 #include "pipeline/lighting/environment_source.h"
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
@@ -41,6 +42,30 @@ glm::dvec3 EnvironmentSource::total_power() const {
   return p;
 }
 
+namespace {
+
+// Negative texels no further below 0 than this fraction of the map's mean |value| are rounding
+// noise (Blender's bundled maps hold texels of -1e-5): zeroed with a warning, not refused.
+constexpr double kSlightlyNegative = 1e-2;
+
+float slightly_negative_threshold(const image::Image& map) {
+  double sum = 0.0;
+  size_t n = 0;
+  for (int y = 0; y < map.height; ++y) {
+    for (int x = 0; x < map.width; ++x) {
+      for (int c = 0; c < 3; ++c) {
+        const float v = map.at(x, y, c);
+        if (!std::isfinite(v)) continue;
+        sum += std::fabs(double(v));
+        ++n;
+      }
+    }
+  }
+  return n ? static_cast<float>(kSlightlyNegative * sum / double(n)) : 0.0f;
+}
+
+}  // namespace
+
 void validate_environment_map(image::Image& map, const std::string& name,
                               const EnvironmentLoadOptions& opt) {
   // A single texel is a constant-radiance patch covering the whole sphere: a constant map, exact
@@ -59,12 +84,18 @@ void validate_environment_map(image::Image& map, const std::string& name,
         fmt::format("{}: {} channel(s); an environment needs RGB", name, map.channels));
   }
   static const char* kChannel[] = {"R", "G", "B"};
-  size_t repaired = 0;
+  const float tolerated = slightly_negative_threshold(map);
+  size_t repaired = 0, zeroed = 0;
   for (int y = 0; y < map.height; ++y) {
     for (int x = 0; x < map.width; ++x) {
       for (int c = 0; c < 3; ++c) {
         float& v = map.at(x, y, c);
         if (std::isfinite(v) && v >= 0.0f) continue;
+        if (std::isfinite(v) && v >= -tolerated) {
+          v = 0.0f;
+          ++zeroed;
+          continue;
+        }
         const char* what = std::isnan(v)   ? "NaN"
                            : std::isinf(v) ? (v > 0 ? "+infinity" : "-infinity")
                                            : "negative";
@@ -79,8 +110,21 @@ void validate_environment_map(image::Image& map, const std::string& name,
       }
     }
   }
-  if (repaired && opt.warnings) {
-    opt.warnings->push_back(fmt::format(
+  auto warn = [&](std::string w) {
+    if (opt.warnings) {
+      opt.warnings->push_back(std::move(w));
+    } else {
+      fmt::print(stderr, "trillium: warning: {}\n", w);
+    }
+  };
+  if (zeroed) {
+    warn(
+        fmt::format("{}: zeroed {} slightly negative values (down to -{:.3g}: {:g} of the map's "
+                    "mean |value|, the rounding noise of filtered HDR maps)",
+                    name, zeroed, tolerated, kSlightlyNegative));
+  }
+  if (repaired) {
+    warn(fmt::format(
         "{}: clamped {} non-finite or negative values (NaN and negatives to 0, +inf to 65504)",
         name, repaired));
   }

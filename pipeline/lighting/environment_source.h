@@ -13,7 +13,10 @@
 // Validation (issue #4): a map with a NaN, an infinity or a negative value is refused, naming
 // the first bad pixel, unless clamping is asked for (NaN and negatives become 0, +inf the largest
 // finite half float, 65504, and a warning counts them); a map that is not 2:1 (or 1 x 1, a
-// constant) is refused with the supported layouts listed.
+// constant) is refused with the supported layouts listed. Slightly negative texels, no further
+// below 0 than 1e-2 of the map's mean |value| (the rounding noise of filtered HDRs such as
+// Blender's bundled maps), are zeroed with a warning and never refused. Warnings go to
+// opt.warnings, or to stderr when it is null.
 #pragma once
 
 #include <filesystem>

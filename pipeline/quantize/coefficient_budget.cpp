@@ -33,6 +33,32 @@ uint32_t lift_wavelet_id(uint32_t id, int from_level, int to_level) {
   return basis::encode_node(basis::TreeShape{to_level - 1}, p);
 }
 
+namespace {
+
+// Nodes whose detail energy is below this fraction of the function's are the rounding of a
+// function with no detail there (V = 1 on an unoccluded texel, 1 +- 1e-7 in float): they hold
+// nothing a renderer can see, and would cost a node each and be quantized as noise.
+constexpr double kNegligibleEnergy = 1e-12;
+
+void drop_negligible(basis::SparseWavelets& f, double energy, double* dropped) {
+  size_t out = 0;
+  for (size_t k = 0; k < f.nodes.size(); ++k) {
+    const auto& d = f.details[k];
+    const double e = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    if (e <= kNegligibleEnergy * energy) {
+      *dropped += e;
+      continue;
+    }
+    f.nodes[out] = f.nodes[k];
+    f.details[out] = d;
+    ++out;
+  }
+  f.nodes.resize(out);
+  f.details.resize(out);
+}
+
+}  // namespace
+
 BudgetResult apply_budget(std::span<const float> leaf_means, int bake_level, const Budget& budget) {
   const basis::HaarBasis& b = basis::HaarBasis::at_level(bake_level);
   if (leaf_means.size() != b.size()) {
@@ -49,12 +75,14 @@ BudgetResult apply_budget(std::span<const float> leaf_means, int bake_level, con
       basis::Truncation t;
       kept = basis::keep_largest(b, dense, budget.keep, &t);
       r.dropped_energy = t.dropped_energy;
+      drop_negligible(kept, r.energy, &r.dropped_energy);
       break;
     }
     case Budget::Kind::kError: {
       basis::Truncation t;
       kept = basis::keep_to_error(b, dense, budget.error, &t);
       r.dropped_energy = t.dropped_energy;
+      drop_negligible(kept, r.energy, &r.dropped_energy);
       break;
     }
     case Budget::Kind::kDense: {

@@ -3,6 +3,8 @@
 //
 //   kKeep   the K nodes of largest energy (3 coefficients each; the 20 roots always kept)
 //   kError  the fewest nodes whose relative L2 error is <= E (top-down by energy)
+//   Both drop nodes with less than 1e-12 of the function's energy: rounding, not detail (an
+//   unoccluded texel's V = 1 keeps only its roots).
 //   kDense  every coefficient at level l <= bake level (the area-weighted average of the bake's
 //           leaves onto level l, i.e. the orthogonal projection): 20 * 4^l coefficients
 #pragma once

@@ -29,57 +29,94 @@ RTCRay make_ray(const glm::vec3& org, const glm::vec3& dir) {
   return r;
 }
 
-// Area of the part of spherical triangle (a, b, c) where d . n > 0, and a direction inside that
-// part. The part is convex (a triangle cut by a great circle), so a fan from its first vertex
-// gives the area. s_* = corner . n.
-double clipped_area(const glm::dvec3 (&c)[3], const double (&s)[3], glm::dvec3* centre) {
-  glm::dvec3 poly[4];
+// A convex spherical polygon (at most 5 corners: a triangle cut by two great circles).
+struct Polygon {
+  glm::dvec3 p[5];
   int count = 0;
-  for (int i = 0; i < 3; ++i) {
-    const int j = (i + 1) % 3;
-    if (s[i] > 0) poly[count++] = c[i];
-    if ((s[i] > 0) != (s[j] > 0)) {
+};
+
+// The part of `in` where d . n > 0 (strictly above the plane through the origin with normal n).
+Polygon clip(const Polygon& in, const glm::dvec3& n) {
+  Polygon out;
+  for (int i = 0; i < in.count; ++i) {
+    const int j = (i + 1) % in.count;
+    const double si = glm::dot(in.p[i], n), sj = glm::dot(in.p[j], n);
+    if (si > 0) out.p[out.count++] = in.p[i];
+    if ((si > 0) != (sj > 0)) {
       // The arc's crossing of the plane: a positive combination of the two corners.
-      const glm::dvec3 p = s[i] * c[j] - s[j] * c[i];
-      poly[count++] = glm::normalize(s[i] > 0 ? p : -p);
+      const glm::dvec3 x = si * in.p[j] - sj * in.p[i];
+      out.p[out.count++] = glm::normalize(si > 0 ? x : -x);
     }
   }
+  return out;
+}
+
+// Area of a convex polygon (a fan from its first corner), and a direction inside it.
+double polygon_area(const Polygon& poly, glm::dvec3* centre) {
+  if (poly.count < 3) {
+    *centre = poly.count ? poly.p[0] : glm::dvec3(0, 0, 1);
+    return 0.0;
+  }
   double area = 0;
-  glm::dvec3 sum = poly[0];
-  for (int k = 1; k + 1 < count; ++k) area += basis::solid_angle(poly[0], poly[k], poly[k + 1]);
-  for (int k = 1; k < count; ++k) sum += poly[k];
+  glm::dvec3 sum = poly.p[0];
+  for (int k = 1; k + 1 < poly.count; ++k) {
+    area += basis::solid_angle(poly.p[0], poly.p[k], poly.p[k + 1]);
+  }
+  for (int k = 1; k < poly.count; ++k) sum += poly.p[k];
   *centre = glm::normalize(sum);
   return area;
 }
 
-// Straddling leaves (cut by the tangent plane) get their own bookkeeping; every other leaf is
-// either entirely above the plane (mean = weighted visible fraction, the weights summing to 1)
-// or entirely below it (0).
+// Leaves cut by either plane get their own bookkeeping; every other leaf lies in one region:
+// traced (mean = weighted visible fraction, the weights summing to 1), wedge (0) or filled (1).
 struct Straddle {
   uint32_t leaf;
-  float factor;       // fraction of the leaf above the plane (exact)
+  float factor;       // fraction of the leaf in the traced region (exact)
+  float fill;         // fraction of the leaf below the shading horizon, where V = fill value
   float above = 0;    // quadrature weight of its rays
   float visible = 0;  // quadrature weight of its escaping rays
 };
 
 constexpr uint32_t kStraddleBit = 0x80000000u;
 
-// Classifies the tree top-down against the tangent plane: a geodesic triangle whose corners are
-// all above (below) the plane lies entirely above (below) it, so only the O(2^level) nodes the
-// horizon crosses are refined. Calls emit(target, quadrature entry, world direction) for every
-// ray, target = leaf index, or kStraddleBit | straddle index. Returns the culled leaf count.
-template <class Emit>
-uint64_t plan_rays(const LeafQuadrature& q, const SurfaceSample& s,
-                   std::vector<Straddle>& straddles, Emit&& emit) {
+// Where a node lies, from its corners (a geodesic triangle whose corners are all on one side of
+// a great circle lies entirely on that side).
+enum class Region { kTraced, kWedge, kFilled, kStraddles };
+
+Region classify(const glm::dvec3 (&c)[3], const glm::dvec3& ng, bool fill) {
+  int up_g = 0, up_s = 0;
+  for (int k = 0; k < 3; ++k) {
+    up_g += glm::dot(c[k], ng) > 0;
+    up_s += c[k].z > 0;
+  }
+  if (!fill) return up_g == 3 ? Region::kTraced : up_g == 0 ? Region::kWedge : Region::kStraddles;
+  if (up_s == 0) return Region::kFilled;
+  if (up_s == 3 && up_g == 3) return Region::kTraced;
+  if (up_s == 3 && up_g == 0) return Region::kWedge;
+  return Region::kStraddles;
+}
+
+// Classifies the tree top-down against the two planes, so only the O(2^level) nodes the
+// horizons cross are refined. Calls emit(target, quadrature entry, world direction) for every
+// ray, target = leaf index, or kStraddleBit | straddle index; filled(leaf) for every leaf
+// entirely below the shading horizon. Returns the count of leaves that cost no rays.
+template <class Emit, class Filled>
+uint64_t plan_rays(const LeafQuadrature& q, const SurfaceSample& s, VisibilityFill fill_mode,
+                   std::vector<Straddle>& straddles, Emit&& emit, Filled&& filled) {
   const basis::GeodesicTree& tree = basis::GeodesicTree::at_level(q.level);
   const auto frame = conventions::make_local_frame(s.shading_normal, s.frame_tangent);
   const glm::dvec3 ng = glm::dvec3(frame.to_local(s.geometric_normal));
+  const bool fill = fill_mode == VisibilityFill::kOneBelowShadingHorizon;
+  const glm::dvec3 nz(0.0, 0.0, 1.0);
   const int per_leaf = q.rays_per_leaf();
   const int depth = q.level;
   uint64_t culled = 0;
   auto emit_leaf = [&](uint32_t t) {
     const uint32_t first = t * uint32_t(per_leaf);
     for (int k = 0; k < per_leaf; ++k) emit(t, first + k, frame.to_world(q.directions[first + k]));
+  };
+  auto traced = [&](const glm::vec3& d) {
+    return glm::dot(glm::dvec3(d), ng) > 0.0 && (!fill || d.z > 0.0f);
   };
   // Explicit stack of (node, first leaf index of its subtree).
   struct Item {
@@ -92,49 +129,61 @@ uint64_t plan_rays(const LeafQuadrature& q, const SurfaceSample& s,
   }
   while (top > 0) {
     const Item it = stack[--top];
-    double sgn[3];
-    int up = 0;
-    for (int k = 0; k < 3; ++k) {
-      sgn[k] = glm::dot(tree.corner(it.node, k), ng);
-      up += sgn[k] > 0;
-    }
+    const glm::dvec3 c[3] = {tree.corner(it.node, 0), tree.corner(it.node, 1),
+                             tree.corner(it.node, 2)};
     const int d = tree.node_depth(it.node);
     const uint32_t leaves = static_cast<uint32_t>(basis::pow4(depth - d));
-    if (up == 0) {
+    const Region region = classify(c, ng, fill);
+    if (region == Region::kWedge || region == Region::kFilled) {
       culled += leaves;
+      if (region == Region::kFilled) {
+        for (uint32_t t = it.first_leaf; t < it.first_leaf + leaves; ++t) filled(t);
+      }
       continue;
     }
-    if (up == 3) {
+    if (region == Region::kTraced) {
       for (uint32_t t = it.first_leaf; t < it.first_leaf + leaves; ++t) emit_leaf(t);
       continue;
     }
     if (d < depth) {
-      for (int c = 3; c >= 0; --c) {
-        stack[top++] = {tree.child(it.node, c),
-                        it.first_leaf + static_cast<uint32_t>(c) * leaves / 4};
+      for (int k = 3; k >= 0; --k) {
+        stack[top++] = {tree.child(it.node, k),
+                        it.first_leaf + static_cast<uint32_t>(k) * leaves / 4};
       }
       continue;
     }
-    // A straddling leaf: exact area above the plane, rays only from its part above.
+    // A straddling leaf: exact areas of its traced part and of its filled part, rays only from
+    // the traced part.
     const uint32_t t = it.first_leaf;
-    const glm::dvec3 c[3] = {tree.corner(it.node, 0), tree.corner(it.node, 1),
-                             tree.corner(it.node, 2)};
-    glm::dvec3 centre;
+    Polygon tri;
+    tri.count = 3;
+    for (int k = 0; k < 3; ++k) tri.p[k] = c[k];
+    glm::dvec3 centre, unused;
+    Polygon part = clip(tri, ng);
+    double fill_area = 0.0;
+    if (fill) {
+      const Polygon above_shading = clip(tri, nz);
+      fill_area = tree.area(it.node) - polygon_area(above_shading, &unused);
+      part = clip(part, nz);
+    }
+    const double traced_area = polygon_area(part, &centre);
     const uint32_t index = static_cast<uint32_t>(straddles.size());
-    straddles.push_back(
-        {t, static_cast<float>(clipped_area(c, sgn, &centre) / tree.area(it.node))});
+    straddles.push_back({t, static_cast<float>(traced_area / tree.area(it.node)),
+                         static_cast<float>(std::max(fill_area, 0.0) / tree.area(it.node))});
     const uint32_t first = t * uint32_t(per_leaf);
     bool any = false;
     for (int k = 0; k < per_leaf; ++k) {
       const glm::vec3& dl = q.directions[first + k];
-      if (glm::dot(glm::dvec3(dl), ng) > 0.0) {
+      if (traced(dl)) {
         emit(kStraddleBit | index, first + k, frame.to_world(dl));
         any = true;
       }
     }
     // A sliver that no quadrature point reaches: one ray through the clipped part's centre
     // stands for all of it.
-    if (!any) emit(kStraddleBit | index, first, frame.to_world(glm::vec3(centre)));
+    if (!any && traced_area > 0.0) {
+      emit(kStraddleBit | index, first, frame.to_world(glm::vec3(centre)));
+    }
   }
   return culled;
 }
@@ -142,7 +191,8 @@ uint64_t plan_rays(const LeafQuadrature& q, const SurfaceSample& s,
 }  // namespace
 
 void bake_visibility(const EmbreeScene& scene, const LeafQuadrature& q, const SurfaceSample& s,
-                     std::span<float> leaf_means, VisibilityCounters* counters) {
+                     std::span<float> leaf_means, VisibilityCounters* counters,
+                     VisibilityFill fill) {
   std::fill(leaf_means.begin(), leaf_means.end(), 0.0f);
   const glm::vec3 org = offset_ray_origin(s.position, s.geometric_normal);
   std::vector<Straddle> straddles;
@@ -165,17 +215,19 @@ void bake_visibility(const EmbreeScene& scene, const LeafQuadrature& q, const Su
     traced += count;
     count = 0;
   };
-  const uint64_t culled =
-      plan_rays(q, s, straddles, [&](uint32_t t, uint32_t e, const glm::vec3& d) {
+  const uint64_t culled = plan_rays(
+      q, s, fill, straddles,
+      [&](uint32_t t, uint32_t e, const glm::vec3& d) {
         rays[count] = make_ray(org, d);
         target[count] = t;
         entry[count] = e;
         if (++count == kStream) flush();
-      });
+      },
+      [&](uint32_t t) { leaf_means[t] = 1.0f; });
   if (count) flush();
   for (const Straddle& st : straddles) {
     leaf_means[st.leaf] =
-        st.above > 0.0f ? st.factor * std::min(1.0f, st.visible / st.above) : 0.0f;
+        st.fill + (st.above > 0.0f ? st.factor * std::min(1.0f, st.visible / st.above) : 0.0f);
   }
   if (counters) {
     counters->rays += traced;
@@ -185,11 +237,13 @@ void bake_visibility(const EmbreeScene& scene, const LeafQuadrature& q, const Su
 }
 
 void generate_visibility_rays(const LeafQuadrature& q, const SurfaceSample& s,
-                              std::vector<RTCRay>& rays) {
+                              std::vector<RTCRay>& rays, VisibilityFill fill) {
   std::vector<Straddle> straddles;
   const glm::vec3 org = offset_ray_origin(s.position, s.geometric_normal);
-  plan_rays(q, s, straddles,
-            [&](uint32_t, uint32_t, const glm::vec3& d) { rays.push_back(make_ray(org, d)); });
+  plan_rays(
+      q, s, fill, straddles,
+      [&](uint32_t, uint32_t, const glm::vec3& d) { rays.push_back(make_ray(org, d)); },
+      [](uint32_t) {});
 }
 
 }  // namespace trillium::pipeline

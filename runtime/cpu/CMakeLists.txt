@@ -3,6 +3,7 @@
 trillium_library(trillium_runtime_cpu
   SOURCES
     evaluator.cpp
+    light_tree.cpp
     rasterizer.cpp
     shading_kernel.cpp
   PUBLIC trillium::runtime_scene trillium::gpu

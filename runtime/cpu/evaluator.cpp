@@ -45,6 +45,32 @@ image::Image resolve_samples(const image::Image& samples, int n) {
   return out;
 }
 
+KernelData make_kernel_data(const runtime::ResidentScene& scene, const gpu::BasisTables& basis,
+                            const gpu::RenderFrame& frame, const runtime::ShadingOptions& options) {
+  KernelData k;
+  k.frame = &frame;
+  k.vertices = scene.vertices;
+  k.triangles = scene.triangles;
+  k.records = scene.records;
+  k.words = scene.words;
+  k.basis = &basis;
+  const runtime::LightData& light = scene.lights[size_t(options.light)];
+  k.environment = light.has_prefiltered ? &light.chain : nullptr;
+  if (light.has_prefiltered) {
+    k.lookup_light.remainder = &light.split.remainder;
+    k.lookup_light.sources = light.split_sources;
+    k.lookup_light.basis = &basis;
+  }
+  if (const runtime::PackedTable* t = runtime::mode_table(scene, options)) {
+    k.light_floats = t->floats;
+    k.rotations = &light.rotations;
+  }
+  if (options.mode == runtime::ShadingMode::kPaper)
+    k.paper = scene.paper_data(options.paper_level).words;
+  for (const runtime::VisibilityData& v : scene.visibility) k.visibility.push_back(&v.layout);
+  return k;
+}
+
 image::Image CpuEvaluator::shade(const runtime::ShadingOptions& options,
                                  const runtime::ImageSpec& spec, const IdBuffer& ids,
                                  image::Image* samples_out) const {
@@ -52,22 +78,7 @@ image::Image CpuEvaluator::shade(const runtime::ShadingOptions& options,
   if (ids.width != int(frame.target.y) || ids.height != int(frame.target.z)) {
     throw runtime::SceneError("CpuEvaluator::shade: the id buffer does not have the target's size");
   }
-  KernelData k;
-  k.frame = &frame;
-  k.vertices = scene_.vertices;
-  k.triangles = scene_.triangles;
-  k.records = scene_.records;
-  k.words = scene_.words;
-  k.basis = &basis_;
-  const runtime::LightData& light = scene_.lights[size_t(options.light)];
-  k.environment = light.has_prefiltered ? &light.chain : nullptr;
-  if (const runtime::PackedTable* t = runtime::mode_table(scene_, options)) {
-    k.light_floats = t->floats;
-    k.rotations = &light.rotations;
-  }
-  if (options.mode == runtime::ShadingMode::kPaper)
-    k.paper = scene_.paper_data(options.paper_level).words;
-  for (const runtime::VisibilityData& v : scene_.visibility) k.visibility.push_back(&v.layout);
+  const KernelData k = make_kernel_data(scene_, basis_, frame, options);
   image::Image samples(ids.width, ids.height, 4);
   tbb::parallel_for(
       tbb::blocked_range<int>(0, ids.height), [&](const tbb::blocked_range<int>& rows) {

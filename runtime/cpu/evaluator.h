@@ -40,6 +40,11 @@ class CpuEvaluator {
   gpu::BasisTables basis_;
 };
 
+// What shade_sample() reads for `options`, from the scene's packed arrays and `basis` (the
+// scene level's tables); `frame` must outlive the result.
+KernelData make_kernel_data(const runtime::ResidentScene& scene, const gpu::BasisTables& basis,
+                            const gpu::RenderFrame& frame, const runtime::ShadingOptions& options);
+
 // The near plane both renderers use: 1e-4 of the scene's bounding-box diagonal (at least 1e-6 m).
 float near_plane(const runtime::ResidentScene& scene);
 

@@ -141,26 +141,6 @@ float energy_correction(const KernelData& k, const uvec4& lobe, const uint32_t s
 
 // ---- The lighting of the sample.
 
-vec3 rotate(const glm::mat3& r, const vec3& c) {
-  return r[0] * c.x + r[1] * c.y + r[2] * c.z;
-}
-
-vec3 light_mean(const KernelData& k, const glm::mat3& r, const vec4& centre_area) {
-  return k.environment->mean(rotate(r, vec3(centre_area)), centre_area.w);
-}
-
-// A root's mean of L for the scaling term: the area-weighted mean of its four children's lookups
-// (shaders/render/render_triple.glsl, trillium_root_light_mean, says why; same order of sums).
-vec3 root_light_mean(const KernelData& k, const gpu::BasisTables& bt, const glm::mat3& rot,
-                     uint32_t r) {
-  const vec4 ca = bt.roots[r].centre_area;
-  if (bt.info.level == 0u) return light_mean(k, rot, ca);
-  const gpu::TrilliumLookupNode& ln = bt.lookup[r * bt.info.wavelet_root_span];
-  vec3 m(0.0f);
-  for (int c = 0; c < 4; ++c) m = m + light_mean(k, rot, ln.child[c]) * ln.child[c].w;
-  return m / ca.w;
-}
-
 struct TableBlend {
   int count = 0;
   uint32_t base[TRILLIUM_MAX_ROTATION_SAMPLES] = {};
@@ -495,6 +475,12 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
   };
   TableBlend tb;
   if (table) tb = table_blend(k, s.rotation);
+  vec3 root_lm[20];
+  SourceLeaves src;
+  if (!table) {
+    root_light_means(k.lookup_light, s.rotation, root_lm);
+    src = locate_sources(k.lookup_light, s.rotation);
+  }
   vec3 sum(0.0f);
   for (uint32_t r = 0; r < 20u; ++r) {
     const float g = v_root(r);
@@ -504,8 +490,14 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
       sum = sum + table_value(k, tb, 3u * r) * (g * h * inv);
     } else {
       const vec4 ca = bt.roots[r].centre_area;
-      sum = sum + root_light_mean(k, bt, s.rotation, r) * (ca.w * (g * inv) * (h * inv));
+      sum = sum + root_lm[r] * (ca.w * (g * inv) * (h * inv));
     }
+  }
+  // Each source leaf starts from V's and rho's root means (the traversal adds their detail).
+  for (int u = 0; u < src.count; ++u) {
+    const float inv = bt.roots[src.root[u]].inv_sqrt_area;
+    src.v[u] = v_root(src.root[u]) * inv;
+    src.h[u] = rho_root(src.root[u]) * inv;
   }
   StackEntry st[TRILLIUM_TRAVERSAL_STACK];
   int top = 0;
@@ -549,22 +541,23 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
     const gpu::TrilliumHaarNode& node = bt.nodes[id];
     const uint32_t span = node.child_span;
     vec3 F0, F1, F2, lm(0.0f);
+    // L's mean on the node: the root's, or the nearest listed ancestor's child mean, then down
+    // through the unlisted nodes between (table: with their coefficients; lookup: each a
+    // mass-conserving split of its mean).
+    uint32_t at;
+    if (top == 0) {
+      const uint32_t r = id / root_span;
+      at = r * root_span;
+      lm = table ? table_value(k, tb, 3u * r) * bt.roots[r].inv_sqrt_area : root_lm[r];
+    } else {
+      const StackEntry& a = st[top - 1];
+      const uint32_t c = (id - a.id - 1u) / a.span;
+      const vec4 p = bt.nodes[a.id].psi[c];
+      lm = a.lm + a.f0 * p.x + a.f1 * p.y + a.f2 * p.z;
+      at = a.id + 1u + c * a.span;
+    }
     if (table) {
       table_coeffs(k, tb, id, F0, F1, F2);
-      // L's mean on the node: pushed down from the nearest listed ancestor (or the root) through
-      // the unlisted nodes between, with their table coefficients.
-      uint32_t at;
-      if (top == 0) {
-        const uint32_t r = id / root_span;
-        at = r * root_span;
-        lm = table_value(k, tb, 3u * r) * bt.roots[r].inv_sqrt_area;
-      } else {
-        const StackEntry& a = st[top - 1];
-        const uint32_t c = (id - a.id - 1u) / a.span;
-        const vec4 p = bt.nodes[a.id].psi[c];
-        lm = a.lm + a.f0 * p.x + a.f1 * p.y + a.f2 * p.z;
-        at = a.id + 1u + c * a.span;
-      }
       while (at != id) {
         const uint32_t ns = bt.nodes[at].child_span;
         const uint32_t c = (id - at - 1u) / ns;
@@ -575,15 +568,24 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
         at = at + 1u + c * ns;
       }
     } else {
-      const gpu::TrilliumLookupNode& ln = bt.lookup[id];
-      F0 = F1 = F2 = vec3(0.0f);
-      for (int c = 0; c < 4; ++c) {
-        const vec4 ca = ln.child[c], p = node.psi[c];
-        const vec3 cm = light_mean(k, s.rotation, ca);
-        lm = lm + cm * p.w;
-        F0 = F0 + cm * (p.x * ca.w);
-        F1 = F1 + cm * (p.y * ca.w);
-        F2 = F2 + cm * (p.z * ca.w);
+      while (at != id) {
+        const uint32_t ns = bt.nodes[at].child_span;
+        const uint32_t c = (id - at - 1u) / ns;
+        lm = node_light(k.lookup_light, s.rotation, at, lm, c).picked;
+        at = at + 1u + c * ns;
+      }
+      const NodeLight nl = node_light(k.lookup_light, s.rotation, id, lm, 0u);
+      F0 = nl.f0;
+      F1 = nl.f1;
+      F2 = nl.f2;
+      // The sources' leaves below this node take its V and rho detail on their child.
+      for (int u = 0; u < src.count; ++u) {
+        const uint32_t rel = src.node[u] - id;
+        if (!(rel < 4u * span + 1u)) continue;
+        const uint32_t c = rel == 0u ? src.child[u] : (rel - 1u) / span;
+        const vec4 p = node.psi[c];
+        src.v[u] = src.v[u] + (G.x * p.x + G.y * p.y + G.z * p.z);
+        src.h[u] = src.h[u] + H0 * p.x + H1 * p.y + H2 * p.z;
       }
     }
     sum = sum + node_term(node, F0, F1, F2, lm, G, gm, H0, H1, H2, hm);
@@ -597,6 +599,7 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
       e.f0 = F0, e.f1 = F1, e.f2 = F2, e.lm = lm;
     }
   }
+  for (int u = 0; u < src.count; ++u) sum = sum + src.power[u] * (src.v[u] * src.h[u]);
   return sum;
 }
 

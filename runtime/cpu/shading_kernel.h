@@ -24,6 +24,7 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "runtime/cpu/light_tree.h"
 #include "runtime/gpu/basis_tables.h"
 #include "runtime/gpu/sparse_set.h"
 #include "runtime/lighting/octahedral_sampler.h"
@@ -44,7 +45,8 @@ struct KernelData {
   std::span<const uint32_t> paper;                            // paper mode only
   const gpu::BasisTables* basis = nullptr;                    // the shading level's tables
   const lighting::OctahedralMipChain* environment = nullptr;  // null when the light has none
-  std::vector<const gpu::SparseSetLayout*> visibility;        // V per atlas
+  LightView lookup_light;  // the lookup mode's split light (remainder, sources, this basis)
+  std::vector<const gpu::SparseSetLayout*> visibility;  // V per atlas
 };
 
 // The surface seen by one sample.

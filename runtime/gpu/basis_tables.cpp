@@ -26,6 +26,23 @@ BasisTables build_basis_tables(const basis::HaarBasis& b) {
     n.inv_sqrt_area = static_cast<float>(1.0 / std::sqrt(tree.area(root)));
     n.tree_node = root;
   }
+  t.locate.reserve(TRILLIUM_LOCATE_INNER + 3 * b.wavelet_count());
+  for (int r = 0; r < basis::kRootCount; ++r) {
+    for (int k = 0; k < 3; ++k) t.locate.emplace_back(glm::vec3(tree.root_edge_normal(r, k)), 0.0f);
+  }
+  // The roots' children exist at every level, in the tree of depth >= 1.
+  const basis::GeodesicTree& one = basis::GeodesicTree::at_level(std::max(b.level(), 1));
+  for (int r = 0; r < basis::kRootCount; ++r) {
+    const uint32_t root = one.shape().root_id(r);
+    for (int c = 0; c < 4; ++c) {
+      const uint32_t child = one.child(root, c);
+      t.locate.emplace_back(glm::vec3(glm::normalize(one.centre(child))),
+                            static_cast<float>(one.area(child)));
+    }
+  }
+  for (uint32_t w = 0; w < b.wavelet_count(); ++w) {
+    for (int k = 0; k < 3; ++k) t.locate.emplace_back(glm::vec3(tree.inner_normal(w, k)), 0.0f);
+  }
   const auto nodes_f = b.nodes_f();
   t.nodes.resize(b.wavelet_count());
   t.lookup.resize(b.wavelet_count());
@@ -97,7 +114,10 @@ gl::Buffer upload(const std::vector<T>& data, const char* label) {
 
 GpuBasisTables::GpuBasisTables(const BasisTables& t, bool with_lookup) : level_(t.level) {
   nodes_ = upload(t.nodes, "basis nodes");
-  if (with_lookup) lookup_ = upload(t.lookup, "basis lookup nodes");
+  if (with_lookup) {
+    lookup_ = upload(t.lookup, "basis lookup nodes");
+    locate_ = upload(t.locate, "basis point location");
+  }
   std::vector<std::byte> roots(BasisTables::root_bytes());
   std::memcpy(roots.data(), &t.info, sizeof(t.info));
   std::memcpy(roots.data() + sizeof(t.info), t.roots.data(), sizeof(t.roots));
@@ -107,6 +127,7 @@ GpuBasisTables::GpuBasisTables(const BasisTables& t, bool with_lookup) : level_(
 void GpuBasisTables::bind() const {
   nodes_.bind_storage(TRILLIUM_BINDING_HAAR_NODES);
   if (lookup_) lookup_.bind_storage(TRILLIUM_BINDING_LOOKUP_NODES);
+  if (locate_) locate_.bind_storage(TRILLIUM_BINDING_LOCATE);
   roots_.bind_storage(TRILLIUM_BINDING_BASIS_ROOTS);
 }
 

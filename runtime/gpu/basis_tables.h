@@ -6,13 +6,18 @@
 //   lookup   TrilliumLookupNode per wavelet id: the four children's centre directions and solid
 //            angles, for the per-pixel lookup strategy (64 B each; optional)
 //   roots    TrilliumBasisInfo + 20 TrilliumRootNode (656 B)
+//   locate   vec4[]: point location in the local basis frame, as basis::GeodesicTree::locate
+//            tests it, and the roots' children for their means (TRILLIUM_BINDING_LOCATE,
+//            shaders/gpu_layout.h has the regions; shaders/render/render_light.glsl reads them):
+//            float; 48 B per wavelet + 2240 B; the lookup strategy only
 //
 // Every float is the one the CPU float forms of runtime/triple use (HaarBasis::nodes_f() and the
 // same float expressions), so GLSL and CPU read identical inputs. T is stored once per sorted
 // index (l <= m <= n); it is symmetric because each entry is sum_i W_il W_im W_in / sqrt(a_i),
 // a product of commuting factors, and tests/runtime/gpu checks the 27 computed entries agree
 // with the 10 stored to rounding. Memory per level L: (112 + 64) B x (20 (4^L - 1) / 3)
-// wavelets + 656 B (with lookup; 112 B per wavelet without).
+// wavelets + 656 B, and the locate table's 48 B x wavelets + 2240 B (with lookup; 112 B per wavelet
+// + 656 B without).
 #pragma once
 
 #include <array>
@@ -31,9 +36,11 @@ struct BasisTables {
   std::array<TrilliumRootNode, basis::kRootCount> roots{};
   std::vector<TrilliumHaarNode> nodes;     // by wavelet id
   std::vector<TrilliumLookupNode> lookup;  // by wavelet id
+  std::vector<vec4> locate;                // see above
 
   size_t node_bytes() const { return nodes.size() * sizeof(TrilliumHaarNode); }
   size_t lookup_bytes() const { return lookup.size() * sizeof(TrilliumLookupNode); }
+  size_t locate_bytes() const { return locate.size() * sizeof(vec4); }
   static constexpr size_t root_bytes() {
     return sizeof(TrilliumBasisInfo) + basis::kRootCount * sizeof(TrilliumRootNode);
   }
@@ -54,14 +61,14 @@ class GpuBasisTables {
   void bind() const;
   int level() const { return level_; }
   // GPU memory of the three buffers (level 0 has no wavelets; its node buffers hold 16 bytes).
-  size_t bytes() const { return nodes_.size() + lookup_.size() + roots_.size(); }
+  size_t bytes() const { return nodes_.size() + lookup_.size() + locate_.size() + roots_.size(); }
   size_t node_bytes() const { return nodes_.size(); }
-  size_t lookup_bytes() const { return lookup_.size(); }
+  size_t lookup_bytes() const { return lookup_.size() + locate_.size(); }
   size_t root_bytes() const { return roots_.size(); }
 
  private:
   int level_ = 0;
-  gl::Buffer nodes_, lookup_, roots_;
+  gl::Buffer nodes_, lookup_, locate_, roots_;
 };
 
 }  // namespace trillium::gpu

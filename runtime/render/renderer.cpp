@@ -71,11 +71,16 @@ Renderer::Renderer(const runtime::ResidentScene& scene, const RendererOptions& o
     if (l.has_prefiltered) {
       environments_.push_back(
           gpu::upload_octahedral_environment(l.base_size, l.mip_count, l.prefiltered));
+      remainders_.push_back(
+          gpu::upload_octahedral_environment(l.base_size, l.mip_count, l.split.remainder_halves));
+      sources_.push_back(upload(l.split_sources, "light sources"));
     } else {
       // The same format, levels and sampler state as a real chain: llvmpipe compiles one shader
       // variant per texture state, and this keeps it to one.
       const std::vector<uint16_t> zero(3 * (4 + 1), 0);
       environments_.push_back(gpu::upload_octahedral_environment(2, 2, zero));
+      remainders_.push_back(gpu::upload_octahedral_environment(2, 2, zero));
+      sources_.push_back(upload(std::vector<glm::vec4>(1, glm::vec4(0.0f)), "no light sources"));
     }
   }
   // V sets: the resident bands now, the rest through the ring (coarse to fine).
@@ -254,6 +259,8 @@ void Renderer::render(const runtime::ShadingOptions& o, const runtime::ImageSpec
   // The rho slot of sparse_set.glsl is declared but never read by these shaders.
   visibility_[0]->set->bind(TRILLIUM_SET_RHO);
   environments_[size_t(o.light)].bind(TRILLIUM_UNIT_ENVIRONMENT);
+  remainders_[size_t(o.light)].bind(TRILLIUM_UNIT_REMAINDER);
+  sources_[size_t(o.light)].bind_storage(TRILLIUM_RENDER_BINDING_SOURCES);
 
   // 1. ids.
   ids_timer_.begin();
@@ -398,6 +405,8 @@ runtime::MemoryReport Renderer::gpu_memory() const {
       m.add_gpu(fmt::format("visibility/band{}", b), l.bands[size_t(b)].bytes());
   }
   for (const gl::Texture2D& e : environments_) m.add_gpu("lighting/prefiltered", e.bytes());
+  for (const gl::Texture2D& e : remainders_) m.add_gpu("lighting/remainder", e.bytes());
+  for (const gl::Buffer& b : sources_) m.add_gpu("lighting/sources", b.size());
   for (const auto& [k, b] : lights_) {
     m.add_gpu("lighting/table", b->floats.size());
     m.add_gpu("lighting/rotations", b->records.size());

@@ -119,6 +119,8 @@ class Renderer {
   std::unique_ptr<gpu::GpuBasisTables> basis_;
   std::vector<std::unique_ptr<VisibilitySet>> visibility_;
   std::vector<gl::Texture2D> environments_;  // by light (1 x 1 black without a prefiltered map)
+  std::vector<gl::Texture2D> remainders_;    // by light: the lookup mode's capped remainder
+  std::vector<gl::Buffer> sources_;          // by light: its compact sources (render_layout.h)
   std::map<std::string, std::unique_ptr<LightBuffers>> lights_;
   std::map<int, gl::Buffer> paper_;
   std::map<std::string, gl::Program> programs_;

@@ -39,6 +39,13 @@ void check_shading_options(const ResidentScene& scene, const ShadingOptions& o) 
   if (o.node_cap < 0) throw SceneError(fmt::format("node cap {} (0: none)", o.node_cap));
 }
 
+ShadingMode default_shading_mode(const ResidentScene& scene, int light) {
+  const LightData& l = scene.lights.at(size_t(light));
+  if ((scene.level == 1 || scene.level == 2) && l.has_table) return ShadingMode::kPaper;
+  if (l.has_prefiltered) return ShadingMode::kWaveletLookup;
+  return ShadingMode::kWaveletTable;
+}
+
 const PackedTable* mode_table(const ResidentScene& scene, const ShadingOptions& o) {
   if (o.mode == ShadingMode::kWaveletTable) return &scene.wavelet_table(o.light);
   if (o.mode == ShadingMode::kPaper) return &scene.paper_table(o.light, o.paper_level);

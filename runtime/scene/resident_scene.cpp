@@ -456,6 +456,8 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
       d.mip_count = static_cast<int>(pe.mip_count);
       d.prefiltered = pe.texels;
       d.chain = lighting::OctahedralMipChain::from_half(d.base_size, d.mip_count, d.prefiltered);
+      d.split = lighting::split_environment(d.chain, options.light_split);
+      d.split_sources = d.split.packed();
     }
     if (la.table) {
       const format::RotationTable& rt = *la.table;

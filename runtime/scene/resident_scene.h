@@ -39,6 +39,7 @@
 #include "format/container/archive.h"
 #include "format/image/image.h"
 #include "runtime/gpu/sparse_set.h"
+#include "runtime/lighting/light_split.h"
 #include "runtime/lighting/octahedral_sampler.h"
 #include "runtime/scene/memory_report.h"
 #include "runtime/scene/rotation_lookup.h"
@@ -105,6 +106,10 @@ struct LightData {
   std::vector<uint16_t> prefiltered;   // as stored: radiance / prefiltered_scale
   lighting::OctahedralMipChain chain;  // the same values in float, for the CPU evaluator
   double prefiltered_scale = 1.0;      // applied through RenderFrame::light (render_frame.cpp)
+  // What the lookup mode reads: the chain split into a capped remainder and compact sources
+  // (lighting/light_split.h), and the sources as the GPU array.
+  lighting::SplitEnvironment split;
+  std::vector<glm::vec4> split_sources;
   // Rotation table: items 3 per sample, dense, at table_level.
   bool has_table = false;
   int table_level = 0;
@@ -170,6 +175,8 @@ struct SceneOptions {
   // Skip (instead of refusing) normal maps naming a material the object archive lacks, e.g.
   // those a scene file lists for meshes that were baked into other archives.
   bool ignore_unknown_materials = false;
+  // How each prefiltered environment is split for the lookup mode (max_sources 0: no sources).
+  lighting::LightSplitOptions light_split;
 };
 
 // From archives in memory: `object` holds every band it has; those beyond resident_bands

@@ -75,6 +75,8 @@ int run_headless(const PlayerArgs& a) {
     collect(false);
   }
   collect(true);
+  // Every timed frame ran inside this span: their GPU times cannot add up to more.
+  const double frames_wall_ms = ms_since(t_start);
   if (!r.streaming_done()) {
     r.finish_uploads();
     upload_ms = ms_since(t_start);
@@ -124,6 +126,7 @@ int run_headless(const PlayerArgs& a) {
         {"cpu_submit_ms_median", median(cpu_ms)},
         {"load_ms", load_ms},
         {"first_frame_ms", first_frame_ms},
+        {"frames_wall_ms", frames_wall_ms},
         {"first_frame_bands", first_frame_bands},
         {"upload_ms", upload_ms},
         {"bands", r.total_bands()},

@@ -12,6 +12,7 @@
 
 #include "format/image/image.h"
 #include "format/scene/scene.h"
+#include "runtime/scene/render_frame.h"
 
 namespace trillium::player {
 
@@ -26,7 +27,12 @@ void add_flags(CLI::App& app, PlayerArgs& a) {
                "Headless: render with the CPU evaluator instead of OpenGL (wall ms per frame)");
   app.add_option("--camera", a.camera, "px,py,pz,tx,ty,tz[,fov_y_deg] (up +Y)");
   app.add_option("--size", a.size, "Image size WxH (default: the scene's, else 512x512)");
-  app.add_option("--mode", a.mode, "paper, wavelet-lookup or wavelet-table")->capture_default_str();
+  app.add_option("--mode", a.mode,
+                 "auto, paper, wavelet-lookup or wavelet-table; auto: paper for a level-1 or 2 "
+                 "object with a rotation table in the light (the paper preset), else "
+                 "wavelet-lookup with a prefiltered map (the all-frequency preset), else "
+                 "wavelet-table")
+      ->capture_default_str();
   app.add_option("--paper-level", a.paper_level, "Paper mode's level (1: 80, 2: 320 coefficients)")
       ->capture_default_str();
   app.add_option("--table-lookup", a.table_lookup, "Rotation table lookup: nearest or interpolate")
@@ -163,7 +169,8 @@ runtime::NormalMapSource parse_normal_map(const std::string& spec) {
 ResolvedSettings resolve_settings(const PlayerArgs& a) {
   ResolvedSettings s;
   runtime::ShadingOptions& o = s.shading;
-  o.mode = runtime::parse_shading_mode(a.mode);
+  o.mode = a.mode == "auto" ? runtime::ShadingMode::kWaveletLookup  // set by finish_settings
+                            : runtime::parse_shading_mode(a.mode);
   o.table_lookup = runtime::parse_table_lookup(a.table_lookup);
   o.texel_filter = runtime::parse_texel_filter(a.texel_filter);
   o.background = runtime::parse_background(a.background);
@@ -251,8 +258,13 @@ runtime::CameraSpec frame_bounds(const runtime::ResidentScene& scene, double fov
   return cam;
 }
 
-void finish_settings(const PlayerArgs&, const runtime::ResidentScene& scene, ResolvedSettings& s) {
+void finish_settings(const PlayerArgs& a, const runtime::ResidentScene& scene,
+                     ResolvedSettings& s) {
   const runtime::LightData& l = scene.lights.at(size_t(s.shading.light));
+  if (a.mode == "auto") {
+    s.shading.mode = runtime::default_shading_mode(scene, s.shading.light);
+    if (s.shading.mode == runtime::ShadingMode::kPaper) s.shading.paper_level = scene.level;
+  }
   if (std::isnan(s.shading.env_rotation_deg)) s.shading.env_rotation_deg = l.default_rotation_deg;
   if (std::isnan(s.shading.intensity)) s.shading.intensity = l.default_intensity;
   if (!s.camera_given) s.image.camera = frame_bounds(scene, s.image.camera.fov_y_deg);

@@ -22,7 +22,7 @@ struct PlayerArgs {
   std::string scene;
   bool headless = false;
   // Flags as given ("" or nullopt: not given).
-  std::string camera, size, mode = "wavelet-lookup", tonemap = "pbr-neutral";
+  std::string camera, size, mode = "auto", tonemap = "pbr-neutral";
   std::string table_lookup = "interpolate", texel_filter = "bilinear", background = "environment";
   std::string shading = "compute";
   std::optional<double> env_rotation, intensity;

@@ -72,6 +72,9 @@ using uvec4 = glm::uvec4;
 #define TRILLIUM_RENDER_BINDING_LIGHT_FLOATS 9
 #define TRILLIUM_RENDER_BINDING_LIGHT_RECORDS 10
 #define TRILLIUM_RENDER_BINDING_PAPER 11
+// vec4[]: the active light's compact sources for the lookup mode (runtime/lighting/light_split.h
+// packed(): (remainder integral RGB, count), then per source (direction, 0), (power RGB, 0)).
+#define TRILLIUM_RENDER_BINDING_SOURCES 13
 #define TRILLIUM_RENDER_UBO_FRAME 0
 // Image units of the shading pass: the id buffer (r32ui) and the shaded samples (rgba32f).
 #define TRILLIUM_RENDER_IMAGE_IDS 0
@@ -96,6 +99,13 @@ using uvec4 = glm::uvec4;
 #define TRILLIUM_MAX_RHO_STREAMS 40
 // Rotation samples a table lookup blends (RotationWeights: 8).
 #define TRILLIUM_MAX_ROTATION_SAMPLES 8
+// Compact light sources a lookup-mode sample evaluates (lighting::kMaxLightSources).
+#define TRILLIUM_MAX_LIGHT_SOURCES 32
+// The lookup mode reads a triangle of solid angle a at mip lod(a) + this bias: a bilinear tap of
+// a mip of texel area h^2 averages with the second moment of a box 1.73 h wide, an equilateral
+// triangle of area a has that of a box 1.075 sqrt(a) wide, so h^2 = 0.385 a, i.e.
+// 0.5 log2(0.385) = -0.69 levels.
+#define TRILLIUM_TRIANGLE_LOD_BIAS (-0.69f)
 
 struct RenderVertex {  // 80 bytes
   vec4 position;       // xyz world (metres)

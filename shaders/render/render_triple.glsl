@@ -4,7 +4,9 @@
 //                           the sample's blends: V = sum_i w_i V_texel_i (up to 4 texels, scalar
 //                           weights) and rho = sum_j c_j rho_slice_j (RGB weights), merged from
 //                           their sorted node lists in one depth-first pass, with L from the
-//                           prefiltered map (TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP)
+//                           split light of render_light.glsl (TRILLIUM_RENDER_MODE ==
+//                           TRILLIUM_MODE_WAVELET_LOOKUP: the remainder's mass-conserving taps at
+//                           each visited node, plus power x V x rho at each compact source's leaf)
 //                           or from the blended table entries (_WAVELET_TABLE). Since B is linear
 //                           in V and rho, this is sum_ij w_i c_j B(L, V_i, rho_j), computed once.
 //   trillium_shade_paper    sum over the level-p leaves of L_t V_t rho_t / sqrt(a_t).
@@ -27,30 +29,16 @@ vec3 trillium_rotate(mat3 r, vec3 c) { return r[0] * c.x + r[1] * c.y + r[2] * c
 
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
 #define TRILLIUM_TRIPLE_LOOKUP
+// triple_product.glsl's generic lookup form (not called by the renderer, which uses
+// render_light.glsl's exact split light).
 vec3 trillium_light_mean(uint tree_node, vec4 centre_area) {
   return trillium_octa_mean(u_environment, trillium_rotate(g_trillium_rotation, centre_area.xyz),
                             centre_area.w);
 }
 #endif
 #include "triple_product.glsl"
-
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
-// A root's mean of L for the scaling term: the area-weighted mean of its four children's lookups
-// (the samples its wavelet node reads too), not one lookup over the whole root. A root spans
-// 0.63 sr, where one trilinear tap of a 4 x 4 octahedral mip is far from the triangle's mean,
-// and the wavelet terms below only add detail to whatever mean the root term used, so that
-// error would not be corrected anywhere (it made a level-independent error floor). At level 0
-// there are no children: one lookup.
-vec3 trillium_root_light_mean(uint r, vec4 ca) {
-  if (trillium_basis_info.level == 0u) return trillium_light_mean(0u, ca);
-  uint id = r * trillium_basis_info.wavelet_root_span;
-  vec3 m = vec3(0.0);
-  for (uint c = 0u; c < 4u; ++c) {
-    vec4 cc = trillium_lookup_nodes[id].child[c];
-    m = m + trillium_light_mean(0u, cc) * cc.w;
-  }
-  return m / ca.w;
-}
+#include "render_light.glsl"
 #endif
 
 struct TrilliumTableBlend {
@@ -158,6 +146,12 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
   TrilliumTableBlend tb;
   tb.count = 0;
   if (table) tb = trillium_table_blend(s.rotation);
+#if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
+  vec3 root_lm[20];
+  trillium_root_light_means(root_lm);
+  TrilliumSourceLeaves src;
+  trillium_locate_sources(s.rotation, src);
+#endif
   vec3 sum = vec3(0.0);
   for (uint r = 0u; r < 20u; ++r) {
     float g = 0.0;
@@ -172,10 +166,25 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
     } else {
       vec4 ca = trillium_basis_roots[r].centre_area;
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
-      sum = sum + trillium_root_light_mean(r, ca) * (ca.w * (g * inv) * (h * inv));
+      sum = sum + root_lm[r] * (ca.w * (g * inv) * (h * inv));
 #endif
     }
   }
+#if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
+  // Each source leaf starts from V's and rho's root means (the traversal adds their detail).
+  for (int u = 0; u < src.count; ++u) {
+    uint r = src.root[u];
+    float inv = trillium_basis_roots[r].inv_sqrt_area;
+    float g = 0.0;
+    for (int i = 0; i < tx.count; ++i) {
+      g = g + trillium_set_root(TRILLIUM_SET_V, tx.item[i], r, vs[i].x) * tx.weight[i];
+    }
+    vec3 h = vec3(0.0);
+    for (int j = 0; j < rb.count; ++j) h = h + rc[j].weight * trillium_word_float(rc[j].roots + r);
+    src.v[u] = g * inv;
+    src.h[u] = h * inv;
+  }
+#endif
   TrilliumFusedEntry st[TRILLIUM_TRAVERSAL_STACK];
   int top = 0;
   uint root_span = trillium_basis_info.wavelet_root_span;
@@ -224,22 +233,27 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
     }
     uint span = trillium_haar_nodes[id].child_span;
     vec3 F0, F1, F2, lm = vec3(0.0);
+    // L's mean on the node: the root's, or the nearest listed ancestor's child mean, then down
+    // through the unlisted nodes between (table: with their coefficients; lookup: each a
+    // mass-conserving split of its mean).
+    uint at;
+    if (top == 0) {
+      uint r = id / root_span;
+      at = r * root_span;
+#if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
+      lm = root_lm[r];
+#else
+      lm = trillium_table_value(tb, 3u * r) * trillium_basis_roots[r].inv_sqrt_area;
+#endif
+    } else {
+      int a = top - 1;
+      uint c = (id - st[a].id - 1u) / st[a].span;
+      vec4 p = trillium_haar_nodes[st[a].id].psi[c];
+      lm = st[a].lm + st[a].f0 * p.x + st[a].f1 * p.y + st[a].f2 * p.z;
+      at = st[a].id + 1u + c * st[a].span;
+    }
     if (table) {
       trillium_table_coeffs(tb, id, F0, F1, F2);
-      // L's mean on the node: pushed down from the nearest listed ancestor (or the root) through
-      // the unlisted nodes between, with their table coefficients.
-      uint at;
-      if (top == 0) {
-        uint r = id / root_span;
-        at = r * root_span;
-        lm = trillium_table_value(tb, 3u * r) * trillium_basis_roots[r].inv_sqrt_area;
-      } else {
-        int a = top - 1;
-        uint c = (id - st[a].id - 1u) / st[a].span;
-        vec4 p = trillium_haar_nodes[st[a].id].psi[c];
-        lm = st[a].lm + st[a].f0 * p.x + st[a].f1 * p.y + st[a].f2 * p.z;
-        at = st[a].id + 1u + c * st[a].span;
-      }
       while (at != id) {
         uint ns = trillium_haar_nodes[at].child_span;
         uint c = (id - at - 1u) / ns;
@@ -251,19 +265,25 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
       }
     } else {
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
-      // Running sums (no local array indexed by the loop variable, which would force the
-      // compiler to unroll four copies of the map lookup).
-      F0 = vec3(0.0);
-      F1 = vec3(0.0);
-      F2 = vec3(0.0);
-      for (uint c = 0u; c < 4u; ++c) {
-        vec4 ca = trillium_lookup_nodes[id].child[c];
+      vec3 d0, d1, d2;
+      while (at != id) {
+        uint ns = trillium_haar_nodes[at].child_span;
+        uint c = (id - at - 1u) / ns;
+        vec3 picked;
+        trillium_node_light(at, lm, c, d0, d1, d2, picked);
+        lm = picked;
+        at = at + 1u + c * ns;
+      }
+      vec3 unused;
+      trillium_node_light(id, lm, 0u, F0, F1, F2, unused);
+      // The sources' leaves below this node take its V and rho detail on their child.
+      for (int u = 0; u < src.count; ++u) {
+        uint rel = src.node[u] - id;
+        if (!(rel < 4u * span + 1u)) continue;
+        uint c = rel == 0u ? src.child[u] : (rel - 1u) / span;
         vec4 p = trillium_haar_nodes[id].psi[c];
-        vec3 cm = trillium_light_mean(0u, ca);
-        lm = lm + cm * p.w;
-        F0 = F0 + cm * (p.x * ca.w);
-        F1 = F1 + cm * (p.y * ca.w);
-        F2 = F2 + cm * (p.z * ca.w);
+        src.v[u] = src.v[u] + (G.x * p.x + G.y * p.y + G.z * p.z);
+        src.h[u] = src.h[u] + H0 * p.x + H1 * p.y + H2 * p.z;
       }
 #endif
     }
@@ -284,6 +304,9 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
       ++top;
     }
   }
+#if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
+  for (int u = 0; u < src.count; ++u) sum = sum + src.power[u] * (src.v[u] * src.h[u]);
+#endif
   return sum;
 }
 #endif

@@ -132,14 +132,13 @@ TEST(ExtremeLighting, MillionTimesTheSkySunRendersWithinToleranceOfTheReference)
   const double answer =
       1.0 + 1e6 * 2 * 3.14159265358979 * (1 - std::cos(0.25 * kDeg)) * 0.8660254 / 3.14159265358979;
   EXPECT_NEAR(covered_mean(o.reference), answer, 0.005 * answer);
-  // Measured: runtime mean ratio 0.906, relmse 1.2e-2; 0.848, 2.6e-2 after a concurrent change
-  // of the lookup's root means (render_triple.glsl, trillium_root_light_mean, not issue 7's).
-  // This is the wavelet-lookup strategy's filtering error, not the storage: the sun (6e-5 sr)
-  // is smaller than a level-5 leaf (6.1e-4 sr) and the lookup point-samples the prefiltered
-  // chain at the children's centres, which aliases a source that small (the 1/64 check below
-  // shows the scale itself is exact). Tolerance: 20 % on the mean, relmse 0.05.
-  EXPECT_NEAR(o.report.mean_ratio, 1.0, 0.2) << describe(o.report);
-  EXPECT_LT(o.report.relmse, 0.05) << describe(o.report);
+  // Measured: runtime mean ratio 1.009, relmse 3.0e-3. The sun (6e-5 sr, smaller than a
+  // level-5 leaf of 6.1e-4 sr) is a compact source of the split light (light_split.h): its
+  // power lands in exactly one leaf per point, so it is counted once at every level. Before the
+  // split the lookup read the prefiltered chain once per child triangle and got 0.848 (2.6e-2).
+  // Tolerance: 2 % on the mean (issue 12), relmse 0.01.
+  EXPECT_NEAR(o.report.mean_ratio, 1.0, 0.02) << describe(o.report);
+  EXPECT_LT(o.report.relmse, 0.01) << describe(o.report);
 
   // The scale is exact: the same light at 1/64 of the sun and sky fits float16 unscaled, and
   // its image times 64 is the scaled archive's image to float16 rounding (2^-11) and the float

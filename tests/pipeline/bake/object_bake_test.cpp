@@ -137,13 +137,14 @@ TEST(ObjectBake, FarGroundTexelsSeeTheirWholeHemisphere) {
   const auto& ground = a.visibility[1].coefficients;
   const auto& tree = basis::GeodesicTree::at_level(3);
   // The ground's first covered texel is at a corner of its textured square, 2 box sizes away: the
-  // box subtends little; V integrates to nearly the hemisphere's 2 pi.
+  // box subtends little; V integrates to nearly the hemisphere's 2 pi above the horizon, plus the
+  // 2 pi below it where the bake stores 1 (the cosine-weighted BRDF is 0 there).
   const auto f = ground.decode(0);
   double integral = 0;
   for (int r = 0; r < 20; ++r)
     integral += f.roots[r] * std::sqrt(tree.area(tree.shape().root_id(r)));
-  EXPECT_GT(integral, 0.93 * 2 * std::numbers::pi);
-  EXPECT_LT(integral, 2 * std::numbers::pi + 1e-3);
+  EXPECT_GT(integral, 2 * std::numbers::pi + 0.93 * 2 * std::numbers::pi);
+  EXPECT_LT(integral, 4 * std::numbers::pi + 1e-3);
   fs::remove_all(dir);
 }
 

@@ -1,4 +1,6 @@
-// The visibility bake against analytic visible fractions.
+// The visibility bake against analytic visible fractions. The tracing tests bake with
+// VisibilityFill::kZero (V = 0 below the horizon), so the visible solid angle is the upper
+// hemisphere's; the fill tests check the default's V = 1 below the shading horizon.
 #include "pipeline/visibility/visibility_bake.h"
 
 #include <cmath>
@@ -58,7 +60,8 @@ TEST(VisibilityBake, UnoccludedPointSeesItsHemisphere) {
     const LeafQuadrature q = make_leaf_quadrature(level, 4);
     std::vector<float> v(q.leaf_count());
     VisibilityCounters c;
-    bake_visibility(scene, q, sample_at({0, 0, 0}, {0, 1, 0}, {1, 0, 0}), v, &c);
+    bake_visibility(scene, q, sample_at({0, 0, 0}, {0, 1, 0}, {1, 0, 0}), v, &c,
+                    VisibilityFill::kZero);
     // Leaves straddling the horizon are resolved by the 4 x 4 quadrature only.
     EXPECT_NEAR(visible_solid_angle(q, v), 2 * kPi, 1e-6) << level;  // exact horizon clipping
     EXPECT_GT(c.leaves_culled, q.leaf_count() / 3);
@@ -77,8 +80,43 @@ TEST(VisibilityBake, InfiniteWallHidesHalfTheHemisphere) {
   for (auto [level, m, tol] : {std::tuple{4, 4, 0.015}, std::tuple{5, 8, 0.003}}) {
     const LeafQuadrature q = make_leaf_quadrature(level, m);
     std::vector<float> v(q.leaf_count());
-    bake_visibility(scene, q, sample_at({0, 0, 0}, {0, 1, 0}, {0, 0, 1}), v, nullptr);
+    bake_visibility(scene, q, sample_at({0, 0, 0}, {0, 1, 0}, {0, 0, 1}), v, nullptr,
+                    VisibilityFill::kZero);
     EXPECT_NEAR(visible_solid_angle(q, v), kPi, tol) << "level " << level << ", m " << m;
+  }
+}
+
+TEST(VisibilityBake, FillMakesAnUnoccludedPointOneEverywhere) {
+  // With V = 1 below the shading horizon an unoccluded point's V has no detail at all: every
+  // leaf is exactly 1, straddling ones included (their parts add up to the whole leaf).
+  std::vector<TriangleMesh> meshes = {quad({0, -100, 0}, {1, 0, 0}, {0, 0, -1})};
+  EmbreeScene scene(meshes);
+  for (int level : {2, 4}) {
+    const LeafQuadrature q = make_leaf_quadrature(level, 2);
+    std::vector<float> v(q.leaf_count());
+    VisibilityCounters c;
+    bake_visibility(scene, q, sample_at({0, 0, 0}, {0, 1, 0}, {1, 0, 0}), v, &c);
+    for (uint32_t t = 0; t < q.leaf_count(); ++t) ASSERT_NEAR(v[t], 1.0f, 1e-6f) << "leaf " << t;
+    EXPECT_GT(c.leaves_culled, q.leaf_count() / 3);  // the filled half costs no rays
+  }
+}
+
+TEST(VisibilityBake, FillKeepsTheWedgeBetweenShadingAndGeometricPlanes) {
+  // A shading normal tilted by theta from the geometric one: the directions above the shading
+  // plane but below the geometric plane (a lune of 2 theta sr) come from inside the surface and
+  // stay 0; below the shading plane V = 1. Unoccluded: the integral of V is 4 pi - 2 theta.
+  std::vector<TriangleMesh> meshes = {quad({0, -100, 0}, {1, 0, 0}, {0, 0, -1})};
+  EmbreeScene scene(meshes);
+  for (double theta : {0.05, 0.3}) {
+    const glm::vec3 ns(float(std::sin(theta)), float(std::cos(theta)), 0.0f);
+    const SurfaceSample s{{0, 0, 0}, {0, 1, 0}, ns, {0, 0, 1}};
+    const LeafQuadrature q = make_leaf_quadrature(4, 2);
+    std::vector<float> v(q.leaf_count());
+    bake_visibility(scene, q, s, v, nullptr);
+    EXPECT_NEAR(visible_solid_angle(q, v), 4 * kPi - 2 * theta, 1e-5) << theta;
+    std::vector<float> zero(q.leaf_count());
+    bake_visibility(scene, q, s, zero, nullptr, VisibilityFill::kZero);
+    EXPECT_NEAR(visible_solid_angle(q, zero), 2 * kPi, 1e-5) << theta;
   }
 }
 
@@ -89,12 +127,14 @@ TEST(VisibilityBake, NoAcneOnAPlaneAtAnyScale) {
     const LeafQuadrature q = make_leaf_quadrature(3, 2);
     std::vector<float> v(q.leaf_count());
     for (glm::vec3 p : {glm::vec3(0.123f, 0, -0.77f), glm::vec3(3.3f, 0, 7.1f)}) {
-      bake_visibility(scene, q, sample_at(p * scale, {0, 1, 0}, {1, 0, 0}), v, nullptr);
+      bake_visibility(scene, q, sample_at(p * scale, {0, 1, 0}, {1, 0, 0}), v, nullptr,
+                      VisibilityFill::kZero);
       // Everything above the plane is visible: compare with the unoccluded answer.
       std::vector<TriangleMesh> none = {quad({0, -1e6f, 0}, {1, 0, 0}, {0, 0, -1})};
       EmbreeScene empty(none);
       std::vector<float> ref(q.leaf_count());
-      bake_visibility(empty, q, sample_at(p * scale, {0, 1, 0}, {1, 0, 0}), ref, nullptr);
+      bake_visibility(empty, q, sample_at(p * scale, {0, 1, 0}, {1, 0, 0}), ref, nullptr,
+                      VisibilityFill::kZero);
       for (uint32_t t = 0; t < q.leaf_count(); ++t) ASSERT_EQ(v[t], ref[t]) << "scale " << scale;
     }
   }
@@ -110,7 +150,8 @@ TEST(VisibilityBake, NoLeakThroughAThinWall) {
     EmbreeScene scene(meshes);
     const LeafQuadrature q = make_leaf_quadrature(3, 3);
     std::vector<float> v(q.leaf_count());
-    bake_visibility(scene, q, sample_at({0, 0, 0}, {0, 1, 0}, {0, 0, 1}), v, nullptr);
+    bake_visibility(scene, q, sample_at({0, 0, 0}, {0, 1, 0}, {0, 0, 1}), v, nullptr,
+                    VisibilityFill::kZero);
     // Local frame: t = +Z world, b = n x t = -X world... directions towards the wall have world
     // x > 0. Check every ray direction with world x > 0.05 (away from grazing) is blocked.
     const auto frame = conventions::make_local_frame(glm::vec3(0, 1, 0), glm::vec3(0, 0, 1));
@@ -136,7 +177,7 @@ TEST(VisibilityBake, BoxOccluderConvergesWithRaysPerLeaf) {
   for (int m : {1, 2, 4, 8, 16}) {
     const LeafQuadrature q = make_leaf_quadrature(3, m);
     std::vector<float> v(q.leaf_count());
-    bake_visibility(scene, q, s, v, nullptr);
+    bake_visibility(scene, q, s, v, nullptr, VisibilityFill::kZero);
     estimates.push_back(visible_solid_angle(q, v));
   }
   // Errors against the finest estimate shrink as the strata shrink.

@@ -59,22 +59,7 @@ Fixture& fixture() {
 
 KernelData kernel(const runtime::ResidentScene& scene, const gpu::BasisTables& bt,
                   const gpu::RenderFrame& f, const ShadingOptions& o) {
-  KernelData k;
-  k.frame = &f;
-  k.vertices = scene.vertices;
-  k.triangles = scene.triangles;
-  k.records = scene.records;
-  k.words = scene.words;
-  k.basis = &bt;
-  const runtime::LightData& l = scene.lights[size_t(o.light)];
-  k.environment = l.has_prefiltered ? &l.chain : nullptr;
-  if (const runtime::PackedTable* t = runtime::mode_table(scene, o)) {
-    k.light_floats = t->floats;
-    k.rotations = &l.rotations;
-  }
-  if (o.mode == ShadingMode::kPaper) k.paper = scene.paper_data(o.paper_level).words;
-  for (const auto& v : scene.visibility) k.visibility.push_back(&v.layout);
-  return k;
+  return make_kernel_data(scene, bt, f, o);
 }
 
 // V's item as the shader reads it: bands [0, limit), first `cap` nodes in band order.
@@ -148,20 +133,11 @@ Reference reference(const runtime::ResidentScene& scene, const KernelData& k,
       glm::dvec3 b(0.0);
       std::vector<glm::dvec3> lmeans;  // |L| leaf means for the scale
       if (o.mode == ShadingMode::kWaveletLookup) {
-        auto lookup = [&](uint32_t node) {
-          const glm::vec3 dir = glm::vec3(glm::normalize(tree.centre(node)));
-          const glm::vec3 m = s.rotation[0] * dir.x + s.rotation[1] * dir.y + s.rotation[2] * dir.z;
-          return glm::dvec3(k.environment->mean(m, float(tree.area(node))));
-        };
-        // The renderer's definition: one lookup per node, but a root's mean (its scaling term)
-        // is the area-weighted mean of its children's lookups when it has children.
-        auto mean = [&](uint32_t node) {
-          if (tree.node_depth(node) != 0 || tree.depth() == 0) return lookup(node);
-          glm::dvec3 m(0.0);
-          for (int c = 0; c < 4; ++c)
-            m += lookup(tree.child(node, c)) * tree.area(tree.child(node, c));
-          return m / tree.area(node);
-        };
+        // The lookup mode's light is the split light's projection (light_tree.h): every node's
+        // integral, consistent down to the leaves, so the triple product with its leaf means
+        // (sources included) is what the fused traversal must reproduce.
+        const LightProjection p = project_light(k.lookup_light, hb, s.rotation);
+        auto mean = [&](uint32_t node) { return p.integral(node) / tree.area(node); };
         b = runtime::triple_sparse_lookup<glm::dvec3, double>(hb, mean, V, R);
         for (uint32_t t = 0; t < tree.leaf_count(); ++t)
           lmeans.push_back(glm::abs(mean(tree.leaf_node(t))));

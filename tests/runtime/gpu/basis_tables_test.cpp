@@ -185,7 +185,8 @@ TEST_F(GlTest, TablesOccupyTheDocumentedGpuMemory) {
     const GpuBasisTables full(t), no_lookup(t, false);
     const size_t w = b.wavelet_count();
     const size_t nodes = std::max<size_t>(w * 112, 16), lookup = std::max<size_t>(w * 64, 16);
-    EXPECT_EQ(full.bytes(), nodes + lookup + 656) << "level " << level;
+    const size_t locate = 140 * 16 + w * 48;  // roots' edges and children, 3 normals a wavelet
+    EXPECT_EQ(full.bytes(), nodes + lookup + locate + 656) << "level " << level;
     EXPECT_EQ(no_lookup.bytes(), nodes + 656);
     std::printf("level %d: %zu wavelets, basis tables %zu bytes (%zu without lookup)\n", level, w,
                 full.bytes(), no_lookup.bytes());

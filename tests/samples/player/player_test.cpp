@@ -1,8 +1,9 @@
 // trillium-player end to end on generated archive files (trillium-write-test-archives):
 //   headless   --out .exr is linear RGBA with A = coverage and equals the CPU evaluator's image of
 //              the same files (1e-3 relative per pixel, the parity metric's floor), .png is the
-//              tone-mapped preview, --json reports per-frame GPU times, memory per part, upload
-//              and first-frame times for every mode; --scene supplies camera, size, rotation and
+//              tone-mapped preview, --json reports per-frame GPU times (adding up to no more
+//              than the frames' wall time), memory per part, upload and first-frame times for
+//              every mode; --scene supplies camera, size, rotation and
 //              intensity, flags override it; bad input exits non-zero naming the problem
 //   window     under Xvfb: opens, renders, takes a screenshot (PNG) that is not empty. Skipped
 //              only when no X server can start (xvfb-run missing or failing), and then a failure
@@ -122,10 +123,16 @@ TEST(PlayerHeadless, EveryModeReportsTimesMemoryAndUploads) {
     EXPECT_EQ(j["width"], 48);
     EXPECT_EQ(j["ssaa"], 2);
     EXPECT_EQ(j["frames"].size(), 3u);
+    // The GPU clock agrees with the wall clock: the frames ran inside frames_wall_ms, so their
+    // GPU times add up to no more (llvmpipe once answered the first query with the time since
+    // boot, 3.9e6 ms for a 900 ms frame).
+    double gpu_sum = 0.0;
     for (const auto& f : j["frames"]) {
       EXPECT_GT(f["total_ms"].get<double>(), 0.0);
       EXPECT_GE(f["shade_ms"].get<double>(), 0.0);
+      gpu_sum += f["total_ms"].get<double>();
     }
+    EXPECT_LE(gpu_sum, j["frames_wall_ms"].get<double>() + 1.0) << mode;
     EXPECT_GT(j["fps"].get<double>(), 0.0);
     EXPECT_GT(j["first_frame_ms"].get<double>(), 0.0);
     EXPECT_GE(j["upload_ms"].get<double>(), 0.0);

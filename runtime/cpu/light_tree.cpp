@@ -1,0 +1,208 @@
+// Mirrors shaders/render/render_light.glsl: keep the two in step.
+#include "runtime/cpu/light_tree.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "format/conventions/octahedral_map.h"
+#include "runtime/lighting/light_split.h"
+
+namespace trillium::cpu {
+namespace {
+
+using glm::vec3;
+using glm::vec4;
+
+static_assert(TRILLIUM_MAX_LIGHT_SOURCES == lighting::kMaxLightSources);
+
+constexpr uint32_t kEnd = TRILLIUM_END_OF_LIST;
+
+vec3 rotate(const glm::mat3& r, const vec3& c) {
+  return r[0] * c.x + r[1] * c.y + r[2] * c.z;
+}
+
+float side(const vec4& n, const vec3& p) {
+  return p.x * n.x + p.y * n.y + p.z * n.z;
+}
+
+// Per channel: the factor that takes `raw` to `target`, or -1 where raw holds nothing (the
+// caller then spreads the target evenly).
+vec3 mass_scale(const vec3& target, const vec3& raw) {
+  return {raw.x > 0.0f ? target.x / raw.x : -1.0f, raw.y > 0.0f ? target.y / raw.y : -1.0f,
+          raw.z > 0.0f ? target.z / raw.z : -1.0f};
+}
+
+float scaled(float value, float scale, float even) {
+  return scale >= 0.0f ? value * scale : even;
+}
+
+vec3 scaled(const vec3& value, const vec3& scale, const vec3& even) {
+  return {scaled(value.x, scale.x, even.x), scaled(value.y, scale.y, even.y),
+          scaled(value.z, scale.z, even.z)};
+}
+
+}  // namespace
+
+vec3 remainder_lookup(const LightView& l, const glm::mat3& rotation, const vec4& ca) {
+  const vec3 dir = rotate(rotation, vec3(ca));
+  return l.remainder->trilinear(conventions::octahedral_uv(dir),
+                                l.remainder->lod(ca.w) + TRILLIUM_TRIANGLE_LOD_BIAS);
+}
+
+void root_light_means(const LightView& l, const glm::mat3& rotation, vec3 out[20]) {
+  const gpu::BasisTables& bt = *l.basis;
+  vec3 raw(0.0f);
+  float area = 0.0f;
+  for (uint32_t r = 0; r < 20u; ++r) {
+    const vec4 ca = bt.roots[r].centre_area;
+    vec3 m(0.0f);
+    for (uint32_t c = 0; c < 4u; ++c) {
+      const vec4 cc = bt.locate[TRILLIUM_LOCATE_ROOT_CHILDREN + 4u * r + c];
+      m = m + remainder_lookup(l, rotation, cc) * cc.w;
+    }
+    m = m / ca.w;
+    out[r] = m;
+    raw = raw + m * ca.w;
+    area = area + ca.w;
+  }
+  const vec3 total = vec3(l.sources[0]);
+  const vec3 s = mass_scale(total, raw);
+  const vec3 even = total / area;
+  for (uint32_t r = 0; r < 20u; ++r) out[r] = scaled(out[r], s, even);
+}
+
+NodeLight node_light(const LightView& l, const glm::mat3& rotation, uint32_t w, const vec3& mean,
+                     uint32_t pick) {
+  const gpu::TrilliumLookupNode& ln = l.basis->lookup[w];
+  const gpu::TrilliumHaarNode& node = l.basis->nodes[w];
+  NodeLight out;
+  vec3 raw(0.0f), picked(0.0f);
+  float area = 0.0f;
+  for (uint32_t c = 0; c < 4u; ++c) {
+    const vec4 ca = ln.child[c], p = node.psi[c];
+    const vec3 cm = remainder_lookup(l, rotation, ca);
+    raw = raw + cm * ca.w;
+    area = area + ca.w;
+    out.f0 = out.f0 + cm * (p.x * ca.w);
+    out.f1 = out.f1 + cm * (p.y * ca.w);
+    out.f2 = out.f2 + cm * (p.z * ca.w);
+    if (c == pick) picked = cm;
+  }
+  const vec3 s = mass_scale(mean * area, raw);
+  out.f0 = scaled(out.f0, s, vec3(0.0f));
+  out.f1 = scaled(out.f1, s, vec3(0.0f));
+  out.f2 = scaled(out.f2, s, vec3(0.0f));
+  out.picked = scaled(picked, s, mean);
+  return out;
+}
+
+uint32_t locate_root(const gpu::BasisTables& bt, const vec3& p) {
+  uint32_t best_root = 0u;
+  float best = -INFINITY;
+  for (uint32_t r = 0; r < 20u; ++r) {
+    const float m = std::min(side(bt.locate[3u * r], p), std::min(side(bt.locate[3u * r + 1u], p),
+                                                                  side(bt.locate[3u * r + 2u], p)));
+    if (m >= 0.0f) return r;
+    if (m > best) {
+      best = m;
+      best_root = r;
+    }
+  }
+  return best_root;
+}
+
+uint32_t locate_child(const gpu::BasisTables& bt, uint32_t w, const vec3& p) {
+  const uint32_t at = TRILLIUM_LOCATE_INNER + 3u * w;
+  if (side(bt.locate[at], p) < 0.0f) return 0u;
+  if (side(bt.locate[at + 1u], p) < 0.0f) return 1u;
+  if (side(bt.locate[at + 2u], p) < 0.0f) return 2u;
+  return 3u;
+}
+
+SourceLeaves locate_sources(const LightView& l, const glm::mat3& rotation) {
+  const gpu::BasisTables& bt = *l.basis;
+  SourceLeaves s;
+  const int n = std::min(int(l.sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
+  const uint32_t level = bt.info.level;
+  for (int i = 0; i < n; ++i) {
+    const vec3 d = vec3(l.sources[size_t(1 + 2 * i)]);
+    const vec3 power = vec3(l.sources[size_t(2 + 2 * i)]);
+    // Into the local frame: rotation's columns are the local axes in the map frame.
+    const vec3 p(glm::dot(rotation[0], d), glm::dot(rotation[1], d), glm::dot(rotation[2], d));
+    const uint32_t r = locate_root(bt, p);
+    uint32_t node = kEnd, child = 0u;
+    if (level > 0u) {
+      uint32_t w = r * bt.info.wavelet_root_span;
+      for (uint32_t lv = 0u; lv < level; ++lv) {
+        const uint32_t c = locate_child(bt, w, p);
+        if (lv + 1u == level) {
+          node = w;
+          child = c;
+        } else {
+          w = w + 1u + c * bt.nodes[w].child_span;
+        }
+      }
+    }
+    int at = 0;
+    while (at < s.count && !(s.root[at] == r && s.node[at] == node && s.child[at] == child)) ++at;
+    if (at == s.count) {
+      s.root[at] = r;
+      s.node[at] = node;
+      s.child[at] = child;
+      s.power[at] = vec3(0.0f);
+      s.count += 1;
+    }
+    s.power[at] = s.power[at] + power;
+  }
+  return s;
+}
+
+LightProjection project_light(const LightView& l, const basis::HaarBasis& hb,
+                              const glm::mat3& rotation) {
+  const basis::GeodesicTree& tree = hb.tree();
+  const gpu::BasisTables& bt = *l.basis;
+  LightProjection p;
+  p.remainder.assign(tree.node_count(), glm::dvec3(0.0));
+  p.sources.assign(tree.node_count(), glm::dvec3(0.0));
+  std::vector<vec3> mean(tree.node_count(), vec3(0.0f));
+  vec3 roots[20];
+  root_light_means(l, rotation, roots);
+  const SourceLeaves src = locate_sources(l, rotation);
+  const int level = hb.level();
+  struct Item {
+    uint32_t wavelet, node;
+  };
+  std::vector<Item> stack;
+  for (uint32_t r = 0; r < 20u; ++r) {
+    const uint32_t node = tree.shape().root_id(int(r));
+    mean[node] = roots[r];
+    for (int u = 0; u < src.count; ++u) {
+      if (src.root[u] == r) p.sources[node] += glm::dvec3(src.power[u]);
+    }
+    if (level > 0) stack.push_back({r * bt.info.wavelet_root_span, node});
+  }
+  while (!stack.empty()) {
+    const Item it = stack.back();
+    stack.pop_back();
+    const uint32_t span = bt.nodes[it.wavelet].child_span;
+    for (uint32_t c = 0; c < 4u; ++c) {
+      const uint32_t child = tree.child(it.node, int(c));
+      mean[child] = node_light(l, rotation, it.wavelet, mean[it.node], c).picked;
+      // The traversal's test (shading_kernel.cpp): a source leaf lies in child c of this node.
+      for (int u = 0; u < src.count; ++u) {
+        const uint32_t rel = src.node[u] - it.wavelet;
+        if (!(rel < 4u * span + 1u)) continue;
+        if ((rel == 0u ? src.child[u] : (rel - 1u) / span) == c) {
+          p.sources[child] += glm::dvec3(src.power[u]);
+        }
+      }
+      if (tree.node_depth(child) < level) stack.push_back({it.wavelet + 1u + c * span, child});
+    }
+  }
+  for (uint32_t n = 0; n < tree.node_count(); ++n) {
+    p.remainder[n] = glm::dvec3(mean[n]) * tree.area(n);
+  }
+  return p;
+}
+
+}  // namespace trillium::cpu

@@ -1,0 +1,89 @@
+// The lookup mode's lighting in a sample's local frame, mirrored line by line by
+// shaders/render/render_light.glsl (same float operations, same order). The light is the split
+// of runtime/lighting/light_split.h: a remainder R read from its prefiltered chain and compact
+// sources. What the traversal of shading_kernel.cpp sees of it is exact by construction:
+//
+//   roots      the 20 roots' means of R: each root's four child lookups (area-weighted), then
+//              one factor per channel so that sum_r A_r mean_r = the integral of R;
+//   children   a visited node's four child lookups, scaled per channel so that their
+//              area-weighted sum is the node's own integral (mass-conserving refinement);
+//   sources    each located in the basis (root, then one plane test per level), so it lies in
+//              exactly one node per level; the traversal adds power x V x rho at its leaf.
+//
+// So children's integrals add up to their parent's, the roots add up to the integral of L, and
+// a leaf's integral differs from the exact one only by how the lookups share a parent's
+// remainder among its children and by where a source texel is cut by the leaf's edges.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include <vector>
+
+#include "format/basis/haar_basis.h"
+#include "runtime/gpu/basis_tables.h"
+#include "runtime/lighting/octahedral_sampler.h"
+#include "shaders/render/render_layout.h"
+
+namespace trillium::cpu {
+
+// What the lookup mode reads of the light (the GL renderer binds the same).
+struct LightView {
+  const lighting::OctahedralMipChain* remainder = nullptr;
+  std::span<const glm::vec4> sources;  // lighting::SplitEnvironment::packed()
+  const gpu::BasisTables* basis = nullptr;
+};
+
+// R's filtered mean over the triangle (centre, solid angle) of the local frame, at `rotation`
+// (local -> map frame).
+glm::vec3 remainder_lookup(const LightView& l, const glm::mat3& rotation, const glm::vec4& ca);
+
+// The 20 roots' means of R, normalised to R's integral.
+void root_light_means(const LightView& l, const glm::mat3& rotation, glm::vec3 out[20]);
+
+// L's wavelet coefficients at wavelet node w whose mean is `mean`, from its four children's
+// lookups scaled to the node's integral, and the scaled mean of child `pick`.
+struct NodeLight {
+  glm::vec3 f0{0.0f}, f1{0.0f}, f2{0.0f};
+  glm::vec3 picked{0.0f};
+};
+NodeLight node_light(const LightView& l, const glm::mat3& rotation, uint32_t w,
+                     const glm::vec3& mean, uint32_t pick);
+
+// The sources in a sample's local frame, merged by the leaf that holds them. At level L >= 1 a
+// leaf is (node: its parent's wavelet id, child: its digit); at level 0 node is END and the
+// root alone places it. v and h accumulate V's and rho's values on the leaf during the
+// traversal (shading_kernel.cpp).
+struct SourceLeaves {
+  int count = 0;
+  uint32_t root[TRILLIUM_MAX_LIGHT_SOURCES] = {};
+  uint32_t node[TRILLIUM_MAX_LIGHT_SOURCES] = {};
+  uint32_t child[TRILLIUM_MAX_LIGHT_SOURCES] = {};
+  glm::vec3 power[TRILLIUM_MAX_LIGHT_SOURCES] = {};
+  float v[TRILLIUM_MAX_LIGHT_SOURCES] = {};
+  glm::vec3 h[TRILLIUM_MAX_LIGHT_SOURCES] = {};
+};
+SourceLeaves locate_sources(const LightView& l, const glm::mat3& rotation);
+
+// Every node's integral of L as the lookup mode defines it at `rotation`, by node id of the
+// basis's tree (its depth-L geodesic tree): the remainder's (mean x area) and the source power
+// that the traversal's range tests place in the node. What the traversal reads at the nodes it
+// visits is exactly this (tests/runtime/cpu check it); for tests and tools, O(nodes).
+struct LightProjection {
+  std::vector<glm::dvec3> remainder;
+  std::vector<glm::dvec3> sources;
+  glm::dvec3 integral(uint32_t node) const { return remainder[node] + sources[node]; }
+};
+LightProjection project_light(const LightView& l, const basis::HaarBasis& basis,
+                              const glm::mat3& rotation);
+
+// The root holding local direction p, and the digit of the child holding it below wavelet w
+// (basis::GeodesicTree::locate's tests in float).
+uint32_t locate_root(const gpu::BasisTables& bt, const glm::vec3& p);
+uint32_t locate_child(const gpu::BasisTables& bt, uint32_t w, const glm::vec3& p);
+
+}  // namespace trillium::cpu

@@ -1,0 +1,153 @@
+// The lookup mode's lighting in a sample's local frame, mirrored line by line by
+// runtime/cpu/light_tree.cpp (see light_tree.h for what it guarantees): the capped remainder's
+// lookups refined mass-conservingly down the tree, and the compact sources located in the basis.
+// Needs triple_product.glsl's basis buffers (TRILLIUM_TRIPLE_LOOKUP) and g_trillium_rotation.
+#ifndef TRILLIUM_RENDER_LIGHT_GLSL
+#define TRILLIUM_RENDER_LIGHT_GLSL
+
+layout(binding = TRILLIUM_UNIT_REMAINDER) uniform sampler2D u_remainder;
+layout(std430, binding = TRILLIUM_RENDER_BINDING_SOURCES) readonly restrict buffer TrilliumSources {
+  vec4 light_sources[];
+};
+layout(std430, binding = TRILLIUM_BINDING_LOCATE) readonly restrict buffer TrilliumLocate {
+  vec4 trillium_locate[];
+};
+
+vec3 trillium_remainder_lookup(vec4 ca) {
+  vec2 uv = trillium_octa_uv(trillium_rotate(g_trillium_rotation, ca.xyz));
+  return trillium_octa_trilinear(u_remainder, uv,
+                                 trillium_octa_lod(u_remainder, ca.w) + TRILLIUM_TRIANGLE_LOD_BIAS);
+}
+
+vec3 trillium_mass_scale(vec3 target, vec3 raw) {
+  return vec3(raw.x > 0.0 ? target.x / raw.x : -1.0, raw.y > 0.0 ? target.y / raw.y : -1.0,
+              raw.z > 0.0 ? target.z / raw.z : -1.0);
+}
+
+float trillium_scaled(float value, float scale, float even) {
+  return scale >= 0.0 ? value * scale : even;
+}
+
+vec3 trillium_scaled(vec3 value, vec3 scale, vec3 even) {
+  return vec3(trillium_scaled(value.x, scale.x, even.x), trillium_scaled(value.y, scale.y, even.y),
+              trillium_scaled(value.z, scale.z, even.z));
+}
+
+void trillium_root_light_means(out vec3 means[20]) {
+  vec3 raw = vec3(0.0);
+  float area = 0.0;
+  for (uint r = 0u; r < 20u; ++r) {
+    vec4 ca = trillium_basis_roots[r].centre_area;
+    vec3 m = vec3(0.0);
+    for (uint c = 0u; c < 4u; ++c) {
+      vec4 cc = trillium_locate[TRILLIUM_LOCATE_ROOT_CHILDREN + 4u * r + c];
+      m = m + trillium_remainder_lookup(cc) * cc.w;
+    }
+    m = m / ca.w;
+    means[r] = m;
+    raw = raw + m * ca.w;
+    area = area + ca.w;
+  }
+  vec3 total = light_sources[0].xyz;
+  vec3 s = trillium_mass_scale(total, raw);
+  vec3 even = total / area;
+  for (uint r = 0u; r < 20u; ++r) means[r] = trillium_scaled(means[r], s, even);
+}
+
+// Wavelet node w with mean `mean`: its coefficients (f0, f1, f2) and child `pick`'s mean.
+void trillium_node_light(uint w, vec3 mean, uint pick, out vec3 f0, out vec3 f1, out vec3 f2,
+                         out vec3 picked) {
+  vec3 raw = vec3(0.0), chosen = vec3(0.0);
+  float area = 0.0;
+  f0 = vec3(0.0);
+  f1 = vec3(0.0);
+  f2 = vec3(0.0);
+  for (uint c = 0u; c < 4u; ++c) {
+    vec4 ca = trillium_lookup_nodes[w].child[c];
+    vec4 p = trillium_haar_nodes[w].psi[c];
+    vec3 cm = trillium_remainder_lookup(ca);
+    raw = raw + cm * ca.w;
+    area = area + ca.w;
+    f0 = f0 + cm * (p.x * ca.w);
+    f1 = f1 + cm * (p.y * ca.w);
+    f2 = f2 + cm * (p.z * ca.w);
+    if (c == pick) chosen = cm;
+  }
+  vec3 s = trillium_mass_scale(mean * area, raw);
+  f0 = trillium_scaled(f0, s, vec3(0.0));
+  f1 = trillium_scaled(f1, s, vec3(0.0));
+  f2 = trillium_scaled(f2, s, vec3(0.0));
+  picked = trillium_scaled(chosen, s, mean);
+}
+
+// trillium_side() is render_rotation.glsl's (the same plane test as the Hopf grid's location).
+uint trillium_locate_root(vec3 p) {
+  uint best_root = 0u;
+  float best = -1.0e38;
+  for (uint r = 0u; r < 20u; ++r) {
+    float m = min(trillium_side(trillium_locate[3u * r], p),
+                  min(trillium_side(trillium_locate[3u * r + 1u], p),
+                      trillium_side(trillium_locate[3u * r + 2u], p)));
+    if (m >= 0.0) return r;
+    if (m > best) {
+      best = m;
+      best_root = r;
+    }
+  }
+  return best_root;
+}
+
+uint trillium_locate_child(uint w, vec3 p) {
+  uint at = TRILLIUM_LOCATE_INNER + 3u * w;
+  if (trillium_side(trillium_locate[at], p) < 0.0) return 0u;
+  if (trillium_side(trillium_locate[at + 1u], p) < 0.0) return 1u;
+  if (trillium_side(trillium_locate[at + 2u], p) < 0.0) return 2u;
+  return 3u;
+}
+
+struct TrilliumSourceLeaves {
+  int count;
+  uint root[TRILLIUM_MAX_LIGHT_SOURCES];
+  uint node[TRILLIUM_MAX_LIGHT_SOURCES];
+  uint child[TRILLIUM_MAX_LIGHT_SOURCES];
+  vec3 power[TRILLIUM_MAX_LIGHT_SOURCES];
+  float v[TRILLIUM_MAX_LIGHT_SOURCES];
+  vec3 h[TRILLIUM_MAX_LIGHT_SOURCES];
+};
+
+void trillium_locate_sources(mat3 rotation, out TrilliumSourceLeaves s) {
+  s.count = 0;
+  int n = min(int(light_sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
+  uint level = trillium_basis_info.level;
+  for (int i = 0; i < n; ++i) {
+    vec3 d = light_sources[1 + 2 * i].xyz;
+    vec3 power = light_sources[2 + 2 * i].xyz;
+    vec3 p = vec3(dot(rotation[0], d), dot(rotation[1], d), dot(rotation[2], d));
+    uint r = trillium_locate_root(p);
+    uint node = TRILLIUM_END_OF_LIST, child = 0u;
+    if (level > 0u) {
+      uint w = r * trillium_basis_info.wavelet_root_span;
+      for (uint lv = 0u; lv < level; ++lv) {
+        uint c = trillium_locate_child(w, p);
+        if (lv + 1u == level) {
+          node = w;
+          child = c;
+        } else {
+          w = w + 1u + c * trillium_haar_nodes[w].child_span;
+        }
+      }
+    }
+    int at = 0;
+    while (at < s.count && !(s.root[at] == r && s.node[at] == node && s.child[at] == child)) ++at;
+    if (at == s.count) {
+      s.root[at] = r;
+      s.node[at] = node;
+      s.child[at] = child;
+      s.power[at] = vec3(0.0);
+      s.count += 1;
+    }
+    s.power[at] = s.power[at] + power;
+  }
+}
+
+#endif  // TRILLIUM_RENDER_LIGHT_GLSL

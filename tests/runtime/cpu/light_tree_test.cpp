@@ -1,0 +1,252 @@
+// The lookup mode's lighting in the local frame (runtime/cpu/light_tree.h, mirrored by
+// shaders/render/render_light.glsl) against exact sums and brute-force quadrature, for random
+// rotations, at levels 0 to 6, under suns of 0.25, 0.5 and 2 degrees (centred inside an
+// octahedral texel and on a texel corner) over a sky, a sky gradient and a real map:
+//
+//   split      remainder + sources = the stored map's integral (1e-6), each remainder texel the
+//              capped texel (or the texel, where the source budget is full)
+//   children   at every wavelet node, the children's integrals (remainder mean x area plus the
+//              sources the traversal's range test places in each child) add up to the node's
+//              (1e-5 of the node's integral, float rounding)
+//   roots      the 20 roots add up to the integral of L (1e-5)
+//   leaves     each leaf's integral against brute force: the stored map (nearest texel, each
+//              texel 8 x 8 equal-area sub-points located in double by basis::GeodesicTree).
+//              The figure is the misplaced power, sum_t |I_t - I_t^bf| / (2 integral of L): the
+//              fraction of the light that lands in the wrong leaf. Tolerances are the worst of
+//              3 rotations measured, rounded up by about a quarter (the printed table):
+//                suns      <= 4.6 % to level 4 (texel edges crossed by leaf edges: each source
+//                          texel goes whole to one leaf), 7 % at 5 and 15 % at 6, where a leaf
+//                          (0.8 deg) is as small as a texel of these 256^2 maps
+//                gradient  <= 2.7 % to level 5, 4.4 % at 6 (single-tap filtering of the
+//                          remainder, refined mass-conservingly)
+//                forest    4.4 % at level 0 rising to 30 % at level 6: texel-scale detail that
+//                          one filtered tap per child cannot place; this is the open part of
+//                          issue 12's leaf requirement for real maps
+//                          (docs/all-frequency-lighting.md)
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
+#include <glm/gtc/quaternion.hpp>
+
+#include "format/basis/haar_basis.h"
+#include "format/conventions/octahedral_map.h"
+#include "pipeline/lighting/environment_source.h"
+#include "pipeline/lighting/prefilter.h"
+#include "runtime/cpu/light_tree.h"
+#include "runtime/gpu/basis_tables.h"
+#include "runtime/lighting/light_split.h"
+
+namespace trillium::cpu {
+namespace {
+
+constexpr double kFourPi = 12.566370614359172953850573533118;
+
+struct Environment {
+  std::string name;
+  lighting::OctahedralMipChain chain;  // as the archive stores it (float16 values)
+  std::vector<double> misplaced;       // tolerance by level 0..6 (see the header)
+};
+
+const std::vector<double> kSunTolerance = {0.06, 0.06, 0.06, 0.06, 0.06, 0.09, 0.19};
+
+lighting::OctahedralMipChain stored_chain(const pipeline::EnvironmentSource& env, int base) {
+  pipeline::PrefilterOptions po;
+  po.base_size = base;
+  const format::PrefilteredEnvironment pe = pipeline::build_prefiltered(env, po);
+  return lighting::OctahedralMipChain::from_half(int(pe.base_size), int(pe.mip_count), pe.texels);
+}
+
+// A sun of radius r degrees over a constant sky, centred on a base texel's centre or corner.
+Environment sun(double radius_deg, bool on_corner) {
+  const int base = 256;
+  pipeline::EnvironmentSource env;
+  env.constant = glm::dvec3(0.3, 0.35, 0.4);
+  const double i = 77, j = 154;
+  const glm::dvec2 uv =
+      on_corner ? glm::dvec2(i / base, j / base) : glm::dvec2((i + 0.5) / base, (j + 0.5) / base);
+  pipeline::EnvironmentSource::Disk d;
+  d.direction = conventions::octahedral_direction(uv);
+  d.angular_radius = radius_deg * 3.14159265358979323846 / 180.0;
+  d.radiance = glm::dvec3(3.0 / d.solid_angle());  // irradiance 3 facing it
+  env.sun = d;
+  char name[64];
+  std::snprintf(name, sizeof(name), "sun %.2f deg %s", radius_deg, on_corner ? "corner" : "centre");
+  return {name, stored_chain(env, base), kSunTolerance};
+}
+
+Environment gradient() {
+  image::Image map(512, 256, 3);
+  for (int y = 0; y < map.height; ++y) {
+    for (int x = 0; x < map.width; ++x) {
+      const double theta = (y + 0.5) / map.height * 3.14159265358979323846;
+      const double phi = (x + 0.5) / map.width * 2.0 * 3.14159265358979323846;
+      const double up = std::cos(theta);
+      const double sky = up > 0 ? 0.2 + 1.8 * up : 0.05 + 0.1 * (1.0 + up);
+      map.at(x, y, 0) = float(sky * (1.0 + 0.3 * std::cos(phi)));
+      map.at(x, y, 1) = float(sky);
+      map.at(x, y, 2) = float(sky * (1.2 - 0.2 * std::sin(2 * phi)));
+    }
+  }
+  pipeline::EnvironmentSource env;
+  env.map = std::make_shared<const image::Image>(std::move(map));
+  return {
+      "sky gradient", stored_chain(env, 128), {0.035, 0.035, 0.035, 0.035, 0.035, 0.035, 0.055}};
+}
+
+Environment forest() {
+  std::vector<std::string> warnings;
+  pipeline::EnvironmentLoadOptions lo;
+  lo.warnings = &warnings;
+  const pipeline::EnvironmentSource env = pipeline::load_environment_file(
+      std::string(TRILLIUM_SOURCE_DIR) + "/tests/data/golden/bunny-forest/forest.exr", lo);
+  return {"forest.exr", stored_chain(env, 256), {0.055, 0.095, 0.14, 0.175, 0.28, 0.35, 0.38}};
+}
+
+const std::vector<Environment>& environments() {
+  static const std::vector<Environment> e = [] {
+    std::vector<Environment> v;
+    for (double r : {0.25, 0.5, 2.0}) {
+      v.push_back(sun(r, false));
+      v.push_back(sun(r, true));
+    }
+    v.push_back(gradient());
+    v.push_back(forest());
+    return v;
+  }();
+  return e;
+}
+
+glm::mat3 random_rotation(std::mt19937_64& rng) {
+  std::normal_distribution<double> n;
+  glm::dquat q(n(rng), n(rng), n(rng), n(rng));
+  return glm::mat3(glm::mat3_cast(glm::normalize(q)));
+}
+
+// Leaf integrals of the stored map in the local frame of `rot`, by leaf index.
+std::vector<glm::dvec3> brute_force(const lighting::OctahedralMipChain& chain,
+                                    const basis::GeodesicTree& tree, const glm::mat3& rot) {
+  const int n = chain.base_size(), s = 8;
+  const double w = kFourPi / (double(n) * n * s * s);
+  const glm::dmat3 inv = glm::transpose(glm::dmat3(rot));
+  tbb::combinable<std::vector<glm::dvec3>> parts(
+      [&] { return std::vector<glm::dvec3>(tree.leaf_count(), glm::dvec3(0.0)); });
+  tbb::parallel_for(0, n, [&](int j) {
+    std::vector<glm::dvec3>& out = parts.local();
+    for (int i = 0; i < n; ++i) {
+      const glm::dvec3 value(chain.level(0)[size_t(j) * size_t(n) + size_t(i)]);
+      if (value == glm::dvec3(0.0)) continue;
+      for (int b = 0; b < s; ++b) {
+        for (int a = 0; a < s; ++a) {
+          const glm::dvec2 uv((i + (a + 0.5) / s) / n, (j + (b + 0.5) / s) / n);
+          const glm::dvec3 d = inv * conventions::octahedral_direction(uv);
+          out[tree.locate_leaf(d)] += value * w;
+        }
+      }
+    }
+  });
+  std::vector<glm::dvec3> total(tree.leaf_count(), glm::dvec3(0.0));
+  parts.combine_each([&](const std::vector<glm::dvec3>& v) {
+    for (size_t t = 0; t < v.size(); ++t) total[t] += v[t];
+  });
+  return total;
+}
+
+double max_abs(const glm::dvec3& v) {
+  return std::max(std::fabs(v.x), std::max(std::fabs(v.y), std::fabs(v.z)));
+}
+
+TEST(LightSplit, RemainderAndSourcesAreTheStoredMapTexelByTexel) {
+  for (const Environment& e : environments()) {
+    const lighting::SplitEnvironment s = lighting::split_environment(e.chain);
+    const glm::dvec3 total = lighting::base_integral(e.chain);
+    const glm::dvec3 split = glm::dvec3(lighting::base_integral(s.remainder)) + s.source_total;
+    EXPECT_LE(max_abs(split - total), 1e-6 * max_abs(total)) << e.name;
+    // Each remainder texel is the capped texel, or the texel itself where its excess did not
+    // fit in the source budget and stayed in the remainder.
+    for (size_t t = 0; t < s.remainder.level(0).size(); ++t) {
+      const glm::vec3 v = s.remainder.level(0)[t], l = e.chain.level(0)[t];
+      ASSERT_TRUE(v == glm::min(l, glm::vec3(s.cap)) || v == l) << e.name << " texel " << t;
+    }
+    EXPECT_LE(int(s.sources.size()), lighting::kMaxLightSources);
+    std::printf("[split] %-22s cap %.4g, %zu sources at mip %d holding %.1f%% of the power\n",
+                e.name.c_str(), double(s.cap), s.sources.size(), s.source_level,
+                100.0 * (s.source_total.x + s.source_total.y + s.source_total.z) /
+                    (total.x + total.y + total.z));
+  }
+}
+
+TEST(LightSplit, SunsBecomeSourcesAndSmoothMapsStayWhole) {
+  const std::vector<Environment>& e = environments();
+  for (size_t k = 0; k < 6; ++k) {
+    const lighting::SplitEnvironment s = lighting::split_environment(e[k].chain);
+    EXPECT_GT(s.source_total.y, 0.9 * 3.0 * 3.14159265358979 / 3.14159265358979) << e[k].name;
+  }
+  const lighting::SplitEnvironment g = lighting::split_environment(e[6].chain);
+  EXPECT_TRUE(g.sources.empty()) << "a gradient of 10:1 has nothing 8x brighter than its mean";
+  lighting::LightSplitOptions none;
+  none.max_sources = 0;
+  const lighting::SplitEnvironment n = lighting::split_environment(e[0].chain, none);
+  EXPECT_TRUE(n.sources.empty());
+  EXPECT_EQ(n.remainder.level(0), e[0].chain.level(0));
+}
+
+class ProjectionTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(ProjectionTest, ExactAtEveryNodeForRandomRotations) {
+  const int level = GetParam();
+  const basis::HaarBasis& hb = basis::HaarBasis::at_level(level);
+  const basis::GeodesicTree& tree = hb.tree();
+  const gpu::BasisTables bt = gpu::build_basis_tables(hb);
+  std::mt19937_64 rng(1234 + uint64_t(level));
+  for (const Environment& e : environments()) {
+    const lighting::SplitEnvironment split = lighting::split_environment(e.chain);
+    const std::vector<glm::vec4> packed = split.packed();
+    const LightView view{&split.remainder, packed, &bt};
+    const glm::dvec3 total = lighting::base_integral(e.chain);
+    const double mean_radiance = max_abs(total) / kFourPi;
+    double worst_children = 0, worst_roots = 0, worst_leaf = 0, misplaced = 0;
+    for (int trial = 0; trial < 3; ++trial) {
+      const glm::mat3 rot = random_rotation(rng);
+      const LightProjection p = project_light(view, hb, rot);
+      auto integral = [&](uint32_t node) { return p.integral(node); };
+      glm::dvec3 roots(0.0);
+      for (int r = 0; r < 20; ++r) roots += integral(tree.shape().root_id(r));
+      worst_roots = std::max(worst_roots, max_abs(roots - total) / max_abs(total));
+      for (uint32_t node = 0; node < tree.node_count(); ++node) {
+        if (tree.node_depth(node) == level) continue;
+        glm::dvec3 sum(0.0);
+        for (int c = 0; c < 4; ++c) sum += integral(tree.child(node, c));
+        const double scale = max_abs(integral(node)) + 1e-3 * mean_radiance * tree.area(node);
+        worst_children = std::max(worst_children, max_abs(sum - integral(node)) / scale);
+      }
+      const std::vector<glm::dvec3> bf = brute_force(e.chain, tree, rot);
+      double wrong = 0.0;
+      for (uint32_t t = 0; t < tree.leaf_count(); ++t) {
+        const uint32_t node = tree.leaf_node(t);
+        const double scale = max_abs(bf[t]) + mean_radiance * tree.area(node);
+        worst_leaf = std::max(worst_leaf, max_abs(integral(node) - bf[t]) / scale);
+        wrong += max_abs(integral(node) - bf[t]);
+      }
+      misplaced = std::max(misplaced, 0.5 * wrong / max_abs(total));
+    }
+    const double tolerance = e.misplaced[size_t(level)];
+    std::printf(
+        "[projection] level %d %-22s children %.2e roots %.2e leaves: misplaced %.4f "
+        "(tolerance %.3f), worst leaf %.3f of (its integral + mean x area)\n",
+        level, e.name.c_str(), worst_children, worst_roots, misplaced, tolerance, worst_leaf);
+    EXPECT_LE(worst_children, 1e-5) << e.name;
+    EXPECT_LE(worst_roots, 1e-5) << e.name;
+    EXPECT_LE(misplaced, tolerance) << e.name;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Levels, ProjectionTest, ::testing::Range(0, 7));
+
+}  // namespace
+}  // namespace trillium::cpu
