@@ -11,6 +11,9 @@
 //                 (the 1 % target is not met: the remainder's taps blur the forest's sky
 //                 towards the horizon, docs/all-frequency-lighting.md); the level-4 table
 //                 scores 46.2 dB there, a gap the test does not hide by asserting it
+//
+// Convergence (sphere-sun, 64 kept nodes, lookup): the error against Cycles falls with the level,
+// measured 25.1 / 31.3 / 38.2 dB at levels 2 / 3 / 4 (39.6 at 5): each level must gain 3 dB.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -108,6 +111,37 @@ TEST_P(GoldenPrt, AllFrequencyPresetMatchesTheIndependentRenderer) {
     std::printf("[golden] %s all-frequency, wavelet-table (level 4): %.2f dB, mean ratio %.4f\n",
                 g.name, table.psnr, table.ratio);
     EXPECT_GE(lookup.psnr, table.psnr - 0.5) << "lookup and table at the same level";
+  }
+  fs::remove_all(dir);
+}
+
+TEST(GoldenPrtConvergence, LookupGainsWithEveryLevelOnTheSunScene) {
+  const fs::path golden =
+      fs::path(TRILLIUM_SOURCE_DIR) / "tests" / "data" / "golden" / "sphere-sun";
+  const fs::path dir = fs::temp_directory_path() / "trillium-golden-prt-convergence";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path scene = golden / "scene.json", light = dir / "light.glb";
+  ASSERT_NO_FATAL_FAILURE(
+      run_ok(fmt::format("{} light {} -o {} -q --strategy lookup", tool("trillium"),
+                         (golden / "sun_sky.exr").string(), light.string())));
+  double previous = 0.0;
+  for (int level : {2, 3, 4}) {
+    const fs::path obj = dir / fmt::format("level{}.glb", level), out = dir / "lookup.exr";
+    ASSERT_NO_FATAL_FAILURE(
+        run_ok(fmt::format("{} bake {} --level {} --coeffs 64 -o {} -q", tool("trillium"),
+                           scene.string(), level, obj.string())));
+    ASSERT_NO_FATAL_FAILURE(run_ok(fmt::format(
+        "{} {} --light {} --scene {} --headless --cpu --ssaa 2 --mode wavelet-lookup --out {} "
+        "--no-stream -q",
+        tool("trillium-player"), obj.string(), light.string(), scene.string(), out.string())));
+    const Score s = score(golden, image::read_image(out, false), 0.8295);
+    std::printf("[convergence] sphere-sun level %d, 64 nodes: %.2f dB, mean ratio %.4f\n", level,
+                s.psnr, s.ratio);
+    if (level > 2) {
+      EXPECT_GE(s.psnr, previous + 3.0) << "level " << level;
+    }
+    previous = s.psnr;
   }
   fs::remove_all(dir);
 }
