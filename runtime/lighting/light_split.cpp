@@ -70,36 +70,17 @@ void for_base_texels(int base, int m, size_t t, Visit&& visit) {
   }
 }
 
-// Float16 chain (level-major) from base texels that are float16 values already.
-std::vector<uint16_t> encode_chain(const std::vector<glm::vec3>& base_texels, int base,
-                                   int levels) {
+// Float16 chain (level-major, `levels` levels) from base texels that are float16 values
+// already: the mip chain's 2 x 2 means, each rounded to float16.
+std::vector<uint16_t> encode_chain(const std::vector<glm::vec3>& base_texels, int base, int levels) {
+  const OctahedralMipChain chain = OctahedralMipChain::from_base(base, base_texels);
   std::vector<uint16_t> out;
-  std::vector<glm::vec3> level = base_texels;
-  int n = base;
   for (int m = 0; m < levels; ++m) {
-    for (const glm::vec3& v : level) {
+    for (const glm::vec3& v : chain.level(m)) {
       out.push_back(glm::packHalf1x16(v.x));
       out.push_back(glm::packHalf1x16(v.y));
       out.push_back(glm::packHalf1x16(v.z));
     }
-    if (m + 1 == levels) break;
-    const int c = std::max(n / 2, 1);
-    std::vector<glm::vec3> coarse(size_t(c) * size_t(c));
-    for (int j = 0; j < c; ++j) {
-      for (int i = 0; i < c; ++i) {
-        glm::dvec3 sum(0.0);
-        for (int dj = 0; dj < 2; ++dj) {
-          for (int di = 0; di < 2; ++di) {
-            sum += glm::dvec3(level[size_t(2 * j + dj) * size_t(n) + size_t(2 * i + di)]);
-          }
-        }
-        const glm::dvec3 mean = sum * 0.25;
-        coarse[size_t(j) * size_t(c) + size_t(i)] =
-            glm::vec3(to_half_value(mean.x), to_half_value(mean.y), to_half_value(mean.z));
-      }
-    }
-    level = std::move(coarse);
-    n = c;
   }
   return out;
 }
