@@ -72,7 +72,8 @@ void for_base_texels(int base, int m, size_t t, Visit&& visit) {
 
 // Float16 chain (level-major, `levels` levels) from base texels that are float16 values
 // already: the mip chain's 2 x 2 means, each rounded to float16.
-std::vector<uint16_t> encode_chain(const std::vector<glm::vec3>& base_texels, int base, int levels) {
+std::vector<uint16_t> encode_chain(const std::vector<glm::vec3>& base_texels, int base,
+                                   int levels) {
   const OctahedralMipChain chain = OctahedralMipChain::from_base(base, base_texels);
   std::vector<uint16_t> out;
   for (int m = 0; m < levels; ++m) {
