@@ -50,6 +50,11 @@ pipeline::Preset resolve_preset(const BakeArgs& a, const scene::Scene& scene, st
     *why = "preset " + a.preset + " (given)";
     return pipeline::parse_preset(a.preset);
   }
+  // --level and a budget flag leave nothing for a preset to choose: no need to read the map.
+  if (a.level_given && a.budget_given) {
+    *why = "no preset: --level and the budget are given";
+    return pipeline::Preset::kPaper;
+  }
   std::vector<std::string> warnings;
   pipeline::EnvironmentLoadOptions lo;
   lo.warnings = &warnings;
