@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <fmt/core.h>
@@ -24,8 +25,11 @@ namespace trillium::cli {
 namespace {
 
 struct ReferenceArgs {
-  std::string scene, output, size, tonemap = "pbr-neutral";
+  std::string scene, output, size, tonemap = "pbr-neutral", sampler = "sobol",
+                                   map_sampling = "compensated";
   int spp = 64;
+  double target_psnr = 0.0, time_limit = 0.0;
+  int max_spp = 1 << 16;
   uint64_t seed = 0;
   int threads = 0;
   double exposure = 0.0;
@@ -63,7 +67,8 @@ void run(const ReferenceArgs& a) {
 
   const scene::Scene desc = scene::load_scene(a.scene);
   const pipeline::LoadedScene scene = pipeline::import_scene(desc);
-  const reference::Lighting lighting = reference::Lighting::load(desc.environment);
+  const reference::Lighting lighting =
+      reference::Lighting::load(desc.environment, a.map_sampling == "compensated");
   const double load_seconds = seconds_since(t_start);
   const bool log = !a.quiet && !a.json;
   if (log) fmt::print(stderr, "{}", scene.report.summary());
@@ -73,11 +78,25 @@ void run(const ReferenceArgs& a) {
   o.spp = a.spp;
   o.seed = a.seed;
   o.threads = a.threads;
+  o.sampler = reference::parse_sampler(a.sampler.c_str());
   reference::ProgressBar bar(
       "reference", !a.quiet && (a.progress || reference::ProgressBar::stderr_is_terminal()));
   o.progress = [&bar](double f) { bar.update(f); };
+  const bool to_noise = a.target_psnr > 0.0 || a.time_limit > 0.0;
   reference::RenderStats stats;
-  const image::Image img = reference::render(scene, lighting, o, &stats);
+  image::Image img;
+  std::optional<reference::NoiseRender> noisy;
+  if (to_noise) {
+    reference::NoiseTarget target;
+    target.psnr_db = a.target_psnr;
+    target.seconds = a.time_limit;
+    target.max_spp = a.max_spp;
+    noisy = reference::render_to_noise(scene, lighting, o, target);
+    img = std::move(noisy->image);
+    stats = noisy->stats;
+  } else {
+    img = reference::render(scene, lighting, o, &stats);
+  }
   bar.finish();
 
   const image::Metadata meta = {
@@ -86,35 +105,57 @@ void run(const ReferenceArgs& a) {
        "direct lighting; environment importance sampling + BRDF sampling, MIS (power)"},
       {"spp", std::to_string(stats.spp)},
       {"seed", std::to_string(a.seed)},
+      {"sampler", a.sampler},
+      {"map_sampling", a.map_sampling},
       {"scene", std::filesystem::absolute(a.scene).string()},
       {"content", "RGB linear radiance, A coverage"},
       {"tonemap", std::string(image::tone_mapper_name(mapper))},
       {"exposure", fmt::format("{}", a.exposure)}};
-  image::write_exr(out, img, meta);
+  image::Metadata exr_meta = meta;
+  if (noisy) exr_meta["noise_psnr_db"] = fmt::format("{:.3f}", noisy->noise.psnr_db);
+  image::write_exr(out, img, exr_meta);
   image::Metadata png_meta = meta;
   png_meta["transfer"] = "sRGB";
   image::write_png(png, image::tonemap_to_display(img, mapper, a.exposure), png_meta);
 
   const double total = seconds_since(t_start);
   if (a.json) {
-    const nlohmann::json report = {{"scene", a.scene},
-                                   {"output", out.string()},
-                                   {"preview", png.string()},
-                                   {"width", stats.width},
-                                   {"height", stats.height},
-                                   {"spp", stats.spp},
-                                   {"seed", a.seed},
-                                   {"threads", stats.threads},
-                                   {"tonemap", std::string(image::tone_mapper_name(mapper))},
-                                   {"exposure", a.exposure},
-                                   {"camera_samples", stats.camera_samples},
-                                   {"render_seconds", stats.seconds},
-                                   {"build_seconds", stats.build_seconds},
-                                   {"load_seconds", load_seconds},
-                                   {"total_seconds", total},
-                                   {"samples_per_second", stats.samples_per_second()}};
+    nlohmann::json report = {{"scene", a.scene},
+                             {"output", out.string()},
+                             {"preview", png.string()},
+                             {"width", stats.width},
+                             {"height", stats.height},
+                             {"spp", stats.spp},
+                             {"seed", a.seed},
+                             {"threads", stats.threads},
+                             {"tonemap", std::string(image::tone_mapper_name(mapper))},
+                             {"exposure", a.exposure},
+                             {"camera_samples", stats.camera_samples},
+                             {"render_seconds", stats.seconds},
+                             {"build_seconds", stats.build_seconds},
+                             {"load_seconds", load_seconds},
+                             {"total_seconds", total},
+                             {"samples_per_second", stats.samples_per_second()},
+                             {"sampler", a.sampler},
+                             {"map_sampling", a.map_sampling}};
+    if (noisy) {
+      report["noise_estimate"] = {{"rmse", noisy->noise.rmse},
+                                  {"peak", noisy->noise.peak},
+                                  {"psnr_db", noisy->noise.psnr_db},
+                                  {"values", noisy->noise.values}};
+      report["target_psnr_db"] = a.target_psnr;
+      report["time_limit_seconds"] = a.time_limit;
+      report["target_reached"] = noisy->reached;
+      report["passes"] = noisy->passes;
+    }
     std::printf("%s\n", report.dump(2).c_str());
   } else if (!a.quiet) {
+    if (noisy)
+      fmt::print(
+          stderr, "noise estimate {:.2f} dB (RMSE {:.3g}, P {:.4g}){} after {} passes\n",
+          noisy->noise.psnr_db, noisy->noise.rmse, noisy->noise.peak,
+          a.target_psnr > 0.0 ? (noisy->reached ? ": target reached" : ": target NOT reached") : "",
+          noisy->passes);
     fmt::print(stderr,
                "{}x{} at {} spp: rendered in {:.2f} s ({:.3g} camera samples/s; BVH {:.2f} s, "
                "load {:.2f} s) -> {}, {} ({})\n",
@@ -140,6 +181,27 @@ void register_reference(CLI::App& app) {
       ->required();
   cmd->add_option("--spp", a->spp, "Camera samples per pixel (each: one light and one BRDF sample)")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--target-psnr", a->target_psnr,
+                  "Render until the image's own noise, estimated from two independent halves, "
+                  "is this many dB under its 99.5th percentile (ignores --spp)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--time", a->time_limit,
+                  "Render for at most this many seconds, estimating the noise as --target-psnr "
+                  "does (with --target-psnr: whichever comes first)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-spp", a->max_spp, "With --target-psnr or --time: the most spp to take")
+      ->check(CLI::Range(2, 1 << 24))
+      ->capture_default_str();
+  cmd->add_option("--sampler", a->sampler,
+                  "Uniforms: sobol (Owen-scrambled, stratified) or independent (plain Monte "
+                  "Carlo; for measuring the difference)")
+      ->check(CLI::IsMember({"sobol", "independent"}))
+      ->capture_default_str();
+  cmd->add_option("--map-sampling", a->map_sampling,
+                  "Environment map importance: compensated (texel value above the map's mean, "
+                  "MIS compensation) or radiance (texel value)")
+      ->check(CLI::IsMember({"compensated", "radiance"}))
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "Random seed (same seed, same bytes, any thread count)")
       ->capture_default_str();

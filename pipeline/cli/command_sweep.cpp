@@ -17,7 +17,8 @@ namespace {
 struct SweepArgs {
   std::string scene, output, grid, size;
   bool quick = false, json = false, quiet = false;
-  int reference_spp = 0, gl_frames = 5, cpu_frames = 3, threads = 0;
+  int reference_spp = 0, reference_max_spp = 0, gl_frames = 5, cpu_frames = 3, threads = 0;
+  double reference_margin = 6.0;
 };
 
 void run(const SweepArgs& a) {
@@ -29,6 +30,8 @@ void run(const SweepArgs& a) {
     throw std::invalid_argument("--quick and --grid exclude each other");
   o.quick = a.quick;
   o.reference_spp = a.reference_spp;
+  o.reference_margin_db = a.reference_margin;
+  o.reference_max_spp = a.reference_max_spp;
   o.gl_frames = a.gl_frames;
   o.cpu_frames = a.cpu_frames;
   o.threads = a.threads;
@@ -85,7 +88,16 @@ Full sweep of the default sample (about 25 minutes on 2 busy cores with llvmpipe
   cmd->add_option("--grid", a->grid, "Grid file (JSON) instead of the built-in default grid");
   cmd->add_flag("--quick", a->quick, "The small built-in grid (5 settings, 96x96 unless --size)");
   cmd->add_option("--reference-spp", a->reference_spp,
-                  "Samples per pixel of the converged reference (0: 1024, --quick 256)")
+                  "Fixed samples per pixel of the converged reference (0: render it until its "
+                  "own noise is --reference-margin dB under the best setting)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--reference-margin", a->reference_margin,
+                  "dB by which the reference's own noise must be under the best setting's error")
+      ->check(CLI::Range(0.0, 40.0))
+      ->capture_default_str();
+  cmd->add_option("--reference-max-spp", a->reference_max_spp,
+                  "The most spp the noise-driven reference may take (0: 65536, --quick 8192)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--size", a->size,

@@ -4,6 +4,7 @@
 trillium_library(trillium_pipeline_reference
   SOURCES
     piecewise_constant.cpp
+    sampler.cpp
     lighting.cpp
     ray_tracer.cpp
     texture.cpp

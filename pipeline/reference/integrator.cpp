@@ -36,29 +36,22 @@ double DirectLighting::ray_offset(const glm::dvec3& position, const Hit& hit) co
 }
 
 DirectLighting::Result DirectLighting::trace(const glm::dvec3& origin, const glm::dvec3& direction,
-                                             Pcg32& rng) const {
+                                             const ShadeSample& u) const {
   const std::optional<Hit> hit = tracer_.intersect(origin, direction);
   if (!hit) return {lighting_.radiance(direction), false};
   const SurfacePoint sp = make_surface_point(scene_, *hit, direction);
-  return {shade(sp, *hit, -direction, rng), true};
+  return {shade(sp, *hit, -direction, u), true};
 }
 
 glm::dvec3 DirectLighting::shade(const SurfacePoint& sp, const Hit& hit, const glm::dvec3& wo,
-                                 Pcg32& rng) const {
-  // The uniforms are drawn in a fixed order whatever happens, so one pixel's stream does not
-  // depend on which branches its earlier samples took.
-  const double u_light0 = rng.next_double();
-  const glm::dvec2 u_light = rng.next_2d();
-  const double u_lobe = rng.next_double();
-  const glm::dvec2 u_brdf = rng.next_2d();
-
+                                 const ShadeSample& u) const {
   const glm::dvec3 wo_local = sp.frame.to_local(wo);
   if (wo_local.z <= 0.0) return glm::dvec3(0.0);
   const glm::dvec3 origin = sp.position + ray_offset(sp.position, hit) * sp.geometric_normal;
   glm::dvec3 sum(0.0);
 
   // Light sampling.
-  const LightSample ls = lighting_.sample({u_light0, u_light.x, u_light.y});
+  const LightSample ls = lighting_.sample(u.light, u.light_aux);
   if (ls.pdf > 0.0 && !is_black(ls.radiance) && glm::dot(ls.direction, sp.geometric_normal) > 0.0) {
     const glm::dvec3 wi = sp.frame.to_local(ls.direction);
     if (wi.z > 0.0) {
@@ -71,7 +64,7 @@ glm::dvec3 DirectLighting::shade(const SurfacePoint& sp, const Hit& hit, const g
   }
 
   // BRDF sampling.
-  const brdf::Sample bs = sp.brdf.sample(wo_local, u_lobe, u_brdf);
+  const brdf::Sample bs = sp.brdf.sample(wo_local, u.lobe.x, u.brdf);
   if (bs.valid()) {
     const glm::dvec3 dir = glm::normalize(sp.frame.to_world(bs.wi));
     if (glm::dot(dir, sp.geometric_normal) > 0.0) {

@@ -19,8 +19,8 @@
 
 #include "pipeline/import/scene_import.h"
 #include "pipeline/reference/lighting.h"
-#include "pipeline/reference/random.h"
 #include "pipeline/reference/ray_tracer.h"
+#include "pipeline/reference/sampler.h"
 #include "pipeline/reference/surface.h"
 
 namespace trillium::reference {
@@ -38,10 +38,12 @@ class DirectLighting {
     glm::dvec3 radiance{0.0};
     bool hit = false;  // the ray hit geometry (else radiance is the lighting seen)
   };
-  // One sample of the radiance arriving along the ray (origin, unit direction), towards origin.
-  Result trace(const glm::dvec3& origin, const glm::dvec3& direction, Pcg32& rng) const;
+  // One sample of the radiance arriving along the ray (origin, unit direction), towards origin,
+  // from the uniforms u (u.pixel is not used: the caller placed the ray).
+  Result trace(const glm::dvec3& origin, const glm::dvec3& direction, const ShadeSample& u) const;
   // One sample of the radiance leaving a surface point towards wo (world, unit).
-  glm::dvec3 shade(const SurfacePoint& sp, const Hit& hit, const glm::dvec3& wo, Pcg32& rng) const;
+  glm::dvec3 shade(const SurfacePoint& sp, const Hit& hit, const glm::dvec3& wo,
+                   const ShadeSample& u) const;
   // The shadow-ray offset at a hit (see the header comment).
   double ray_offset(const glm::dvec3& position, const Hit& hit) const;
 

@@ -21,7 +21,7 @@ double weight_of(const glm::dvec3& c) {
 }  // namespace
 
 EnvironmentMap::EnvironmentMap(std::shared_ptr<const image::Image> map, double rotation_deg,
-                               double intensity)
+                               double intensity, bool compensation)
     : map_(std::move(map)), rotation_deg_(rotation_deg), intensity_(intensity) {
   const int w = map_->width, h = map_->height;
   std::vector<double> values(size_t(w) * h), weights(size_t(w) * h);
@@ -35,11 +35,12 @@ EnvironmentMap::EnvironmentMap(std::shared_ptr<const image::Image> map, double r
     }
   }
   mean_ = integral / (4.0 * kPi);
+  const double floor = compensation ? mean_ : 0.0;
   for (int row = 0; row < h; ++row) {
     const double omega = conventions::equirect_texel_solid_angle(row, w, h);
     for (int col = 0; col < w; ++col) {
       const size_t i = size_t(row) * w + col;
-      weights[i] = std::max(0.0, values[i] - mean_) * omega;
+      weights[i] = std::max(0.0, values[i] - floor) * omega;
     }
   }
   dist_ = Distribution2D(weights, size_t(h), size_t(w));
@@ -63,16 +64,16 @@ glm::dvec3 EnvironmentMap::radiance(const glm::dvec3& d) const {
   return texel_radiance(col, row);
 }
 
-glm::dvec3 EnvironmentMap::sample(const glm::dvec3& u) const {
+glm::dvec3 EnvironmentMap::sample(const glm::dvec2& u, double u_cos) const {
   size_t row, col;
   double r_row, r_col;
   dist_.sample(u.x, u.y, &row, &col, &r_row, &r_col);
   // Uniform in solid angle over the texel: phi uniform over the column (from what is left of
-  // the column's uniform), cos theta uniform over the row (from the third uniform).
+  // the column's uniform), cos theta uniform over the row (from u_cos).
   const int w = map_->width, h = map_->height;
   const double u_tex = (double(col) + r_col) / w;
   const double c0 = std::cos(kPi * double(row) / h), c1 = std::cos(kPi * double(row + 1) / h);
-  const double y = c0 + (c1 - c0) * u.z;
+  const double y = c0 + (c1 - c0) * u_cos;
   const double s = std::sqrt(std::max(0.0, 1.0 - y * y));
   const double phi = (u_tex - 0.5) * 2.0 * kPi;
   const glm::dvec3 m{s * std::cos(phi), y, s * std::sin(phi)};
@@ -88,16 +89,18 @@ double EnvironmentMap::pdf(const glm::dvec3& d) const {
   return dist_.probability(size_t(row), size_t(col)) / omega;
 }
 
-Lighting Lighting::load(const scene::Environment& env) {
+Lighting Lighting::load(const scene::Environment& env, bool compensation) {
   std::shared_ptr<const image::Image> map;
   if (env.file) map = std::make_shared<const image::Image>(image::read_image(*env.file, false));
-  return Lighting(env, std::move(map));
+  return Lighting(env, std::move(map), compensation);
 }
 
-Lighting::Lighting(const scene::Environment& env, std::shared_ptr<const image::Image> map) {
+Lighting::Lighting(const scene::Environment& env, std::shared_ptr<const image::Image> map,
+                   bool compensation) {
   double p_map = 0.0, p_sun = 0.0;
   if (map) {
-    map_ = std::make_unique<EnvironmentMap>(std::move(map), env.rotation_deg, env.intensity);
+    map_ = std::make_unique<EnvironmentMap>(std::move(map), env.rotation_deg, env.intensity,
+                                            compensation);
     p_map = map_->power();
   }
   if (env.constant) constant_ = *env.constant;  // compensated weight 0: BRDF-sampled only
@@ -132,14 +135,15 @@ double Lighting::pdf(const glm::dvec3& d) const {
   return p;
 }
 
-LightSample Lighting::sample(const glm::dvec3& u) const {
+LightSample Lighting::sample(const glm::dvec2& u, const glm::dvec2& aux) const {
   if (!has_power()) return {};
-  // u.x picks the part and, for the map, is rescaled for reuse inside it.
+  // The part is chosen by its own uniform, so the direction's pair stays stratified in 2-D
+  // inside each part.
   glm::dvec3 d;
-  if (u.x < p_map_) {
-    d = map_->sample({u.x / p_map_, u.y, u.z});
+  if (aux.x < p_map_) {
+    d = map_->sample(u, aux.y);
   } else {
-    const glm::dvec3 local = brdf::square_to_uniform_cone({u.y, u.z}, sun_one_minus_cos_);
+    const glm::dvec3 local = brdf::square_to_uniform_cone(u, sun_one_minus_cos_);
     const auto frame = conventions::make_local_frame(sun_direction_, glm::dvec3(1.0, 0.0, 0.0));
     d = glm::normalize(frame.to_world(local));
   }

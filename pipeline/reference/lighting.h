@@ -39,11 +39,14 @@ namespace trillium::reference {
 class EnvironmentMap {
  public:
   // map: equirectangular, 1, 3 or 4 channels (alpha ignored; 1 channel is grey).
-  EnvironmentMap(std::shared_ptr<const image::Image> map, double rotation_deg, double intensity);
+  // compensation: weight texels by max(0, v - mean(v)) (above); false weights them by v.
+  EnvironmentMap(std::shared_ptr<const image::Image> map, double rotation_deg, double intensity,
+                 bool compensation = true);
 
   glm::dvec3 radiance(const glm::dvec3& d) const;
-  // u: three uniforms in [0, 1). Requires power() > 0.
-  glm::dvec3 sample(const glm::dvec3& u) const;
+  // u: the texel's row and column, u_cos: cos theta inside it (uniforms in [0, 1)). Requires
+  // power() > 0.
+  glm::dvec3 sample(const glm::dvec2& u, double u_cos) const;
   double pdf(const glm::dvec3& d) const;
   // Integral of the (compensated) sampling weight over the sphere.
   double power() const { return power_; }
@@ -74,11 +77,14 @@ struct LightSample {
 class Lighting {
  public:
   // Reads the environment map file, if any (throws image::ImageError).
-  static Lighting load(const scene::Environment& env);
-  Lighting(const scene::Environment& env, std::shared_ptr<const image::Image> map);
+  static Lighting load(const scene::Environment& env, bool compensation = true);
+  Lighting(const scene::Environment& env, std::shared_ptr<const image::Image> map,
+           bool compensation = true);
 
   glm::dvec3 radiance(const glm::dvec3& d) const;
-  LightSample sample(const glm::dvec3& u) const;
+  // u: the direction inside the chosen part (map row and column, or the sun's cone);
+  // aux.x chooses the part, aux.y is cos theta inside a map texel. All uniforms in [0, 1).
+  LightSample sample(const glm::dvec2& u, const glm::dvec2& aux) const;
   double pdf(const glm::dvec3& d) const;
   // Whether any part is light-sampled (else sample() returns pdf 0 and BRDF sampling alone
   // carries the estimate).

@@ -67,9 +67,13 @@ class Sweep {
   fs::path tools_, dir_;
   std::string scene_key_;
   scene::Scene desc_;
-  int width_ = 0, height_ = 0, spp_ = 0;
+  int width_ = 0, height_ = 0, spp_ = 0;  // spp_: fixed (reference_spp) or the last render's
   image::Image reference_;
   double ref_samples_per_s_ = 0;
+  double ref_noise_db_ = NAN;  // the truth's noise estimate (NaN: a fixed-spp truth)
+  double best_psnr_db_ = NAN;  // the best row's PSNR against the final truth
+  int max_spp_ = 0;
+  std::vector<fs::path> row_images_;  // the image each row was scored on, in row order
   std::string gl_device_;
 
   void say(const std::string& s) const {
@@ -101,7 +105,11 @@ class Sweep {
     }
   }
 
-  void reference();
+  bool noise_driven() const { return o_.reference_spp <= 0; }
+  // Renders the truth (or reuses DIR's): noise-driven to target_db, or at the fixed spp.
+  void reference(double target_db);
+  // Raises the truth's noise to margin_db under the best row, re-scoring every row.
+  void refine_reference(std::vector<Row>& rows);
   // The cached artefact (.glb) and its report (.json with "wall_seconds").
   json cached(const std::string& who, const std::string& kind, const std::vector<std::string>& args,
               const fs::path& log, fs::path* glb, bool* hit);
@@ -119,42 +127,111 @@ class Sweep {
   }
 };
 
-void Sweep::reference() {
+void Sweep::reference(double target_db) {
   const fs::path exr = dir_ / "reference.exr", key_file = dir_ / "reference.key",
                  report_file = dir_ / "reference.json";
-  const json key = {{"scene", desc_.file.string()},
-                    {"scene_key", scene_key_},
-                    {"width", width_},
-                    {"height", height_},
-                    {"spp", spp_},
-                    {"seed", 0}};
+  json key = {{"scene", desc_.file.string()},
+              {"scene_key", scene_key_},
+              {"width", width_},
+              {"height", height_},
+              {"seed", 0}};
+  if (noise_driven())
+    key["noise"] = true;
+  else
+    key["spp"] = spp_;
   json report;
   bool reuse = false;
   if (fs::exists(exr) && fs::exists(key_file) && fs::exists(report_file)) {
     try {
       reuse = json::parse(read_file(key_file)) == key;
       if (reuse) report = json::parse(read_file(report_file));
+      // A noise-driven truth is reused when it is at least as clean as asked, or when it is
+      // the most the spp cap allows.
+      if (reuse && noise_driven())
+        reuse = report["noise_estimate"].value("psnr_db", 0.0) >= target_db ||
+                report.value("spp", 0) >= max_spp_;
     } catch (const std::exception&) {
       reuse = false;
     }
   }
+  const std::string what = noise_driven() ? fmt::format("to a noise of {:.1f} dB", target_db)
+                                          : fmt::format("at {} spp", spp_);
   if (reuse) {
     say(fmt::format("reference: {} ({}x{}, {} spp) reused (key matches)", exr.string(), width_,
-                    height_, spp_));
+                    height_, report.value("spp", 0)));
   } else {
-    say(fmt::format("reference: rendering {}x{} at {} spp ...", width_, height_, spp_));
-    report = run_tool("reference",
-                      {tool("trillium"), "reference", desc_.file.string(), "-o", exr.string(),
-                       "--spp", std::to_string(spp_), "--size", size_arg(), "--seed", "0",
-                       "--threads", threads_arg(), "--json", "-q"},
-                      dir_ / "logs" / "reference.log");
+    say(fmt::format("reference: rendering {}x{} {} ...", width_, height_, what));
+    std::vector<std::string> argv = {tool("trillium"),
+                                     "reference",
+                                     desc_.file.string(),
+                                     "-o",
+                                     exr.string(),
+                                     "--size",
+                                     size_arg(),
+                                     "--seed",
+                                     "0",
+                                     "--threads",
+                                     threads_arg(),
+                                     "--json",
+                                     "-q"};
+    if (noise_driven())
+      argv.insert(argv.end(), {"--target-psnr", fmt::format("{:.3f}", target_db), "--max-spp",
+                               std::to_string(max_spp_)});
+    else
+      argv.insert(argv.end(), {"--spp", std::to_string(spp_)});
+    report = run_tool("reference", argv, dir_ / "logs" / "reference.log");
     image::write_file_atomically(report_file, report.dump(2));
     image::write_file_atomically(key_file, key.dump(2));  // last: marks the reference complete
-    say(fmt::format("reference: {:.1f} s, {:.3g} samples/s", report.value("render_seconds", 0.0),
-                    report.value("samples_per_second", 0.0)));
+    say(fmt::format(
+        "reference: {} spp in {:.1f} s, {:.3g} samples/s{}", report.value("spp", 0),
+        report.value("render_seconds", 0.0), report.value("samples_per_second", 0.0),
+        report.contains("noise_estimate")
+            ? fmt::format(", noise {:.2f} dB", report["noise_estimate"].value("psnr_db", 0.0))
+            : std::string()));
   }
   ref_samples_per_s_ = report.value("samples_per_second", 0.0);
+  spp_ = report.value("spp", spp_);
+  if (report.contains("noise_estimate"))
+    ref_noise_db_ = report["noise_estimate"].value("psnr_db", NAN);
   reference_ = image::read_image(exr);
+}
+
+void Sweep::refine_reference(std::vector<Row>& rows) {
+  if (!noise_driven()) return;
+  auto best_of = [&rows] {
+    double best = -INFINITY;
+    for (const Row& r : rows)
+      if (std::isfinite(r.number("psnr_linear_db")))
+        best = std::max(best, r.number("psnr_linear_db"));
+    return best;
+  };
+  // A row scored against a noisy truth has MSE = e^2 + s^2 (its own error e, the truth's noise
+  // s, independent), so its score rises as the truth gets cleaner. The target is therefore the
+  // best row's score with the truth's noise taken out (10 log10 of P^2 / (MSE - s^2)), plus the
+  // margin; where a row is too close to the noise to tell, the truth is raised by the margin
+  // and the rows looked at again.
+  for (int round = 0; round < 4; ++round) {
+    best_psnr_db_ = best_of();
+    if (!std::isfinite(best_psnr_db_) || ref_noise_db_ >= best_psnr_db_ + o_.reference_margin_db ||
+        spp_ >= max_spp_)
+      return;
+    double best_clean = -INFINITY;
+    for (const Row& r : rows) {
+      const double db = r.number("psnr_linear_db");
+      if (!std::isfinite(db)) continue;
+      const double excess = std::pow(10.0, -db / 10.0) - std::pow(10.0, -ref_noise_db_ / 10.0);
+      const double clean = db < ref_noise_db_ - 1.0 ? -10.0 * std::log10(excess) : ref_noise_db_;
+      best_clean = std::max(best_clean, clean);
+    }
+    const double needed = best_clean + o_.reference_margin_db + 0.25;
+    say(fmt::format(
+        "reference: best setting {:.2f} dB ({:.2f} dB without the truth's noise), truth noise "
+        "{:.2f} dB: refining to {:.2f} dB",
+        best_psnr_db_, best_clean, ref_noise_db_, needed));
+    reference(needed);
+    for (size_t i = 0; i < rows.size(); ++i) put_metrics(rows[i], compare(row_images_[i]));
+  }
+  best_psnr_db_ = best_of();
 }
 
 json Sweep::cached(const std::string& who, const std::string& kind,
@@ -269,6 +346,7 @@ Row Sweep::measure(const Setting& s, size_t index, size_t count) {
   r.set("frame_clock", std::string("gl"));
   const metrics::Report m = compare(image);
   put_metrics(r, m);
+  row_images_.push_back(image);
   std::string note;
   if (bake_hit) note += "bake cached; ";
   if (!note.empty()) note.resize(note.size() - 2);
@@ -330,6 +408,7 @@ void Sweep::baselines(const Grid& g, std::vector<Row>& rows, double default_fram
         r.set("frame_ms", median(ms));
         r.set("frame_clock", std::string("cpu"));
         put_metrics(r, compare(file));
+        row_images_.push_back(file);
         std::string note = fmt::format(
             "{}diffuse transfer per pixel ({}x{} stratified cosine rays, computed once at order "
             "{}), 1-thread CPU dot product: an upper bound of SH PRT accuracy",
@@ -369,6 +448,7 @@ void Sweep::baselines(const Grid& g, std::vector<Row>& rows, double default_fram
     r.set("frame_ms", ms);
     r.set("frame_clock", std::string("cpu"));
     put_metrics(r, compare(file));
+    row_images_.push_back(file);
     r.set("note",
           fmt::format("trillium reference, seed 1: {} spp fit the default setting's {:.3g} ms "
                       "at the reference's {:.3g} samples/s ({} threads); no precomputed data",
@@ -400,7 +480,9 @@ SweepResult Sweep::run() {
                                    : default_grid();
   width_ = o_.width > 0 ? o_.width : o_.quick ? 96 : desc_.width;
   height_ = o_.height > 0 ? o_.height : o_.quick ? 96 : desc_.height;
-  spp_ = o_.reference_spp > 0 ? o_.reference_spp : o_.quick ? 256 : 1024;
+  spp_ = o_.reference_spp;
+  max_spp_ = o_.reference_max_spp > 0 ? o_.reference_max_spp : o_.quick ? 8192 : 65536;
+  const double start_db = o_.reference_start_db > 0 ? o_.reference_start_db : o_.quick ? 34 : 40;
   dir_ = o_.out_dir;
   for (const char* sub : {"", "cache", "renders", "logs"}) {
     std::error_code ec;
@@ -412,7 +494,7 @@ SweepResult Sweep::run() {
   say(fmt::format("sweep {}: {} settings{}, {}x{}, output {}", o_.scene.string(),
                   grid.settings.size(), o_.quick ? " (quick)" : "", width_, height_,
                   dir_.string()));
-  reference();
+  reference(start_db);
   std::vector<Row> rows;
   double default_ms = NAN;
   for (size_t i = 0; i < grid.settings.size(); ++i) {
@@ -425,6 +507,7 @@ SweepResult Sweep::run() {
     if (std::isnan(default_ms)) default_ms = rows.front().number("gl_frame_ms");
   }
   baselines(grid, rows, default_ms);
+  refine_reference(rows);
 
   std::vector<Point2> by_time, by_size;
   for (const Row& r : rows) {
@@ -438,9 +521,19 @@ SweepResult Sweep::run() {
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  const std::string truth =
+      std::isnan(ref_noise_db_)
+          ? std::string()
+          : fmt::format(
+                ", its own noise {:.1f} dB (estimated from two independent halves; "
+                "best setting {:.1f} dB, margin asked {:.0f} dB{})",
+                ref_noise_db_, best_psnr_db_, o_.reference_margin_db,
+                ref_noise_db_ >= best_psnr_db_ + o_.reference_margin_db
+                    ? ""
+                    : ", not met within --reference-max-spp");
   const std::string notes = fmt::format(
       "Scene `{}`, {}x{} pixels; converged reference: `trillium reference`, {} spp, seed 0 "
-      "(`reference.exr`). Errors over covered pixels (coverage > 0), tone mapper pbr-neutral for "
+      "(`reference.exr`){}. Errors over covered pixels (coverage > 0), tone mapper pbr-neutral for "
       "the sRGB PSNR and SSIM; relMSE = sum (t - r)^2 / sum r^2. GL frame times: median GPU time "
       "of `trillium-player --headless` ({} frames, first left out) on `{}`; CPU: `trillium-player "
       "--headless --cpu` ({} frames). Baselines are timed on the CPU: SH PRT and IBL as the "
@@ -449,21 +542,26 @@ SweepResult Sweep::run() {
       "only. Sizes: object archive (per part in results.csv) + light archive; SH: float32 transfer "
       "per covered pixel + float32 RGB light. Front t / s: Pareto front of relMSE against frame "
       "time / total size. Sweep wall time {:.0f} s.\n",
-      o_.scene.string(), width_, height_, spp_, o_.gl_frames, gl_device_, o_.cpu_frames, wall);
+      o_.scene.string(), width_, height_, spp_, truth, o_.gl_frames, gl_device_, o_.cpu_frames,
+      wall);
   SweepResult res;
   res.rows = rows;
-  res.report = {{"scene", desc_.file.string()},
-                {"width", width_},
-                {"height", height_},
-                {"reference_spp", spp_},
-                {"reference_samples_per_second", ref_samples_per_s_},
-                {"gl_device", gl_device_},
-                {"gl_frames", o_.gl_frames},
-                {"cpu_frames", o_.cpu_frames},
-                {"quick", o_.quick},
-                {"wall_seconds", wall},
-                {"columns", json::array()},
-                {"rows", to_json(rows)}};
+  res.report = {
+      {"scene", desc_.file.string()},
+      {"width", width_},
+      {"height", height_},
+      {"reference_spp", spp_},
+      {"reference_samples_per_second", ref_samples_per_s_},
+      {"reference_noise_psnr_db", std::isnan(ref_noise_db_) ? json(nullptr) : json(ref_noise_db_)},
+      {"reference_margin_db", o_.reference_margin_db},
+      {"best_psnr_linear_db", std::isnan(best_psnr_db_) ? json(nullptr) : json(best_psnr_db_)},
+      {"gl_device", gl_device_},
+      {"gl_frames", o_.gl_frames},
+      {"cpu_frames", o_.cpu_frames},
+      {"quick", o_.quick},
+      {"wall_seconds", wall},
+      {"columns", json::array()},
+      {"rows", to_json(rows)}};
   for (const Column& c : columns())
     res.report["columns"].push_back({{"name", c.name}, {"description", c.description}});
   image::write_file_atomically(dir_ / "results.csv", to_csv(rows));

@@ -4,7 +4,8 @@
 //
 // DIR layout:
 //   reference.exr/.png/.json/.key   the converged reference; reused when .key matches (scene
-//                                   file bytes and path, size, spp, seed)
+//                                   file bytes and path, size, seed, spp or "noise") and, for a
+//                                   noise-driven one, its noise estimate meets the target
 //   cache/bake-<key>.glb/.json      one bake per distinct set of bake flags (key: FNV-1a 64 of
 //   cache/light-<key>.glb/.json     the scene key and the flags); .json is the tool's report plus
 //                                   the measured wall time, written last, so a bake interrupted
@@ -32,7 +33,15 @@ struct SweepOptions {
   std::filesystem::path out_dir;
   std::optional<std::filesystem::path> grid_file;
   bool quick = false;
-  int reference_spp = 0;            // 0: 1024 (--quick: 256)
+  // The truth's noise. By default it is rendered until its own noise estimate (two independent
+  // halves, trillium reference --target-psnr) is reference_margin_db under the best setting
+  // measured: first to reference_start_db, then, after every setting is measured, again to
+  // best + margin if it was not there (each row re-scored), up to reference_max_spp.
+  // reference_spp > 0: a fixed spp instead, no noise estimate.
+  int reference_spp = 0;
+  double reference_margin_db = 6.0;
+  double reference_start_db = 0.0;  // 0: 40 dB (--quick: 34)
+  int reference_max_spp = 0;        // 0: 65536 (--quick: 8192)
   int width = 0, height = 0;        // 0: the scene's (--quick: 96 x 96)
   int gl_frames = 5;                // frames per GL timing (the first is left out of the median)
   int cpu_frames = 3;               // frames per CPU timing

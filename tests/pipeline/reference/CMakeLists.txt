@@ -8,6 +8,16 @@ trillium_test(pipeline_reference_lighting_tests
   LINKS trillium::pipeline_reference trillium_test_statistics
   LABELS pipeline)
 
+trillium_test(pipeline_reference_sampler_tests
+  SOURCES sampler_test.cpp
+  LINKS trillium::pipeline_reference
+  LABELS pipeline)
+
+trillium_test(pipeline_reference_noise_tests
+  SOURCES noise_test.cpp
+  LINKS trillium::pipeline_reference trillium_test_reference_scenes
+  LABELS pipeline)
+
 trillium_test(pipeline_reference_analytic_tests
   SOURCES analytic_test.cpp
   LINKS trillium::pipeline_reference trillium_test_reference_scenes

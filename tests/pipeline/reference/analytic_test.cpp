@@ -34,10 +34,11 @@ struct Estimate {
 // n samples of the radiance seen along one ray (a fixed point: no pixel footprint).
 Estimate estimate_ray(const DirectLighting& integrator, const glm::dvec3& origin,
                       const glm::dvec3& direction, int n, uint64_t seed) {
-  Pcg32 rng(seed, 1);
+  // Independent samples, so the standard error below is an honest one.
+  PixelSampler sampler(SamplerKind::kIndependent, seed, 1);
   glm::dvec3 s(0.0), s2(0.0);
   for (int i = 0; i < n; ++i) {
-    const glm::dvec3 v = integrator.trace(origin, direction, rng).radiance;
+    const glm::dvec3 v = integrator.trace(origin, direction, sampler.sample(uint32_t(i))).radiance;
     s += v;
     s2 += v * v;
   }

@@ -67,9 +67,11 @@ class ReferenceCli : public ::testing::Test {
 TEST_F(ReferenceCli, HelpListsEveryFlagWithItsDefault) {
   const ToolRun r = run("reference --help");
   EXPECT_EQ(r.status, 0);
-  for (const char* s : {"-o,--output", "--spp INT:POSITIVE=64", "--seed UINT=0",
-                        "--threads INT:NONNEGATIVE=0", "--size", "--tonemap", "=pbr-neutral",
-                        "--exposure FLOAT=0", "--json", "-q,--quiet", "--progress"})
+  for (const char* s :
+       {"-o,--output", "--spp INT:POSITIVE=64", "--seed UINT=0", "--threads INT:NONNEGATIVE=0",
+        "--size", "--tonemap", "=pbr-neutral", "--exposure FLOAT=0", "--json", "-q,--quiet",
+        "--progress", "--target-psnr", "--time", "--max-spp INT:INT in [2 - 16777216]=65536",
+        "--sampler", "=sobol", "--map-sampling", "=compensated"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s << " missing from:\n" << r.out;
 }
 
@@ -80,6 +82,8 @@ TEST_F(ReferenceCli, RejectsBadArguments) {
   EXPECT_EQ(run("reference " + scene + " -o " + path("a.exr") + " --size 20by12").status, 1);
   EXPECT_NE(run("reference " + scene + " -o " + path("a.exr") + " --tonemap filmic").status, 0);
   EXPECT_NE(run("reference " + path("missing.json") + " -o " + path("a.exr")).status, 0);
+  EXPECT_NE(run("reference " + scene + " -o " + path("a.exr") + " --target-psnr -3").status, 0);
+  EXPECT_NE(run("reference " + scene + " -o " + path("a.exr") + " --sampler halton").status, 0);
   EXPECT_FALSE(fs::exists(path("a.exr")));
   EXPECT_FALSE(fs::exists(path("a.png")));
 }
@@ -116,6 +120,33 @@ TEST_F(ReferenceCli, WritesExrPngAndJsonReport) {
     // A miss sees the lighting: the constant sky (the sun is not in view).
     EXPECT_FLOAT_EQ(exr.at(x, 0, 2), 0.5f);
   }
+}
+
+// --target-psnr renders until the noise estimate meets it, reports it in the JSON and in the
+// EXR's metadata, and counts both halves in spp.
+TEST_F(ReferenceCli, TargetPsnrReportsTheNoiseEstimate) {
+  const ToolRun r = run("reference " + path("scene.json") + " -o " + path("n.exr") +
+                        " --size 20x12 --target-psnr 30 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("noise_estimate")) << r.out;
+  EXPECT_GE(j["noise_estimate"]["psnr_db"].get<double>(), 30.0);
+  EXPECT_GT(j["noise_estimate"]["rmse"].get<double>(), 0.0);
+  EXPECT_GT(j["noise_estimate"]["peak"].get<double>(), 0.0);
+  EXPECT_EQ(j["target_reached"], true);
+  EXPECT_EQ(j["target_psnr_db"], 30.0);
+  EXPECT_EQ(j["spp"].get<int>() % 2, 0);
+  EXPECT_EQ(j["sampler"], "sobol");
+  const image::Metadata em = image::read_image_metadata(path("n.exr"));
+  EXPECT_GE(std::stod(em.at("noise_psnr_db")), 30.0);
+  EXPECT_EQ(em.at("spp"), std::to_string(j["spp"].get<int>()));
+  // With a cap below what the target needs it stops there and says so.
+  const ToolRun capped = run("reference " + path("scene.json") + " -o " + path("c.exr") +
+                             " --size 20x12 --target-psnr 80 --max-spp 8 --json");
+  ASSERT_EQ(capped.status, 0) << capped.out;
+  const nlohmann::json c = nlohmann::json::parse(capped.out);
+  EXPECT_EQ(c["target_reached"], false);
+  EXPECT_EQ(c["spp"], 8);
 }
 
 TEST_F(ReferenceCli, ByteIdenticalForOneAndTwoThreads) {

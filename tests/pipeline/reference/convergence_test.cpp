@@ -1,5 +1,6 @@
 // The reference is an honest Monte Carlo estimate: its error against a converged render falls
-// as 1/sqrt(spp), and its image does not depend on the thread count.
+// as 1/sqrt(spp) with independent samples and faster with Sobol points, and its image does not
+// depend on the thread count.
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -62,13 +63,12 @@ double rmse(const image::Image& a, const image::Image& b) {
   return std::sqrt(s / n);
 }
 
-// RMSE against a 4096-spp render at 4, 16, 64 and 256 spp; the least-squares slope of
-// log RMSE over log spp must be -0.5 +- 0.1. (The reference's own noise, 1/16 of the
-// variance at 256 spp, flattens the slope by under 0.02.)
-TEST(Convergence, ErrorFallsAsInverseSquareRootOfSpp) {
+// The log-log slope of RMSE against a 4096-spp render at 4, 16, 64 and 256 spp.
+double convergence_slope(SamplerKind sampler, double* rmse_256) {
   const pipeline::LoadedScene scene = small_scene();
   const Lighting lighting = small_lighting();
   RenderOptions o;
+  o.sampler = sampler;
   o.spp = 4096;
   o.seed = 1000;
   const image::Image ref = render(scene, lighting, o);
@@ -77,19 +77,42 @@ TEST(Convergence, ErrorFallsAsInverseSquareRootOfSpp) {
     o.spp = spp;
     o.seed = uint64_t(spp);
     const double e = rmse(render(scene, lighting, o), ref);
-    std::printf("spp %4d: RMSE %.5f\n", spp, e);
+    std::printf("%s, spp %4d: RMSE %.5f\n", sampler_name(sampler), spp, e);
     lx.push_back(std::log(double(spp)));
     ly.push_back(std::log(e));
   }
+  *rmse_256 = std::exp(ly.back());
   const double mx = (lx[0] + lx[1] + lx[2] + lx[3]) / 4, my = (ly[0] + ly[1] + ly[2] + ly[3]) / 4;
   double sxy = 0.0, sxx = 0.0;
   for (size_t i = 0; i < lx.size(); ++i) {
     sxy += (lx[i] - mx) * (ly[i] - my);
     sxx += (lx[i] - mx) * (lx[i] - mx);
   }
-  const double slope = sxy / sxx;
-  std::printf("log-log slope of RMSE over spp: %.3f (expected -0.5 +- 0.1)\n", slope);
+  return sxy / sxx;
+}
+
+// With independent samples the error is plain Monte Carlo's: slope -0.5 +- 0.1 (the reference's
+// own noise, 1/16 of the variance at 256 spp, flattens it by under 0.02). A bias would flatten
+// it towards 0.
+TEST(Convergence, IndependentErrorFallsAsInverseSquareRootOfSpp) {
+  double at_256 = 0.0;
+  const double slope = convergence_slope(SamplerKind::kIndependent, &at_256);
+  std::printf("independent: log-log slope %.3f (expected -0.5 +- 0.1)\n", slope);
   EXPECT_NEAR(slope, -0.5, 0.1);
+}
+
+// Owen-scrambled Sobol points converge at least as fast (measured -0.65 on this scene, whose
+// visibility edges and texels keep it from the -0.75 of smooth integrands), so a bias would
+// show as a slope above -0.5; and it is below independent sampling's error at 256 spp.
+TEST(Convergence, SobolErrorFallsFasterThanMonteCarlo) {
+  double sobol_256 = 0.0, independent_256 = 0.0;
+  const double slope = convergence_slope(SamplerKind::kOwenSobol, &sobol_256);
+  convergence_slope(SamplerKind::kIndependent, &independent_256);
+  std::printf("sobol: log-log slope %.3f (expected <= -0.55); RMSE at 256 spp %.5f vs %.5f\n",
+              slope, sobol_256, independent_256);
+  EXPECT_LE(slope, -0.55);
+  EXPECT_GE(slope, -1.0);
+  EXPECT_LT(sobol_256, 0.8 * independent_256);
 }
 
 // Same seed, same bits, whatever the number of threads (each pixel has its own generator).
@@ -112,18 +135,6 @@ TEST(Determinism, IdenticalImagesForAnyThreadCount) {
   o.seed = 43;
   const image::Image d = render(scene, lighting, o);
   EXPECT_NE(std::memcmp(a.data.data(), d.data.data(), a.data.size() * sizeof(float)), 0);
-}
-
-TEST(Renderer, StratificationUsesTheMostSquareFactorPair) {
-  int r, c;
-  stratification(64, &r, &c);
-  EXPECT_EQ(r * 100 + c, 8 * 100 + 8);
-  stratification(12, &r, &c);
-  EXPECT_EQ(r * 100 + c, 3 * 100 + 4);
-  stratification(7, &r, &c);
-  EXPECT_EQ(r * 100 + c, 1 * 100 + 7);
-  stratification(1, &r, &c);
-  EXPECT_EQ(r * 100 + c, 1 * 100 + 1);
 }
 
 }  // namespace

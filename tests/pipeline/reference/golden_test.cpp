@@ -2,13 +2,19 @@
 // renders at 1024 spp with their seed-to-seed noise floor. The reference renders each scene at
 // 256 x 256 as two independent halves (seeds 1 and 2) of kSpp samples per pixel together, and
 // over the interior mask (masks.exr G) checks:
-//   - the mean radiance (RGB) is within 0.5% of Cycles';
-//   - PSNR = 20 log10(P / RMSE) of the average of the halves against cycles.exr is at least
+//   - the mean radiance (RGB) is within 0.2% of Cycles';
+//   - no bias: PSNR = 20 log10(P / RMSE) of the average of the halves against cycles.exr is at
+//     least
 //       floor + 10 log10(2 s_c^2 / (s_r^2 + s_c^2)) - 0.5 dB,
 //     the PSNR an unbiased render with our noise would score: s_c^2 = RMSE_floor^2 / 2 is
 //     Cycles' own noise variance, s_r^2 = mean((a - b)^2) / 4 ours (from the halves a, b);
 //     the 0.5 dB (12% of the MSE) is the allowance for bias and for the scatter of these
 //     estimates. P is the README's peak (0.8295, 1.0665), the one its floors were computed with.
+//   - equal noise at equal spp: scaled to 1024 spp as 1/spp (pessimistic: Sobol points converge
+//     faster), our variance s_r^2 * spp / 1024 would score
+//       10 log10(P^2 / (s_r^2 spp / 1024 + s_c^2))
+//     against cycles.exr, and that must be within 2 dB of the floor 10 log10(P^2 / (2 s_c^2)).
+//     (Measured at 1024 spp: bunny-forest within 0.3 dB of its floor, sphere-sun above it.)
 // It also prints the PSNR extrapolated to infinite spp, 20 log10(P / sqrt(MSE - s_r^2)), which
 // an exact render would put at floor + 3 dB. TRILLIUM_GOLDEN_SPP overrides kSpp (for reports).
 #include <algorithm>
@@ -98,16 +104,20 @@ TEST_P(GoldenScene, WithinCyclesNoise) {
   const double extrapolated =
       mse > ours ? 10.0 * std::log10(g.peak * g.peak / (mse - ours)) : INFINITY;
   const double ratio = sum / sum_ref;
+  const double predicted_1024 =
+      10.0 * std::log10(g.peak * g.peak / (ours * double(spp) / 1024.0 + theirs));
   std::printf(
       "%s at %d spp (2 x %d), 256x256: PSNR %.2f dB (threshold %.2f: floor %.1f dB + noise "
       "allowance %.2f dB - 0.5); our noise RMSE %.5f vs Cycles' %.5f; noise-free extrapolation "
       "%.2f dB (exact: floor + 3.0 = %.1f dB); mean ratio %.5f; interior 99.5th percentile "
-      "%.4f (README P %.4f); %.2f s per half, %.3g samples/s\n",
+      "%.4f (README P %.4f); predicted at 1024 spp %.2f dB (>= floor - 2 = %.1f); %.2f s per "
+      "half, %.3g samples/s\n",
       g.name, spp, spp / 2, psnr, threshold, g.floor_db, expected - g.floor_db, std::sqrt(ours),
-      std::sqrt(theirs), extrapolated, g.floor_db + 3.0, ratio, p995, g.peak, stats.seconds,
-      stats.samples_per_second());
+      std::sqrt(theirs), extrapolated, g.floor_db + 3.0, ratio, p995, g.peak, predicted_1024,
+      g.floor_db - 2.0, stats.seconds, stats.samples_per_second());
   EXPECT_GE(psnr, threshold);
-  EXPECT_NEAR(ratio, 1.0, 0.005);
+  EXPECT_GE(predicted_1024, g.floor_db - 2.0);
+  EXPECT_NEAR(ratio, 1.0, 0.002);
 }
 
 INSTANTIATE_TEST_SUITE_P(Golden, GoldenScene, ::testing::ValuesIn(kGolden),
@@ -116,6 +126,67 @@ INSTANTIATE_TEST_SUITE_P(Golden, GoldenScene, ::testing::ValuesIn(kGolden),
                            std::replace(n.begin(), n.end(), '-', '_');
                            return n;
                          });
+
+// A map-lit scene of our own with no independent render: the golden bunny, glossy
+// (metallic-roughness, dielectric, roughness 0.35) on a glossy ground (roughness 0.3), under
+// sphere-sun's map (a sky with a 0.5 degree sun baked into 41 texels of 2048 x 1024, so the sun
+// is found by the map's importance sampling, as in real maps), rotated 130 degrees; 128 x 128.
+// The proxy truth is the reference at 4x the spp (256, seed 10). Two halves of 32 spp (seeds
+// 1, 2) must agree with it:
+//   - mean ratio within 0.2%;
+//   - PSNR against the proxy at least 10 log10(P^2 / (s_r^2 + s_p^2)) - 0.5 dB, the score of an
+//     unbiased render: s_r^2 our noise from the halves, s_p^2 <= s_r^2 / 4 the proxy's (1/spp
+//     scaling, pessimistic for Sobol points).
+TEST(OwnMapScene, UnbiasedAgainstFourTimesTheSamples) {
+  const std::filesystem::path golden =
+      std::filesystem::path(TRILLIUM_SOURCE_DIR) / "tests" / "data" / "golden";
+  scene::Scene desc = scene::load_scene(golden / "bunny-forest" / "scene.json");
+  desc.environment.file = golden / "sphere-sun" / "sun_sky.exr";
+  desc.environment.rotation_deg = 130.0;
+  for (auto& [name, m] : desc.materials) {
+    m.type = scene::MaterialType::kMetallicRoughness;
+    m.metallic = 0.0;
+    m.roughness = name == "m" ? 0.35 : 0.3;
+  }
+  const pipeline::LoadedScene scene = pipeline::import_scene(desc);
+  const Lighting lighting = Lighting::load(desc.environment);
+  RenderOptions o;
+  o.width = o.height = 128;
+  o.spp = 256;
+  o.seed = 10;
+  const image::Image proxy = render(scene, lighting, o);
+  o.spp = 32;
+  o.seed = 1;
+  const image::Image a = render(scene, lighting, o);
+  o.seed = 2;
+  const image::Image b = render(scene, lighting, o);
+  image::Image avg = a;
+  for (size_t i = 0; i < avg.data.size(); ++i) avg.data[i] = 0.5f * (a.data[i] + b.data[i]);
+
+  const NoiseEstimate noise = estimate_noise(a, b);
+  double se = 0.0, sum = 0.0, sum_proxy = 0.0;
+  size_t n = 0;
+  for (int y = 0; y < avg.height; ++y)
+    for (int x = 0; x < avg.width; ++x) {
+      if (!(a.at(x, y, 3) > 0.0f && b.at(x, y, 3) > 0.0f)) continue;
+      for (int c = 0; c < 3; ++c, ++n) {
+        const double d = double(avg.at(x, y, c)) - proxy.at(x, y, c);
+        se += d * d;
+        sum += avg.at(x, y, c);
+        sum_proxy += proxy.at(x, y, c);
+      }
+    }
+  ASSERT_EQ(n, noise.values);
+  const double ours = noise.rmse * noise.rmse;
+  const double psnr = 10.0 * std::log10(noise.peak * noise.peak / (se / double(n)));
+  const double expected = 10.0 * std::log10(noise.peak * noise.peak / (1.25 * ours));
+  std::printf(
+      "own map scene, 64 spp (2 x 32) against 256 spp: PSNR %.2f dB (unbiased: >= %.2f "
+      "- 0.5); own noise %.2f dB; mean ratio %.5f\n",
+      psnr, expected, noise.psnr_db, sum / sum_proxy);
+  EXPECT_GE(psnr, expected - 0.5);
+  EXPECT_NEAR(sum / sum_proxy, 1.0, 0.002);
+}
 
 }  // namespace
 }  // namespace trillium::reference

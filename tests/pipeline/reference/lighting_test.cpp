@@ -104,7 +104,8 @@ TEST(EnvironmentMap, TexelSamplingMatchesTheDistribution) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   double worst_pdf = 0.0;
   for (int i = 0; i < n; ++i) {
-    const glm::dvec3 d = m.sample({u(rng), u(rng), u(rng)});
+    const glm::dvec2 uv{u(rng), u(rng)};
+    const glm::dvec3 d = m.sample(uv, u(rng));
     ASSERT_NEAR(glm::length(d), 1.0, 1e-12);
     int x, y;
     m.texel(d, &x, &y);
@@ -145,7 +146,8 @@ TEST(EnvironmentMap, UniformInsideTheTexel) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int in = 0;
   for (int i = 0; i < 400000; ++i) {
-    const glm::dvec3 d = m.sample({u(rng), u(rng), u(rng)});
+    const glm::dvec2 ur{u(rng), u(rng)};
+    const glm::dvec3 d = m.sample(ur, u(rng));
     int x, y;
     m.texel(d, &x, &y);
     if (x != hx || y != hy) continue;
@@ -205,7 +207,8 @@ TEST(Lighting, DensityIntegratesToOne) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int i = 0; i < 10000; ++i) {
-    const LightSample ls = l.sample({u(rng), u(rng), u(rng)});
+    const glm::dvec2 uv{u(rng), u(rng)}, aux{u(rng), u(rng)};
+    const LightSample ls = l.sample(uv, aux);
     ASSERT_GT(ls.pdf, 0.0);
     ASSERT_DOUBLE_EQ(ls.pdf, l.pdf(ls.direction));
     ASSERT_EQ(ls.radiance, l.radiance(ls.direction));
@@ -232,7 +235,8 @@ TEST(Lighting, SunDiskIrradiance) {
   glm::dvec3 e(0.0), e2(0.0);
   const int count = 100000;
   for (int i = 0; i < count; ++i) {
-    const LightSample ls = l.sample({u(rng), u(rng), u(rng)});
+    const glm::dvec2 uv{u(rng), u(rng)}, aux{u(rng), u(rng)};
+    const LightSample ls = l.sample(uv, aux);
     ASSERT_LE(1.0 - glm::dot(ls.direction, sun.direction), 1.0 - std::cos(r) + 1e-15);
     const glm::dvec3 v = ls.radiance * glm::dot(ls.direction, n) / ls.pdf;
     e += v;

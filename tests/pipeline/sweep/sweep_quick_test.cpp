@@ -113,6 +113,13 @@ TEST(SweepQuick, EndToEnd) {
 
   const nlohmann::json j = nlohmann::json::parse(slurp(out / "results.json"));
   EXPECT_EQ(j["rows"].size(), t.size() - 1);
+  // The truth's own noise is the margin under the best setting's error, so no score is
+  // limited by it.
+  ASSERT_TRUE(j["reference_noise_psnr_db"].is_number()) << j.dump();
+  double best = 0.0;
+  for (const auto& row : j["rows"]) best = std::max(best, row["psnr_linear_db"].get<double>());
+  EXPECT_DOUBLE_EQ(j["best_psnr_linear_db"].get<double>(), best);
+  EXPECT_GE(j["reference_noise_psnr_db"].get<double>(), best + 6.0) << j.dump();
   EXPECT_NE(slurp(out / "results.md").find("| setting |"), std::string::npos);
   for (const char* stem : {"error-vs-frame-time", "error-vs-size"}) {
     const fs::path svg = out / (std::string(stem) + ".svg"),
@@ -130,9 +137,8 @@ TEST(SweepQuick, EndToEnd) {
   std::ofstream(grid) << R"({"defaults": {"atlas_res": 64, "views": 2, "grid_dims": "1,12"},
     "settings": [{"name": "paper-again", "level": 1, "dense": 1, "mode": "paper"}],
     "baselines": {"sh_orders": [], "ibl": false, "equal_time": false}})";
-  const Result again =
-      run(kTrillium + " sweep " + (work() / "scene" / "scene.json").string() + " --grid " +
-          grid.string() + " --size 96x96 --reference-spp 256 -o " + out.string());
+  const Result again = run(kTrillium + " sweep " + (work() / "scene" / "scene.json").string() +
+                           " --grid " + grid.string() + " --size 96x96 -o " + out.string());
   ASSERT_EQ(again.status, 0) << again.out;
   EXPECT_NE(again.out.find("reused (key matches)"), std::string::npos) << again.out;
   EXPECT_NE(again.out.find("s (cached), "), std::string::npos) << "bake: " << again.out;
