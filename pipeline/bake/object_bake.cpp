@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <numeric>
 #include <stdexcept>
@@ -65,10 +66,24 @@ std::vector<uint8_t> coverage_bits(const parameterize::Atlas& atlas) {
   return bits;
 }
 
-format::Primitive make_primitive(const parameterize::Atlas& atlas) {
+// A mesh's name as the archive stores it: the importer names a mesh by its absolute file path
+// (and a glTF node after '#'), which error messages want; the archive names the file relative
+// to the scene file's folder, so the same scene baked in any checkout gives the same bytes and
+// no asset carries the build machine's paths.
+std::string archive_mesh_name(const std::string& name, const std::filesystem::path& scene_file) {
+  const size_t hash = name.find('#');
+  const std::filesystem::path file(name.substr(0, hash));
+  if (!file.is_absolute()) return name;
+  std::filesystem::path rel = file.lexically_relative(scene_file.parent_path());
+  if (rel.empty()) rel = file.filename();
+  return rel.generic_string() + (hash == std::string::npos ? "" : name.substr(hash));
+}
+
+format::Primitive make_primitive(const parameterize::Atlas& atlas,
+                                 const std::filesystem::path& scene_file) {
   format::Primitive p;
   const TriangleMesh& m = atlas.mesh;
-  p.name = m.name;
+  p.name = archive_mesh_name(m.name, scene_file);
   p.positions = m.positions;
   p.normals = m.normals;
   p.atlas_uv = atlas.atlas_uv;
@@ -157,6 +172,7 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
   const subdivide::SubdivisionReport srep = subdivide::subdivide_meshes(loaded.meshes, sub);
   rep.seconds_import = since(t0);
   rep.details["import"] = loaded.report.summary();
+  rep.inputs = loaded.inputs;
   rep.details["subdivision"] = srep.summary();
   t0 = Clock::now();
   const std::vector<parameterize::Atlas> atlases =
@@ -333,7 +349,7 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
   // record and a weight texture per primitive using it (the weights live on that atlas).
   std::vector<int> uniform_record(plans.materials.size(), -1);
   for (size_t a = 0; a < atlases.size(); ++a) {
-    format::Primitive p = make_primitive(atlases[a]);
+    format::Primitive p = make_primitive(atlases[a], scene.file);
     p.visibility = static_cast<int>(a);
     const uint32_t mi = atlases[a].mesh.material;
     const MaterialPlan& plan = plans.materials.at(mi);
@@ -368,7 +384,7 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
 
   nlohmann::json atlas_info = nlohmann::json::array();
   for (const auto& a : atlases) {
-    atlas_info.push_back({{"mesh", a.mesh.name},
+    atlas_info.push_back({{"mesh", archive_mesh_name(a.mesh.name, scene.file)},
                           {"width", a.width},
                           {"height", a.height},
                           {"charts", a.stats.charts},

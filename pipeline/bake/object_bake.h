@@ -13,6 +13,9 @@
 // bytes a single bake writes.
 #pragma once
 
+#include <filesystem>
+#include <vector>
+
 #include <string>
 #include <vector>
 
@@ -40,6 +43,8 @@ struct BakeReport {
   double mean_kept_nodes_unoccluded = 0, mean_kept_nodes_occluded = 0;
   uint64_t uncovered_texels = 0, bytes_saved_uncovered = 0, bytes_saved_uniform_materials = 0;
   nlohmann::json details = nlohmann::json::object();  // imports, atlases, lobes: for --json
+  // Every file the bake read (pipeline::LoadedScene::inputs): what a depfile lists.
+  std::vector<std::filesystem::path> inputs;
 };
 
 format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings& settings,

@@ -1,6 +1,6 @@
 // trillium bake SCENE -o OBJECT.glb: the asset build step (pipeline/bake/object_bake.h).
-// trillium merge SHARD... -o OBJECT.glb: joins `--shard I/N` bakes into the single bake's bytes.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +13,7 @@
 #include "format/scene/scene.h"
 #include "pipeline/bake/object_bake.h"
 #include "pipeline/bake/preset.h"
+#include "pipeline/common/depfile.h"
 #include "pipeline/common/progress.h"
 #include "pipeline/lighting/environment_source.h"
 
@@ -20,7 +21,7 @@ namespace trillium::cli {
 namespace {
 
 struct BakeArgs {
-  std::string scene, output, shard, encoding = "snorm16", bands, preset, horizon = "one";
+  std::string scene, output, shard, encoding = "snorm16", bands, preset, horizon = "one", depfile;
   bool level_given = false, budget_given = false;
   int level = 5, rays_per_side = 2, atlas_res = 256, subdiv = -1, threads = 0, views = 8;
   int dense = -1;
@@ -45,7 +46,10 @@ nlohmann::json sizes_json(const format::ArchiveStats& stats) {
 }
 
 // The preset named, or the one the scene's environment asks for (pipeline/bake/preset.h).
-pipeline::Preset resolve_preset(const BakeArgs& a, const scene::Scene& scene, std::string* why) {
+// read_environment: set when the environment map was read to choose.
+pipeline::Preset resolve_preset(const BakeArgs& a, const scene::Scene& scene, std::string* why,
+                                bool* read_environment) {
+  *read_environment = false;
   if (!a.preset.empty()) {
     *why = "preset " + a.preset + " (given)";
     return pipeline::parse_preset(a.preset);
@@ -58,6 +62,7 @@ pipeline::Preset resolve_preset(const BakeArgs& a, const scene::Scene& scene, st
   std::vector<std::string> warnings;
   pipeline::EnvironmentLoadOptions lo;
   lo.warnings = &warnings;
+  *read_environment = scene.environment.file.has_value();
   try {
     const pipeline::PresetChoice c =
         pipeline::choose_preset(pipeline::load_environment(scene.environment, lo));
@@ -73,7 +78,8 @@ void run_bake(const BakeArgs& a) {
   pipeline::BakeSettings s;
   const scene::Scene scene = scene::load_scene(a.scene);
   std::string preset_reason;
-  const pipeline::Preset preset = resolve_preset(a, scene, &preset_reason);
+  bool read_environment = false;
+  const pipeline::Preset preset = resolve_preset(a, scene, &preset_reason, &read_environment);
   // Presets (README.md, "Choosing settings"): explicit --level and budget flags override them.
   //   paper          level 1, dense (the paper's 80 coefficients): on the default sample's
   //                  speed/accuracy front (trillium sweep), the most accurate per ms and per MB
@@ -131,6 +137,11 @@ void run_bake(const BakeArgs& a) {
   format::WriteOptions wo;
   wo.lossless = !a.no_lossless;
   const format::ArchiveStats stats = format::write_object_archive(a.output, archive, wo);
+  if (!a.depfile.empty()) {
+    std::vector<std::filesystem::path> inputs = rep.inputs;
+    if (read_environment) inputs.push_back(scene.environment.file->lexically_normal());
+    pipeline::write_depfile(a.depfile, a.output, inputs);
+  }
   if (a.json) {
     nlohmann::json j = {{"output", a.output},
                         {"preset", pipeline::preset_name(preset)},
@@ -246,30 +257,15 @@ void register_bake(CLI::App& app) {
   cmd->add_flag("--no-lossless", a->no_lossless, "Skip the zstd stage");
   cmd->add_option("--threads", a->threads, "Worker threads (0: all cores)")->capture_default_str();
   cmd->add_option("--shard", a->shard, "Bake only shard I of N (I/N), for `trillium merge`");
+  cmd->add_option("--depfile", a->depfile,
+                  "Also write a Make/Ninja depfile naming the output and every file read (scene, "
+                  "meshes, textures, and the environment when it chose the preset)");
   cmd->add_flag("--json", a->json, "Print a JSON report");
   cmd->add_flag("-q,--quiet", a->quiet, "No progress bars or report");
   cmd->callback([a, level, coeffs, error, dense] {
     a->level_given = level->count() > 0;
     a->budget_given = coeffs->count() + error->count() + dense->count() > 0;
     run_bake(*a);
-  });
-}
-
-void register_merge(CLI::App& app) {
-  auto shards = std::make_shared<std::vector<std::string>>();
-  auto output = std::make_shared<std::string>();
-  auto* cmd =
-      app.add_subcommand("merge", "Join the archives of `trillium bake --shard I/N` into one");
-  cmd->add_option("shards", *shards, "Shard archives (all N of them, any order)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", *output, "Object archive to write")->required();
-  cmd->callback([shards, output] {
-    std::vector<format::ObjectArchive> parts;
-    for (const std::string& s : *shards) parts.push_back(format::read_object_archive(s));
-    const format::ObjectArchive merged = pipeline::merge_shards(parts, *shards);
-    const format::ArchiveStats stats = format::write_object_archive(*output, merged);
-    fmt::print("merged {} shards -> {} ({} bytes)\n", shards->size(), *output, stats.file_bytes);
   });
 }
 

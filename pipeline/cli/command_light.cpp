@@ -15,6 +15,7 @@
 #include "format/container/archive_io.h"
 #include "format/conventions/rotation_grid.h"
 #include "format/scene/scene.h"
+#include "pipeline/common/depfile.h"
 #include "pipeline/common/progress.h"
 #include "pipeline/lighting/environment_source.h"
 #include "pipeline/lighting/light_table.h"
@@ -24,7 +25,7 @@ namespace trillium::cli {
 namespace {
 
 struct LightArgs {
-  std::string env, output, strategy = "both", grid = "hopf", dims, encoding = "snorm16";
+  std::string env, output, strategy = "both", grid = "hopf", dims, encoding = "snorm16", depfile;
   int level = 5, table_level = 1, lookup_size = 0, threads = 0;
   bool clamp = false, json = false, quiet = false;
 };
@@ -39,6 +40,20 @@ std::vector<double> numbers(const std::string& text, const std::string& what) {
     }
   }
   return v;
+}
+
+// The files load() reads: none for the analytic forms, the scene file and its map, or the map.
+std::vector<std::filesystem::path> input_files(const LightArgs& a) {
+  if (a.env.rfind("constant:", 0) == 0 || a.env.rfind("sun:", 0) == 0) return {};
+  const std::filesystem::path env = std::filesystem::absolute(a.env).lexically_normal();
+  const std::string ext = env.extension().string();
+  if (ext == ".json" || ext == ".gltf" || ext == ".glb") {
+    const scene::Scene sc = scene::load_scene(a.env);
+    std::vector<std::filesystem::path> files = {env};
+    if (sc.environment.file) files.push_back(sc.environment.file->lexically_normal());
+    return files;
+  }
+  return {env};
 }
 
 pipeline::EnvironmentSource load(const LightArgs& a, std::vector<std::string>* warnings,
@@ -122,6 +137,7 @@ void run_light(const LightArgs& a) {
   archive.bake_info = {{"generator", "trillium light"}, {"strategy", a.strategy}};
   const format::ArchiveStats stats = format::write_light_archive(a.output, archive);
   info["file_bytes"] = stats.file_bytes;
+  if (!a.depfile.empty()) pipeline::write_depfile(a.depfile, a.output, input_files(a));
   if (a.json) {
     fmt::print("{}\n", info.dump(2));
   } else if (!a.quiet) {
@@ -164,6 +180,8 @@ void register_light(CLI::App& app) {
   cmd->add_flag("--clamp", a->clamp,
                 "Repair NaN, infinite and negative map values (with a warning) instead of failing");
   cmd->add_option("--threads", a->threads, "Worker threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--depfile", a->depfile,
+                  "Also write a Make/Ninja depfile naming the output and every file read");
   cmd->add_flag("--json", a->json, "Print a JSON report");
   cmd->add_flag("-q,--quiet", a->quiet, "No progress bars or report");
   cmd->callback([a] { run_light(*a); });

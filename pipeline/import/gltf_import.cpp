@@ -619,11 +619,19 @@ void load_model(const std::filesystem::path& file, tinygltf::Model& model,
 }  // namespace
 
 void import_gltf(const scene::MeshInstance& instance, std::optional<uint32_t> override_material,
-                 std::vector<TriangleMesh>& meshes, std::vector<ResolvedMaterial>& materials) {
+                 std::vector<TriangleMesh>& meshes, std::vector<ResolvedMaterial>& materials,
+                 std::vector<std::filesystem::path>& files) {
   const std::filesystem::path& file = instance.file;
   tinygltf::Model model;
   std::map<std::pair<int, int>, int> draco_indices;
   load_model(file, model, draco_indices);
+  files.push_back(file);
+  auto external = [&](const std::string& uri) {
+    if (!uri.empty() && uri.rfind("data:", 0) != 0)
+      files.push_back(scene::gltf_uri_path(file, uri));
+  };
+  for (const tinygltf::Buffer& b : model.buffers) external(b.uri);
+  for (const tinygltf::Image& i : model.images) external(i.uri);
   for (const std::string& required : model.extensionsRequired) {
     if (required != "KHR_draco_mesh_compression" && required != "KHR_materials_emissive_strength") {
       fail(file, "/extensionsRequired", "required extension " + required + " is not supported");

@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cmath>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <glm/geometric.hpp>
@@ -33,7 +34,9 @@ bool has_textures(const ResolvedMaterial& m) {
 // The scene's named materials, resolved (textures decoded) on first use.
 class MaterialTable {
  public:
-  MaterialTable(const scene::Scene& s, std::vector<ResolvedMaterial>& out) : scene_(s), out_(out) {}
+  MaterialTable(const scene::Scene& s, std::vector<ResolvedMaterial>& out,
+                std::vector<std::filesystem::path>& files)
+      : scene_(s), out_(out), files_(files) {}
 
   uint32_t use(const std::string& name) {
     if (auto it = index_.find(name); it != index_.end()) return it->second;
@@ -53,12 +56,14 @@ class MaterialTable {
     const auto key = std::make_pair(file->string(), srgb);
     if (auto it = cache_.find(key); it != cache_.end()) return it->second;
     auto img = std::make_shared<const image::Image>(image::read_image(*file, srgb));
+    files_.push_back(*file);
     cache_[key] = img;
     return img;
   }
 
   const scene::Scene& scene_;
   std::vector<ResolvedMaterial>& out_;
+  std::vector<std::filesystem::path>& files_;
   std::map<std::string, uint32_t> index_;
   std::map<std::pair<std::string, bool>, std::shared_ptr<const image::Image>> cache_;
 };
@@ -178,7 +183,9 @@ std::string ImportReport::summary() const {
 LoadedScene import_scene(const scene::Scene& scene) {
   LoadedScene out;
   out.desc = scene;
-  MaterialTable named(scene, out.materials);
+  std::vector<std::filesystem::path> files;
+  if (!scene.file.empty()) files.push_back(scene.file);
+  MaterialTable named(scene, out.materials, files);
   const std::filesystem::path dir = scene.file.parent_path();
   auto finish_mesh = [&](TriangleMesh& m, const std::string& label) {
     ImportReport::Entry e;
@@ -200,10 +207,11 @@ LoadedScene import_scene(const scene::Scene& scene) {
       std::optional<uint32_t> override_material;
       if (!inst.material.empty()) override_material = named.use(inst.material);
       std::vector<TriangleMesh> parts;
-      detail::import_gltf(inst, override_material, parts, out.materials);
+      detail::import_gltf(inst, override_material, parts, out.materials, files);
       for (TriangleMesh& m : parts) finish_mesh(m, display_name(m.name, dir));
     } else {
       TriangleMesh m = read_mesh_file(inst.file);
+      files.push_back(inst.file);
       m.material = named.use(inst.material);
       m.subdivision = inst.subdivision;
       apply_transform(m, inst.transform.matrix());
@@ -219,6 +227,9 @@ LoadedScene import_scene(const scene::Scene& scene) {
     out.report.entries.push_back(e);
     out.meshes.push_back(std::move(g));
   }
+  std::set<std::filesystem::path> seen;
+  for (const std::filesystem::path& f : files)
+    if (seen.insert(f.lexically_normal()).second) out.inputs.push_back(f.lexically_normal());
   return out;
 }
 

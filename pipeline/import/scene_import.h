@@ -44,6 +44,9 @@ struct LoadedScene {
   // In order of first use: the scene's named materials, then each glTF instance's own.
   std::vector<ResolvedMaterial> materials;
   ImportReport report;
+  // Every file the import read: the scene file, meshes, glTF buffers and images, textures;
+  // absolute, in first-read order, each once (what a build system's depfile lists).
+  std::vector<std::filesystem::path> inputs;
 };
 
 // Throws scene::SceneError (file + JSON pointer or glTF index) or image::ImageError.

@@ -78,6 +78,24 @@ TEST(ObjectBake, SameBytesForAnyThreadCount) {
   fs::remove_all(dir);
 }
 
+// The same scene in two checkouts (one of them nested deeper) gives the same bytes: the archive
+// names its meshes relative to the scene file, and holds no absolute path of the machine.
+TEST(ObjectBake, SameBytesFromAnyDirectory) {
+  const fs::path a = temp_dir("checkout_a"), b = temp_dir("checkout_b") / "deeper" / "still";
+  fs::create_directories(b);
+  const std::string lambert = R"({"type": "lambert", "albedo": [0.8, 0.8, 0.8]})";
+  const BakeSettings s = small_settings();
+  const auto in_a = bytes_of(bake_object(scene::load_scene(write_box_scene(a, lambert)), s));
+  const auto in_b = bytes_of(bake_object(scene::load_scene(write_box_scene(b, lambert)), s));
+  EXPECT_EQ(in_a, in_b);
+  const std::string text(in_a.begin(), in_a.end());
+  EXPECT_EQ(text.find(a.string()), std::string::npos) << "the checkout's path is in the archive";
+  EXPECT_EQ(text.find(fs::temp_directory_path().string()), std::string::npos);
+  EXPECT_NE(text.find("\"box.obj\""), std::string::npos) << "the mesh is named by its file";
+  fs::remove_all(a);
+  fs::remove_all(b.parent_path().parent_path());
+}
+
 TEST(ObjectBake, ShardsMergeIntoTheSingleBakesBytes) {
   const fs::path dir = temp_dir("shards");
   const scene::Scene sc =
