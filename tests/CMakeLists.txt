@@ -31,6 +31,7 @@ if(TRILLIUM_BUILD_TESTS)
   endif()
   if(TRILLIUM_BUILD_RUNTIME AND TRILLIUM_BUILD_PIPELINE)
     add_subdirectory(extremes)  # issue 7: drives the tools and the CPU evaluator
+    add_subdirectory(install)   # cmake --install, and projects that use only the package
   endif()
 endif()
 if(TRILLIUM_FUZZ)

@@ -22,7 +22,7 @@ add_custom_command(
 # symbol hidden: Debian's libdraco.so exports its own copy of TinyGLTF, which would replace the
 # importer's in any program linking both (pipeline/import/draco_codec.h tells the story).
 add_library(trillium_format_draco SHARED draco_codec.cpp)
-target_include_directories(trillium_format_draco PUBLIC "${TRILLIUM_SOURCE_ROOT}")
+trillium_include_root(trillium_format_draco PUBLIC)
 target_link_libraries(trillium_format_draco PUBLIC trillium::basis glm::glm
   PRIVATE trillium::warnings draco::draco_static)
 set_target_properties(trillium_format_draco PROPERTIES

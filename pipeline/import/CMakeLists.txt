@@ -3,7 +3,7 @@
 
 # Draco in a shared library of its own with all of Draco hidden: see draco_codec.h for why.
 add_library(trillium_draco_codec SHARED draco_codec.cpp)
-target_include_directories(trillium_draco_codec PUBLIC "${TRILLIUM_SOURCE_ROOT}")
+trillium_include_root(trillium_draco_codec PUBLIC)
 target_link_libraries(trillium_draco_codec PRIVATE trillium::warnings draco::draco_static)
 set_target_properties(trillium_draco_codec PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

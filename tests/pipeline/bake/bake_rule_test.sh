@@ -71,25 +71,25 @@ first="$(sha256sum < "$tmp/build/box.glb")"
   fail "the 4-shard fan-out merged to other bytes than the single bake"
 
 out="$(build "$tmp/build")"
-echo "$out" | grep -q "no work to do" || { echo "$out" >&2; fail "a build with no change did work"; }
+grep -q "no work to do" <<< "$out" || { echo "$out" >&2; fail "a build with no change did work"; }
 
 touch "$tmp/project/scene/notes.txt"
 out="$(build "$tmp/build")"
-echo "$out" | grep -q "no work to do" || { echo "$out" >&2; fail "touching an unread file rebuilt"; }
+grep -q "no work to do" <<< "$out" || { echo "$out" >&2; fail "touching an unread file rebuilt"; }
 
 touch "$tmp/project/scene/box.obj"
 start=$(date +%s%N)
 out="$(build "$tmp/build")"
 ms=$(( ($(date +%s%N) - start) / 1000000 ))
-echo "$out" | grep -q "trillium bake" || { echo "$out" >&2; fail "touching the mesh did not re-bake"; }
-[ "$(echo "$out" | grep -c "(shard ")" = 4 ] || { echo "$out" >&2; fail "not every shard re-baked"; }
-echo "$out" | grep -q "trillium light" && { echo "$out" >&2; fail "touching the mesh re-ran the light"; }
+grep -q "trillium bake" <<< "$out" || { echo "$out" >&2; fail "touching the mesh did not re-bake"; }
+[ "$(grep -c "(shard " <<< "$out")" = 4 ] || { echo "$out" >&2; fail "not every shard re-baked"; }
+grep -q "trillium light" <<< "$out" && { echo "$out" >&2; fail "touching the mesh re-ran the light"; }
 [ "$(sha256sum < "$tmp/build/box.glb")" = "$first" ] || fail "the re-bake changed the bytes"
 
 touch "$tmp/project/scene/sky.exr"
 out="$(build "$tmp/build")"
-echo "$out" | grep -q "trillium light" || { echo "$out" >&2; fail "touching the map did not re-run the light"; }
-echo "$out" | grep -q "trillium bake" && { echo "$out" >&2; fail "touching the map re-baked (--level and a budget are given)"; }
+grep -q "trillium light" <<< "$out" || { echo "$out" >&2; fail "touching the map did not re-run the light"; }
+grep -q "trillium bake" <<< "$out" && { echo "$out" >&2; fail "touching the map re-baked (--level and a budget are given)"; }
 
 # Another checkout, nested elsewhere: the same bytes.
 mkdir -p "$tmp/elsewhere/deeper"

@@ -77,17 +77,26 @@ TEST(EstimateNoise, HalvesOfKnownNoise) {
   EXPECT_THROW(estimate_noise(a, image::Image(10, 10, 4)), std::invalid_argument);
 }
 
+// Renders of map_scene() under map_lighting() to a noise target.
+class RenderToNoise : public ::testing::Test {
+ protected:
+  NoiseRender render(uint64_t seed, const NoiseTarget& target, int threads = 0) const {
+    RenderOptions o;
+    o.seed = seed;
+    o.threads = threads;
+    return render_to_noise(scene_, lighting_, o, target);
+  }
+  const pipeline::LoadedScene scene_ = map_scene();
+  const Lighting lighting_ = map_lighting();
+};
+
 // The estimate is the noise the image has: against a 4096-spp render (whose own variance is
 // subtracted, estimated from its halves), the image's true RMSE is within 15% of the estimate.
 // It stops at the target, at most one doubling past it.
-TEST(RenderToNoise, ReachesTheTargetAndTheEstimateIsTrue) {
-  const pipeline::LoadedScene scene = map_scene();
-  const Lighting lighting = map_lighting();
-  RenderOptions o;
-  o.seed = 5;
+TEST_F(RenderToNoise, ReachesTheTargetAndTheEstimateIsTrue) {
   NoiseTarget t;
   t.psnr_db = 32.0;
-  const NoiseRender r = render_to_noise(scene, lighting, o, t);
+  const NoiseRender r = render(5, t);
   ASSERT_TRUE(r.reached);
   EXPECT_GE(r.noise.psnr_db, t.psnr_db);
   EXPECT_LT(r.noise.psnr_db, t.psnr_db + 5.0);  // one doubling: +3 dB at 1/spp, +4.5 at 1/spp^1.5
@@ -96,8 +105,7 @@ TEST(RenderToNoise, ReachesTheTargetAndTheEstimateIsTrue) {
   NoiseTarget converged;
   converged.psnr_db = 1000.0;
   converged.max_spp = 4096;
-  o.seed = 77;
-  const NoiseRender truth = render_to_noise(scene, lighting, o, converged);
+  const NoiseRender truth = render(77, converged);
   ASSERT_EQ(truth.stats.spp, 4096);
   const double measured = rmse(r.image, truth.image);
   const double true_rmse =
@@ -111,42 +119,33 @@ TEST(RenderToNoise, ReachesTheTargetAndTheEstimateIsTrue) {
 
 // Stopping on the PSNR target is as deterministic as a fixed spp: same bytes for 1 and 2
 // threads. max_spp caps it.
-TEST(RenderToNoise, DeterministicAndCapped) {
-  const pipeline::LoadedScene scene = map_scene();
-  const Lighting lighting = map_lighting();
-  RenderOptions o;
-  o.seed = 9;
+TEST_F(RenderToNoise, DeterministicAndCapped) {
   NoiseTarget t;
   t.psnr_db = 28.0;
-  o.threads = 1;
-  const NoiseRender a = render_to_noise(scene, lighting, o, t);
-  o.threads = 2;
-  const NoiseRender b = render_to_noise(scene, lighting, o, t);
+  const NoiseRender a = render(9, t, 1);
+  const NoiseRender b = render(9, t, 2);
   ASSERT_EQ(a.stats.spp, b.stats.spp);
   EXPECT_EQ(
       std::memcmp(a.image.data.data(), b.image.data.data(), a.image.data.size() * sizeof(float)),
       0);
   t.psnr_db = 1000.0;
   t.max_spp = 24;
-  const NoiseRender c = render_to_noise(scene, lighting, o, t);
+  const NoiseRender c = render(9, t);
   EXPECT_FALSE(c.reached);
   EXPECT_EQ(c.stats.spp, 24);
 }
 
 // With only a time budget it stops on time, before the spp cap, and says the target (none) was
 // not reached; with neither it refuses.
-TEST(RenderToNoise, StopsOnTime) {
-  const pipeline::LoadedScene scene = map_scene();
-  const Lighting lighting = map_lighting();
-  RenderOptions o;
+TEST_F(RenderToNoise, StopsOnTime) {
   NoiseTarget t;
   t.seconds = 0.2;
   t.max_spp = 1 << 24;
-  const NoiseRender r = render_to_noise(scene, lighting, o, t);
+  const NoiseRender r = render(0, t);
   EXPECT_FALSE(r.reached);
   EXPECT_LT(r.stats.spp, t.max_spp);
   EXPECT_GT(r.noise.psnr_db, 0.0);
-  EXPECT_THROW(render_to_noise(scene, lighting, o, NoiseTarget{}), std::invalid_argument);
+  EXPECT_THROW(render(0, NoiseTarget{}), std::invalid_argument);
 }
 
 }  // namespace
