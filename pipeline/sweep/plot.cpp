@@ -22,7 +22,7 @@ struct Rgb {
   float r, g, b;
 };
 constexpr Rgb kBlack{0.1f, 0.1f, 0.1f}, kGrid{0.88f, 0.88f, 0.88f}, kFront{0.85f, 0.1f, 0.1f},
-    kGold{0.95f, 0.7f, 0.05f};
+    kGold{0.95f, 0.7f, 0.05f}, kGrey{0.45f, 0.45f, 0.45f};
 
 Rgb kind_colour(const std::string& k) {
   if (k == "sh") return {0.95f, 0.5f, 0.1f};
@@ -94,6 +94,8 @@ Scene2 layout(const PlotSpec& s) {
       ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
     }
   }
+  const bool floor = s.floor_y > 0 && std::isfinite(s.floor_y);
+  if (floor) ymin = std::min(ymin, s.floor_y);
   const int ex0 = int(std::floor(std::log10(xmin))),
             ex1 = std::max(ex0 + 1, int(std::ceil(std::log10(xmax))));
   const int ey0 = int(std::floor(std::log10(ymin))),
@@ -136,6 +138,10 @@ Scene2 layout(const PlotSpec& s) {
       if (!p.front)
         g.texts.push_back({X(p.x) + 16, Y(p.y) - 14, p.label + " (paper)", 11, 0, false, kBlack});
     }
+  }
+  if (floor) {
+    g.lines.push_back({left, Y(s.floor_y), left + pw, Y(s.floor_y), kGrey, 1.5, true});
+    g.texts.push_back({left + pw - 4, Y(s.floor_y) + 6, s.floor_label, 11, 2, false, kGrey});
   }
   // Legend.
   double ly = top + 10;

@@ -2,8 +2,9 @@
 // primitives, so both files show the same picture: log-log axes with decade ticks and labels,
 // one marker shape per kind (prt circle, sh square, ibl triangle, mc diamond), the Pareto front
 // as a dashed step line through ringed points, the paper's configuration in a gold ring, a
-// legend. The PNG is rasterised here (2x supersampled, text from stb_easy_font) and written with
-// format/image; both files are written atomically.
+// legend, and optionally a floor line (what the truth's noise lets the sweep see). The PNG is
+// rasterised here (2x supersampled, text from stb_easy_font) and written with format/image; both
+// files are written atomically.
 #pragma once
 
 #include <filesystem>
@@ -25,6 +26,10 @@ struct PlotPoint {
 struct PlotSpec {
   std::string title, x_label, y_label;
   std::vector<PlotPoint> points;
+  // > 0: a dashed horizontal line at this y, labelled floor_label (the sweep's truth's own
+  // noise: no setting can be measured below it).
+  double floor_y = 0.0;
+  std::string floor_label;
   int width = 960, height = 600;
 };
 

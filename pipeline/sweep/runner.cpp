@@ -106,6 +106,26 @@ class Sweep {
   }
 
   bool noise_driven() const { return o_.reference_spp <= 0; }
+  // The truth's noise as a relative MSE over its covered pixels: rmse^2 / mean(r^2), rmse from
+  // its noise estimate (ref_noise_db_, against the same 99.5th-percentile peak).
+  double noise_relmse() const {
+    std::vector<float> values;
+    double sum2 = 0.0;
+    for (int y = 0; y < reference_.height; ++y)
+      for (int x = 0; x < reference_.width; ++x) {
+        if (reference_.channels == 4 && !(reference_.at(x, y, 3) > 0.0f)) continue;
+        for (int c = 0; c < 3; ++c) {
+          const float v = reference_.at(x, y, std::min(c, reference_.channels - 1));
+          values.push_back(v);
+          sum2 += double(v) * v;
+        }
+      }
+    if (values.empty() || !(sum2 > 0.0)) return 0.0;
+    std::sort(values.begin(), values.end());
+    const double peak = values[size_t(0.995 * double(values.size() - 1))];
+    const double rmse = peak * std::pow(10.0, -ref_noise_db_ / 20.0);
+    return rmse * rmse / (sum2 / double(values.size()));
+  }
   // Renders the truth (or reuses DIR's): noise-driven to target_db, or at the fixed spp.
   void reference(double target_db);
   // Raises the truth's noise to margin_db under the best row, re-scoring every row.
@@ -583,6 +603,11 @@ SweepResult Sweep::run() {
     if (r.text("kind") != "mc")
       ps.points.push_back({r.number("total_bytes"), r.number("relmse"), r.text("name"),
                            r.text("kind"), r.flag("pareto_size"), r.flag("paper")});
+  }
+  if (!std::isnan(ref_noise_db_)) {
+    pt.floor_y = ps.floor_y = noise_relmse();
+    pt.floor_label = ps.floor_label =
+        fmt::format("the reference's own noise ({:.1f} dB)", ref_noise_db_);
   }
   write_plot(pt, dir_ / "error-vs-frame-time");
   write_plot(ps, dir_ / "error-vs-size");
