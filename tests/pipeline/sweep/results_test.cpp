@@ -117,6 +117,19 @@ TEST(Plot, SvgIsWellFormed) {
   EXPECT_NE(test::xml_problem("<svg><g></svg>"), "");  // the checker can fail
 }
 
+// The truth's noise floor: a labelled line, and the axis reaches down to it even below every
+// point (1e-5 here, the lowest point 1e-3).
+TEST(Plot, FloorLineIsDrawnAndInRange) {
+  PlotSpec s = sample_plot();
+  EXPECT_EQ(plot_svg(s).find("own noise"), std::string::npos);
+  s.floor_y = 1e-5;
+  s.floor_label = "the reference's own noise (50.0 dB)";
+  const std::string svg = plot_svg(s);
+  EXPECT_EQ(test::xml_problem(svg), "");
+  EXPECT_NE(svg.find("own noise (50.0 dB)"), std::string::npos);
+  EXPECT_NE(svg.find(">1e-5<"), std::string::npos) << "the y axis does not reach the floor";
+}
+
 TEST(Plot, PngDecodesAndHasInk) {
   const PlotSpec s = sample_plot();
   const std::filesystem::path stem = std::filesystem::path(::testing::TempDir()) / "sweep-plot";
