@@ -9,12 +9,14 @@
 //     the PSNR an unbiased render with our noise would score: s_c^2 = RMSE_floor^2 / 2 is
 //     Cycles' own noise variance, s_r^2 = mean((a - b)^2) / 4 ours (from the halves a, b);
 //     the 0.5 dB (12% of the MSE) is the allowance for bias and for the scatter of these
-//     estimates. P is the README's peak (0.8295, 1.0665), the one its floors were computed with.
+//     estimates. P is the README's peak (0.8295, 1.0665, 2.998), the one its floors were computed
+//     with.
 //   - equal noise at equal spp: scaled to 1024 spp as 1/spp (pessimistic: Sobol points converge
 //     faster), our variance s_r^2 * spp / 1024 would score
 //       10 log10(P^2 / (s_r^2 spp / 1024 + s_c^2))
 //     against cycles.exr, and that must be within 2 dB of the floor 10 log10(P^2 / (2 s_c^2)).
-//     (Measured at 1024 spp: bunny-forest within 0.3 dB of its floor, sphere-sun above it.)
+//     (Measured at 1024 spp, one render against cycles.exr: bunny-forest 46.3 dB, sphere-sun 59.5,
+//     bunny-metal-forest 44.5: all above their floors.)
 // It also prints the PSNR extrapolated to infinite spp, 20 log10(P / sqrt(MSE - s_r^2)), which
 // an exact render would put at floor + 3 dB. TRILLIUM_GOLDEN_SPP overrides kSpp (for reports).
 #include <algorithm>
@@ -46,7 +48,8 @@ struct Golden {
 };
 
 const Golden kGolden[] = {{"sphere-sun", 0.00114, 57.2, 0.8295},
-                          {"bunny-forest", 0.00541, 45.9, 1.0665}};
+                          {"bunny-forest", 0.00541, 45.9, 1.0665},
+                          {"bunny-metal-forest", 0.0186, 44.1, 2.998}};
 
 void PrintTo(const Golden& g, std::ostream* os) {
   *os << g.name;
