@@ -451,6 +451,7 @@ bool ArchiveParser::load_set(size_t index, int bands, CoefficientSet* out,
 
 void ArchiveParser::check_all_data(Diagnostics& diag,
                                    const std::function<void(size_t, size_t)>& progress) const {
+  if (over_budget_) return;
   size_t total = p_.primitives.size() + p_.visibility.size() + p_.weights.size() + 1;
   for (const SetInfo& s : p_.sets) total += 1 + s.bands.size();
   size_t done = 0;

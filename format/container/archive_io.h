@@ -30,6 +30,7 @@
 #include "format/container/archive.h"
 #include "format/container/diagnostics.h"
 #include "format/container/draco_codec.h"
+#include "format/container/limits.h"
 
 namespace trillium::format {
 
@@ -82,6 +83,8 @@ struct ReadOptions {
   // them (an unbounded count in its texture-coordinate predictor), so the fuzzer keeps this on
   // to spend its time in Trillium's code; see format/spec/README.md, "Security".
   bool verify_draco_checksums = true;
+  // What reading the archive may cost in total (limits.h), checked before decoding.
+  ResourceBudget budget;
 };
 
 // Where a coefficient set belongs (kNone: referenced by nothing, which the validator warns of).

@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
+#include <stdexcept>
+#include <utility>
 
 #include "format/basis/haar_basis.h"
 #include "format/basis/icosahedron.h"
@@ -69,6 +72,29 @@ const json* member(const json& obj, std::string_view key) {
   if (!obj.is_object()) return nullptr;
   const auto it = obj.find(key);
   return it == obj.end() ? nullptr : &*it;
+}
+
+// An integer of the extension's JSON, read through the one checked path (json_io.h): integral and
+// within [min, max], which repeats the schema's range and must fit T. The schema has already
+// bounded the value, so a failure here is a gap in the schema, reported (TRL_JSON_TYPE) instead of
+// converted. An absent optional member leaves *out untouched.
+template <class T>
+bool read_integer(JsonFields& f, const json& obj, std::string_view key, const std::string& pointer,
+                  bool required, int64_t min, int64_t max, T* out) {
+  if (!std::in_range<T>(min) || !std::in_range<T>(max)) {
+    throw std::logic_error("read_integer: range of '" + std::string(key) + "' exceeds its type");
+  }
+  int64_t v = 0;
+  if (!obj.contains(key)) return f.integer(obj, key, pointer, required, min, max, &v);
+  if (!f.integer(obj, key, pointer, required, min, max, &v)) return false;
+  *out = static_cast<T>(v);
+  return true;
+}
+
+// An id (an index into an array of the extension or of the glTF): 0..limits::kMaxId.
+bool read_id(JsonFields& f, const json& obj, std::string_view key, const std::string& pointer,
+             bool required, int64_t* out) {
+  return read_integer(f, obj, key, pointer, required, 0, limits::kMaxId, out);
 }
 
 // The extension object `name` of obj["extensions"], if any.
@@ -293,11 +319,16 @@ void ArchiveParser::parse_buffer_views(Diagnostics& diag) {
       info.has_checksum = parse_checksum_hex(ext->value("checksum", std::string()), &info.checksum);
       parse_compression(ext->value("compression", std::string("none")), &info.compression);
       parse_filter(ext->value("filter", std::string("none")), &info.filter);
-      info.element_size = ext->value("elementSize", 1u);
+      if (!read_integer(f, *ext, "elementSize", eptr, false, 1, 16, &info.element_size)) {
+        info.usable = false;
+      }
       if (info.compression != Compression::kNone) {
-        info.decoded_length = ext->value("decodedByteLength", uint64_t{0});
-        if (info.decoded_length >
-            info.length * limits::kMaxCompressionRatio + limits::kCompressionSlack) {
+        info.decoded_length = 0;
+        if (!read_integer(f, *ext, "decodedByteLength", eptr, true, 0, int64_t{1} << 44,
+                          &info.decoded_length)) {
+          info.usable = false;
+        } else if (info.decoded_length >
+                   info.length * limits::kMaxCompressionRatio + limits::kCompressionSlack) {
           diag.report("TRL_COMPRESSION_RATIO", eptr + "/decodedByteLength",
                       "decodedByteLength " + std::to_string(info.decoded_length) + " for " +
                           std::to_string(info.length) + " stored bytes exceeds the cap of " +
@@ -459,12 +490,18 @@ void ArchiveParser::parse_materials(Diagnostics& diag) {
                                        diag, schema_options_)) {
         continue;
       }
-      for (const json& l : (*ext)["lobes"]) out.lobes.push_back(l.get<int>());
+      const json& lobes = (*ext)["lobes"];
+      for (size_t k = 0; k < lobes.size(); ++k) {
+        int64_t id = -1;
+        f.integer_value(lobes[k], json_pointer(eptr + "/lobes", k), 0, limits::kMaxId, &id);
+        out.lobes.push_back(static_cast<int>(id));
+      }
+      // The schema bounds each weight to [0, FLT_MAX], so the float32 is finite and >= 0.
       if (const json* w = member(*ext, "lobeWeights")) {
         for (const json& v : *w)
           out.lobe_weights.emplace_back(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());
       }
-      out.weight_texture = ext->value("weightTexture", -1);
+      read_integer(f, *ext, "weightTexture", eptr, false, 0, limits::kMaxId, &out.weight_texture);
     }
   }
 }
@@ -588,8 +625,8 @@ void ArchiveParser::parse_meshes(Diagnostics& diag) {
                                          *ours, eptr, diag, schema_options_)) {
           ok = false;
         } else {
-          info.atlas_texcoord = ours->value("atlasTexCoord", 1);
-          info.visibility = ours->value("visibility", int64_t{-1});
+          ok &= read_integer(f, *ours, "atlasTexCoord", eptr, true, 0, 1, &info.atlas_texcoord);
+          ok &= read_id(f, *ours, "visibility", eptr, false, &info.visibility);
         }
       }
       // The attributes the archive needs, their formats and counts.
@@ -802,7 +839,8 @@ bool ArchiveParser::parse_extension(Diagnostics& diag) {
   // Basis
   const json& b = (*ext)["basis"];
   const std::string bptr = kExtPointer + "/basis";
-  p_.basis.level = b["level"].get<int>();
+  JsonFields f(diag);
+  if (!read_integer(f, b, "level", bptr, true, 0, basis::kMaxLevel, &p_.basis.level)) return false;
   p_.basis.orientation = b["orientation"].get<std::string>();
   p_.basis.numbering = b["numbering"].get<std::string>();
   p_.basis.wavelet = b["wavelet"].get<std::string>();
@@ -834,26 +872,146 @@ bool ArchiveParser::parse_extension(Diagnostics& diag) {
 
   if (!parse_sets(*ext, diag)) return false;
   cross_check(diag);
+  check_budget(diag);
   return true;
+}
+
+namespace {
+
+std::string size_text(uint64_t bytes) {
+  char buf[64];
+  if (bytes >= (uint64_t{1} << 30)) {
+    std::snprintf(buf, sizeof buf, " (%.1f GiB)", static_cast<double>(bytes) / (1u << 30));
+  } else if (bytes >= (uint64_t{1} << 20)) {
+    std::snprintf(buf, sizeof buf, " (%.1f MiB)", static_cast<double>(bytes) / (1u << 20));
+  } else {
+    buf[0] = 0;
+  }
+  return std::to_string(bytes) + " bytes" + buf;
+}
+
+}  // namespace
+
+void ArchiveParser::check_budget(Diagnostics& diag) {
+  const ResourceBudget& budget = options_.budget;
+  // Every reference the reader (read_object / read_light) and the validator's data pass decode,
+  // each counted once per reference.
+  struct Part {
+    uint64_t bytes = 0, references = 0;
+  };
+  std::map<std::string, Part> parts;
+  struct Ref {
+    int64_t view;
+    std::string part, pointer;
+  };
+  std::vector<Ref> refs;
+  for (const PrimitiveInfo& prim : p_.primitives) {
+    refs.push_back(
+        {prim.draco_view, "geometry", prim.pointer + "/extensions/" + kDraco + "/bufferView"});
+  }
+  for (const VisibilityInfo& v : p_.visibility) {
+    refs.push_back({v.coverage, "coverage", v.pointer + "/coverage"});
+  }
+  for (const WeightInfo& w : p_.weights) {
+    refs.push_back({w.view, "weights", w.pointer + "/bufferView"});
+  }
+  if (p_.light.has_prefiltered) {
+    refs.push_back({p_.light.prefiltered_view, "prefiltered",
+                    kExtPointer + "/lighting/prefiltered/bufferView"});
+  }
+  for (const SetInfo& s : p_.sets) {
+    const std::string owner = s.layout.owner == SetOwner::kVisibility      ? "visibility"
+                              : s.layout.owner == SetOwner::kLobe          ? "lobes"
+                              : s.layout.owner == SetOwner::kRotationTable ? "table"
+                                                                           : "unused sets";
+    refs.push_back({s.roots, owner, s.pointer + "/roots"});
+    refs.push_back({s.root_scales, owner, s.pointer + "/rootScales"});
+    refs.push_back({s.scales, owner, s.pointer + "/scales"});
+    for (const BandInfo& b : s.bands) {
+      refs.push_back({b.offsets, owner, b.pointer + "/offsets"});
+      refs.push_back({b.nodes, owner, b.pointer + "/nodes"});
+      refs.push_back({b.codes, owner, b.pointer + "/codes"});
+    }
+  }
+  uint64_t decoded = 0, decompressions = 0;
+  const Ref* decoded_at = nullptr;  // the references that cross the budgets
+  const Ref* decompression_at = nullptr;
+  auto part_list = [&] {
+    std::string out;
+    for (const auto& [name, part] : parts) {
+      out += (out.empty() ? "" : ", ") + name + " " + size_text(part.bytes) + " in " +
+             std::to_string(part.references) + " reference" + (part.references == 1 ? "" : "s");
+    }
+    return out;
+  };
+  for (const Ref& r : refs) {
+    if (r.view < 0 || static_cast<uint64_t>(r.view) >= p_.views.size()) continue;
+    const BufferViewInfo& v = p_.views[r.view];
+    Part& part = parts[r.part];
+    part.bytes += v.decoded_length;
+    ++part.references;
+    decoded += v.decoded_length;
+    if (!decoded_at && decoded > budget.decoded_bytes) decoded_at = &r;
+    if (v.compression != Compression::kNone && ++decompressions > budget.decompressions &&
+        !decompression_at) {
+      decompression_at = &r;
+    }
+  }
+  over_budget_ = decoded_at || decompression_at;
+  if (decoded_at) {
+    diag.report("TRL_LIMIT_DECODED_BYTES", decoded_at->pointer,
+                "reading the archive decodes " + size_text(decoded) +
+                    " (every bufferView reference counted, a shared view once per reference), "
+                    "beyond the budget of " +
+                    size_text(budget.decoded_bytes) + "; the budget is crossed at bufferView " +
+                    std::to_string(decoded_at->view) + " (" + decoded_at->part +
+                    "). By part: " + part_list() +
+                    ". Raise it with ReadOptions::budget.decoded_bytes or --max-decoded-bytes");
+  }
+  if (decompression_at) {
+    diag.report("TRL_LIMIT_DECOMPRESSIONS", decompression_at->pointer,
+                "reading the archive takes " + std::to_string(decompressions) +
+                    " decompressions (references to compressed bufferViews), beyond the budget "
+                    "of " +
+                    std::to_string(budget.decompressions) + "; crossed at bufferView " +
+                    std::to_string(decompression_at->view) + " (" + decompression_at->part +
+                    "). Raise it with ReadOptions::budget.decompressions or "
+                    "--max-decompressions");
+  }
+  uint64_t texels = 0;
+  for (const VisibilityInfo& v : p_.visibility) {
+    const uint64_t before = texels;
+    texels += uint64_t{v.width} * v.height;
+    if (before <= budget.atlas_texels && texels > budget.atlas_texels) {
+      over_budget_ = true;
+      diag.report("TRL_LIMIT_ATLAS_TEXELS", v.pointer,
+                  "visibility textures of " + std::to_string(texels) + " texels up to this one (" +
+                      std::to_string(v.width) + " x " + std::to_string(v.height) +
+                      "), beyond the budget of " + std::to_string(budget.atlas_texels) +
+                      " (a reader keeps 4 bytes per texel whatever the coverage; raise it with "
+                      "ReadOptions::budget.atlas_texels or --max-atlas-texels)");
+    }
+  }
 }
 
 bool ArchiveParser::parse_sets(const json& ext, Diagnostics& diag) {
   const std::string sptr = kExtPointer + "/coefficientSets";
   const json* sets = member(ext, "coefficientSets");
   if (!sets) return true;
+  JsonFields f(diag);
   for (size_t i = 0; i < sets->size(); ++i) {
     const json& s = (*sets)[i];
     SetInfo info;
     info.pointer = json_pointer(sptr, i);
     const std::string& ptr = info.pointer;
-    info.level = s["level"].get<int>();
-    info.item_count = s["itemCount"].get<uint32_t>();
+    bool ok = read_integer(f, s, "level", ptr, true, 0, basis::kMaxLevel, &info.level);
+    ok &=
+        read_integer(f, s, "itemCount", ptr, true, 0, int64_t{limits::kMaxItems}, &info.item_count);
     info.dense = s["layout"] == "dense";
     parse_encoding(s["encoding"].get<std::string>(), &info.encoding);
-    info.roots = s.value("roots", int64_t{-1});
-    info.root_scales = s.value("rootScales", int64_t{-1});
-    info.scales = s.value("scales", int64_t{-1});
-    bool ok = true;
+    ok &= read_id(f, s, "roots", ptr, false, &info.roots);
+    ok &= read_id(f, s, "rootScales", ptr, false, &info.root_scales);
+    ok &= read_id(f, s, "scales", ptr, false, &info.scales);
     if (info.level != p_.basis.level) {
       diag.report("TRL_STRUCTURE", ptr + "/level",
                   "level " + std::to_string(info.level) + " differs from the basis level " +
@@ -866,12 +1024,15 @@ bool ArchiveParser::parse_sets(const json& ext, Diagnostics& diag) {
       BandInfo band;
       band.pointer = json_pointer(ptr + "/bands", k);
       const json& bj = bands[k];
-      band.depth_begin = bj["depthBegin"].get<int>();
-      band.depth_end = bj["depthEnd"].get<int>();
-      band.entry_count = bj["entryCount"].get<uint64_t>();
-      band.offsets = bj.value("offsets", int64_t{-1});
-      band.nodes = bj.value("nodes", int64_t{-1});
-      band.codes = bj.value("codes", int64_t{-1});
+      ok &= read_integer(f, bj, "depthBegin", band.pointer, true, 0, basis::kMaxLevel - 1,
+                         &band.depth_begin);
+      ok &=
+          read_integer(f, bj, "depthEnd", band.pointer, true, 1, basis::kMaxLevel, &band.depth_end);
+      ok &= read_integer(f, bj, "entryCount", band.pointer, true, 0,
+                         int64_t{limits::kMaxBandEntries}, &band.entry_count);
+      ok &= read_id(f, bj, "offsets", band.pointer, false, &band.offsets);
+      ok &= read_id(f, bj, "nodes", band.pointer, false, &band.nodes);
+      ok &= read_id(f, bj, "codes", band.pointer, false, &band.codes);
       if (band.depth_begin != expect_begin || band.depth_end <= band.depth_begin ||
           band.depth_end > info.level) {
         diag.report("TRL_STRUCTURE", band.pointer,
@@ -932,6 +1093,7 @@ bool ArchiveParser::check_view_ref(int64_t view, uint64_t expected, const std::s
 }
 
 void ArchiveParser::cross_check(Diagnostics& diag) {
+  JsonFields f(diag);
   const json& ext = p_.json["extensions"][kExtensionName];
   const bool object = p_.kind == ArchiveKind::kObject;
   std::vector<int> references(p_.sets.size(), 0);
@@ -1013,10 +1175,10 @@ void ArchiveParser::cross_check(Diagnostics& diag) {
       const json& v = (*vis)[i];
       VisibilityInfo info;
       info.pointer = json_pointer(kExtPointer + "/visibility", i);
-      info.width = v["width"].get<uint32_t>();
-      info.height = v["height"].get<uint32_t>();
-      info.coverage = v["coverage"].get<int64_t>();
-      info.set = v["coefficients"].get<int64_t>();
+      read_integer(f, v, "width", info.pointer, true, 1, limits::kMaxTextureSide, &info.width);
+      read_integer(f, v, "height", info.pointer, true, 1, limits::kMaxTextureSide, &info.height);
+      read_id(f, v, "coverage", info.pointer, true, &info.coverage);
+      read_id(f, v, "coefficients", info.pointer, true, &info.set);
       check_view_ref(info.coverage, (uint64_t{info.width} * info.height + 7) / 8,
                      info.pointer + "/coverage", "coverage", diag);
       if (!set_ref(info.set, info.pointer + "/coefficients", SetOwner::kVisibility, i))
@@ -1033,7 +1195,8 @@ void ArchiveParser::cross_check(Diagnostics& diag) {
       info.lobe.kind = l["kind"].get<std::string>();
       info.lobe.roughness = l.value("roughness", 0.0);
       info.lobe.views.kind = l["views"]["kind"].get<std::string>();
-      info.lobe.views.resolution = l["views"].value("resolution", 1u);
+      read_integer(f, l["views"], "resolution", info.pointer + "/views", false, 1,
+                   limits::kMaxViewResolution, &info.lobe.views.resolution);
       if (const json* albedo = member(l, "albedo")) {
         // The schema asks for 2..1024 numbers >= 0; a float32 must also hold each one.
         const std::string aptr = info.pointer + "/albedo";
@@ -1044,17 +1207,17 @@ void ArchiveParser::cross_check(Diagnostics& diag) {
         }
         for (size_t k = 0; k < albedo->size(); ++k) {
           const double a = (*albedo)[k].get<double>();
-          const float f = static_cast<float>(a);
-          if (!(std::isfinite(f) && f >= 0.0f)) {
+          const float a32 = static_cast<float>(a);
+          if (!(std::isfinite(a32) && a32 >= 0.0f)) {
             diag.report("TRL_DATA_LOBE_ALBEDO", json_pointer(aptr, k),
                         "albedo " + json(a).dump() + " is not a finite float32 >= 0");
             info.lobe.albedo.clear();
             break;
           }
-          info.lobe.albedo.push_back(f);
+          info.lobe.albedo.push_back(a32);
         }
       }
-      info.set = l["slices"].get<int64_t>();
+      read_id(f, l, "slices", info.pointer, true, &info.set);
       if (!set_ref(info.set, info.pointer + "/slices", SetOwner::kLobe, i)) {
         info.set = -1;
       } else if (p_.sets[info.set].item_count != info.lobe.views.slice_count()) {
@@ -1072,10 +1235,11 @@ void ArchiveParser::cross_check(Diagnostics& diag) {
       const json& w = (*weights)[i];
       WeightInfo info;
       info.pointer = json_pointer(kExtPointer + "/weightTextures", i);
-      info.width = w["width"].get<uint32_t>();
-      info.height = w["height"].get<uint32_t>();
-      info.lobe_count = w["lobeCount"].get<uint32_t>();
-      info.view = w["bufferView"].get<int64_t>();
+      read_integer(f, w, "width", info.pointer, true, 1, limits::kMaxTextureSide, &info.width);
+      read_integer(f, w, "height", info.pointer, true, 1, limits::kMaxTextureSide, &info.height);
+      read_integer(f, w, "lobeCount", info.pointer, true, 1, int64_t{limits::kMaxLobesPerMaterial},
+                   &info.lobe_count);
+      read_id(f, w, "bufferView", info.pointer, true, &info.view);
       check_view_ref(info.view, uint64_t{info.lobe_count} * info.height * info.width * 4 * 2,
                      info.pointer + "/bufferView", "weights", diag);
       p_.weights.push_back(std::move(info));
@@ -1090,8 +1254,13 @@ void ArchiveParser::cross_check(Diagnostics& diag) {
     if (const json* t = member(*lighting, "rotationTable")) {
       L.has_table = true;
       L.table.grid = (*t)["grid"].get<std::string>();
-      L.table.dims = (*t)["dims"].get<std::vector<uint32_t>>();
-      L.table_set = (*t)["coefficients"].get<int64_t>();
+      const json& dims = (*t)["dims"];
+      for (size_t k = 0; k < dims.size(); ++k) {
+        int64_t d = 0;
+        f.integer_value(dims[k], json_pointer(lptr + "/rotationTable/dims", k), 0, 65536, &d);
+        L.table.dims.push_back(static_cast<uint32_t>(d));
+      }
+      read_id(f, *t, "coefficients", lptr + "/rotationTable", true, &L.table_set);
       const uint64_t samples = L.table.sample_count();
       if (samples == 0 || samples > limits::kMaxRotationSamples) {
         diag.report("TRL_LIMIT", lptr + "/rotationTable/dims",
@@ -1118,9 +1287,12 @@ void ArchiveParser::cross_check(Diagnostics& diag) {
     if (const json* e = member(*lighting, "prefiltered")) {
       L.has_prefiltered = true;
       L.prefiltered.mapping = (*e)["mapping"].get<std::string>();
-      L.prefiltered.base_size = (*e)["baseSize"].get<uint32_t>();
-      L.prefiltered.mip_count = (*e)["mipCount"].get<uint32_t>();
-      L.prefiltered_view = (*e)["bufferView"].get<int64_t>();
+      const std::string eptr = lptr + "/prefiltered";
+      read_integer(f, *e, "baseSize", eptr, true, 1, limits::kMaxTextureSide,
+                   &L.prefiltered.base_size);
+      read_integer(f, *e, "mipCount", eptr, true, 1, limits::kMaxMipCount,
+                   &L.prefiltered.mip_count);
+      read_id(f, *e, "bufferView", eptr, true, &L.prefiltered_view);
       // The schema asks for a number > 0; a float32 must also hold it (1e39 would be infinite).
       const double scale = e->value("scale", 1.0);
       L.prefiltered.scale = static_cast<float>(scale);

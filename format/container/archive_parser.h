@@ -171,7 +171,8 @@ class ArchiveParser {
   bool load_set(size_t set, int bands, CoefficientSet* out, Diagnostics& diag) const;
 
   // Loads and checks everything (the validator's deep pass, and the writer's verification);
-  // progress(done, total) is called after each piece when given.
+  // progress(done, total) is called after each piece when given. Nothing is loaded from an
+  // archive beyond the resource budget (already reported by parse()).
   void check_all_data(Diagnostics& diag,
                       const std::function<void(size_t, size_t)>& progress = {}) const;
 
@@ -185,6 +186,9 @@ class ArchiveParser {
   void parse_nodes(Diagnostics& diag);
   bool parse_sets(const nlohmann::json& ext, Diagnostics& diag);
   void cross_check(Diagnostics& diag);
+  // The archive-wide resource budget (options_.budget): decoded bytes over every reference,
+  // decompressions and atlas texels, checked before anything is decoded.
+  void check_budget(Diagnostics& diag);
   // Checks a reference to a bufferView holding `expected` decoded bytes (0: the reference must
   // be absent). True when the view can be loaded.
   bool check_view_ref(int64_t view, uint64_t expected, const std::string& pointer, const char* what,
@@ -198,6 +202,7 @@ class ArchiveParser {
   std::set<std::string> used_;
   bool draco_required_ = false;
   bool buffer_ok_ = false;
+  bool over_budget_ = false;  // check_budget() found the archive beyond the resource budget
   uint64_t buffer_length_ = 0;
   SchemaCheckOptions schema_options_;
 };

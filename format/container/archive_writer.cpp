@@ -3,6 +3,7 @@
 // nothing the reader checks: it writes faithfully what it is given and then reads its own output
 // back (WriteOptions::verify) through the one implementation of the format's rules.
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -393,7 +394,9 @@ void build_light(const LightArchive& a, Document& doc) {
               {"archive", "light"},
               {"basis", basis_json(a.basis)},
               {"bakeInfo", a.bake_info}};
-  json lighting = {{"intensity", a.intensity}, {"rotationDegrees", a.rotation_deg}};
+  // The schema bounds the default rotation to [-360, 360]: the angle modulo a turn.
+  json lighting = {{"intensity", a.intensity},
+                   {"rotationDegrees", std::fmod(a.rotation_deg, 360.0)}};
   if (a.prefiltered) {
     json j = {{"mapping", a.prefiltered->mapping},
               {"baseSize", a.prefiltered->base_size},

@@ -107,15 +107,25 @@ bool zstd_decompress(std::span<const uint8_t> in, uint64_t expected_size, std::v
     *reason = "not a Zstandard frame";
     return false;
   }
-  if (declared != ZSTD_CONTENTSIZE_UNKNOWN && declared != expected_size) {
+  if (declared == ZSTD_CONTENTSIZE_UNKNOWN) {
+    // The format asks for the content size (a frame without it could make the decoder size its
+    // window from the frame's own claim, not from decodedByteLength).
+    *reason = "the Zstandard frame does not declare its content size";
+    return false;
+  }
+  if (declared != expected_size) {
     *reason = "frame content size " + std::to_string(declared) +
               " differs from decodedByteLength " + std::to_string(expected_size);
     return false;
   }
   std::unique_ptr<ZSTD_DCtx, decltype(&ZSTD_freeDCtx)> ctx(ZSTD_createDCtx(), &ZSTD_freeDCtx);
   if (!ctx) throw std::bad_alloc();
-  // Bound the decoder's window so a frame cannot make it reserve more than the output needs.
-  ZSTD_DCtx_setParameter(ctx.get(), ZSTD_d_windowLogMax, 27);
+  // Bound the decoder's window by the output it may produce (at least zstd's minimum of 2^10,
+  // at most 2^27), so a frame cannot make it reserve more than decodedByteLength needs: a writer's
+  // frame of known content size has a window no larger than that size rounded up to a power of 2.
+  int window_log = 10;
+  while (window_log < 27 && (uint64_t{1} << window_log) < expected_size) ++window_log;
+  ZSTD_DCtx_setParameter(ctx.get(), ZSTD_d_windowLogMax, window_log);
   out->clear();
   ZSTD_inBuffer input{in.data(), in.size(), 0};
   constexpr size_t kChunk = size_t{1} << 20;

@@ -35,9 +35,10 @@ void byte_unshuffle(std::span<const uint8_t> in, size_t element_size, std::span<
 
 // One Zstandard frame at `level`; deterministic for a given libzstd version and level.
 std::vector<uint8_t> zstd_compress(std::span<const uint8_t> in, int level);
-// Decompresses a frame that must hold exactly `expected_size` bytes; the output grows only as
-// bytes are produced, so a frame that lies about its size cannot make this allocate more than
-// it really yields. Returns false (with a reason) on any mismatch or corrupt frame.
+// Decompresses a frame that must hold exactly `expected_size` bytes and declare that content
+// size in its header; the output grows only as bytes are produced and the decoder's window is
+// bounded by expected_size, so a frame that lies about its size cannot make this allocate more
+// than it really yields. Returns false (with a reason) on any mismatch or corrupt frame.
 bool zstd_decompress(std::span<const uint8_t> in, uint64_t expected_size, std::vector<uint8_t>* out,
                      std::string* reason);
 

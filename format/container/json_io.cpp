@@ -104,34 +104,43 @@ const nlohmann::json* JsonFields::array(const nlohmann::json& parent, std::strin
   return &*it;
 }
 
-bool JsonFields::integer_value(const nlohmann::json& v, const std::string& ptr, int64_t min,
-                               int64_t max, int64_t* out) {
+std::optional<int64_t> checked_integer(const nlohmann::json& v, int64_t min, int64_t max) {
   int64_t value;
   if (v.is_number_unsigned()) {
     const uint64_t u = v.get<uint64_t>();
-    if (u > static_cast<uint64_t>(INT64_MAX)) {
-      diag_.report(code_, ptr,
-                   "integer " + std::to_string(u) + " is out of range [" + std::to_string(min) +
-                       ", " + std::to_string(max) + "]");
-      return false;
-    }
+    if (u > static_cast<uint64_t>(INT64_MAX)) return std::nullopt;
     value = static_cast<int64_t>(u);
   } else if (v.is_number_integer()) {
     value = v.get<int64_t>();
-  } else if (v.is_number_float() && std::isfinite(v.get<double>()) &&
-             v.get<double>() == std::floor(v.get<double>()) && std::fabs(v.get<double>()) < 9e15) {
-    value = static_cast<int64_t>(v.get<double>());  // 3.0 is an integer in JSON Schema
+  } else if (v.is_number_float()) {
+    const double d = v.get<double>();
+    // |d| < 2^53: every such integral double converts exactly (and well inside int64).
+    if (!std::isfinite(d) || d != std::floor(d) || std::fabs(d) >= 9007199254740992.0) {
+      return std::nullopt;
+    }
+    value = static_cast<int64_t>(d);
   } else {
-    diag_.report(code_, ptr, "expected an integer, found " + type_name(v));
+    return std::nullopt;
+  }
+  if (value < min || value > max) return std::nullopt;
+  return value;
+}
+
+bool JsonFields::integer_value(const nlohmann::json& v, const std::string& ptr, int64_t min,
+                               int64_t max, int64_t* out) {
+  std::string range = "[";  // built by appends: GCC 12 misreads "[" + std::string (-Wrestrict)
+  range.append(std::to_string(min)).append(", ").append(std::to_string(max)).append("]");
+  if (!v.is_number()) {
+    diag_.report(code_, ptr, "expected an integer in " + range + ", found " + type_name(v));
     return false;
   }
-  if (value < min || value > max) {
+  const std::optional<int64_t> value = checked_integer(v, min, max);
+  if (!value) {
     diag_.report(code_, ptr,
-                 "integer " + std::to_string(value) + " is out of range [" + std::to_string(min) +
-                     ", " + std::to_string(max) + "]");
+                 "expected an integer in " + range + ", found " + v.dump().substr(0, 64));
     return false;
   }
-  *out = value;
+  *out = *value;
   return true;
 }
 

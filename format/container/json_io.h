@@ -22,6 +22,12 @@ namespace trillium::format {
 std::optional<nlohmann::json> parse_guarded(std::span<const uint8_t> text, uint64_t file_offset,
                                             Diagnostics& diag);
 
+// The one path every integer of an archive's JSON takes: the value is a JSON number that is
+// integral (3.0 counts, as in JSON Schema; 3.5, 1e300 beyond int64 and non-numbers do not) and
+// lies in [min, max]. Never converts a double that does not fit: no undefined behaviour for
+// 1e19. nullopt otherwise.
+std::optional<int64_t> checked_integer(const nlohmann::json& v, int64_t min, int64_t max);
+
 // Typed members of a JSON object, each reporting TRL_JSON_TYPE (wrong type, missing when
 // required, out of range) with the member's pointer and returning false / nullptr.
 class JsonFields {

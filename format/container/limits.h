@@ -30,6 +30,10 @@ inline constexpr uint64_t kMaxNodes = 1u << 20;
 inline constexpr uint64_t kMaxVertices = 1u << 26;
 inline constexpr uint64_t kMaxTriangles = 1u << 26;
 
+// Ids: an index into an array of the extension or of the glTF (the largest array above has 2^20
+// elements). The schema's glTFid states the same maximum.
+inline constexpr int64_t kMaxId = (int64_t{1} << 20) - 1;
+
 // Extension arrays.
 inline constexpr uint64_t kMaxCoefficientSets = 1u << 16;
 inline constexpr uint64_t kMaxLobes = 1u << 12;
@@ -54,3 +58,29 @@ inline constexpr uint64_t kMaxCompressionRatio = 4096;
 inline constexpr uint64_t kCompressionSlack = 64ull << 10;
 
 }  // namespace trillium::format::limits
+
+namespace trillium::format {
+
+// The resource budget of one archive (format/spec/README.md, "Limits"): what reading it may cost
+// in total, beyond the per-count caps above. The reader and the validator check the first three
+// right after the structure is parsed, before any bufferView is decoded; the runtime
+// (runtime/scene) checks the last two before it allocates the resident scene. Exceeding one is a
+// finding with its own code (TRL_LIMIT_DECODED_BYTES, TRL_LIMIT_DECOMPRESSIONS,
+// TRL_LIMIT_ATLAS_TEXELS, TRL_LIMIT_HOST_BYTES, TRL_LIMIT_GPU_BYTES) naming the parts and sizes.
+// The defaults hold every sample with room to spare; readers that expect larger archives raise
+// them (ReadOptions::budget, trillium-validate and trillium-player --max-* flags).
+struct ResourceBudget {
+  // Decoded bytes of every reference to a bufferView, summed: a view that k properties refer to
+  // counts k times, as the reader decodes and keeps it once per reference.
+  uint64_t decoded_bytes = uint64_t{1} << 30;
+  // Decompressions: references to compressed bufferViews.
+  uint64_t decompressions = uint64_t{1} << 18;
+  // Texels of every visibility texture, summed: a runtime keeps per-texel maps (4 bytes a texel)
+  // whatever the coverage.
+  uint64_t atlas_texels = uint64_t{1} << 26;
+  // Host and GPU bytes a resident scene plans from the archive's counts (runtime/scene).
+  uint64_t host_bytes = uint64_t{4} << 30;
+  uint64_t gpu_bytes = uint64_t{4} << 30;
+};
+
+}  // namespace trillium::format

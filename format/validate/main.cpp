@@ -33,12 +33,23 @@ int main(int argc, char** argv) {
   app.add_flag("--no-checksums", no_checksums,
                "do not verify bufferView checksums (Draco payloads' are still verified)")
       ->capture_default_str();
+  trillium::format::ResourceBudget budget;
+  app.add_option("--max-decoded-bytes", budget.decoded_bytes,
+                 "resource budget: decoded bytes of every bufferView reference, summed")
+      ->capture_default_str();
+  app.add_option("--max-decompressions", budget.decompressions,
+                 "resource budget: references to compressed bufferViews")
+      ->capture_default_str();
+  app.add_option("--max-atlas-texels", budget.atlas_texels,
+                 "resource budget: texels of every visibility texture, summed")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   trillium::validate::Options options;
   options.strict = strict;
   options.max_findings = max_findings;
   options.verify_checksums = !no_checksums;
+  options.budget = budget;
   if (progress || ::isatty(STDERR_FILENO)) {
     options.progress = [&](size_t file, size_t done, size_t total) {
       const int width = 30;

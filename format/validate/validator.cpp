@@ -153,6 +153,7 @@ FileReport run(std::shared_ptr<format::ByteSource> source, const std::string& na
   format::ReadOptions ro;
   ro.verify_checksums = options.verify_checksums;
   ro.verify_draco_checksums = options.verify_draco_checksums;
+  ro.budget = options.budget;
   detail::ArchiveParser parser(std::move(source), name, ro);
   Diagnostics diag(name, Diagnostics::Mode::kCollect, options.max_findings);
   parser.parse(diag);

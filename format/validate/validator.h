@@ -28,6 +28,9 @@ struct Options {
   size_t max_findings = 10000;  // per file; further findings are counted, not listed
   bool verify_checksums = true;
   bool verify_draco_checksums = true;  // even without verify_checksums (format::ReadOptions)
+  // The reader's resource budget (format/container/limits.h): a file beyond it is reported
+  // (TRL_LIMIT_*) before any of its data is decoded.
+  format::ResourceBudget budget;
   // progress(file index, done, total) during the data pass.
   std::function<void(size_t, size_t, size_t)> progress;
 };

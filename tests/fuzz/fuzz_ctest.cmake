@@ -7,7 +7,8 @@ set(TRILLIUM_FUZZ_SECONDS 60 CACHE STRING "Seconds of the ctest fuzz run")
 add_executable(trillium_fuzz_seeds
   "${TRILLIUM_SOURCE_ROOT}/tests/fuzz/make_seeds.cpp"
   "${TRILLIUM_SOURCE_ROOT}/tests/format/validate/corpus.cpp")
-target_link_libraries(trillium_fuzz_seeds PRIVATE trillium::warnings trillium_test_archives)
+# corpus.cpp writes a zstd frame without a content size (libzstd directly).
+target_link_libraries(trillium_fuzz_seeds PRIVATE trillium::warnings trillium_test_archives zstd)
 set_target_properties(trillium_fuzz_seeds PROPERTIES OUTPUT_NAME trillium-fuzz-seeds
                       RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
 

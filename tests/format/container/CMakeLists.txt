@@ -20,7 +20,7 @@ trillium_test(format_container_tests
     json_schema_test.cpp
     schema_files_test.cpp
     streaming_test.cpp
-  LINKS trillium_test_archives trillium::container trillium::validate
+  LINKS trillium_test_archives trillium::container trillium::validate zstd
   LABELS format)
 target_compile_definitions(format_container_tests PRIVATE
   TRILLIUM_GLTF_VALIDATOR_DIR="${TRILLIUM_GLTF_VALIDATOR_DIR}")

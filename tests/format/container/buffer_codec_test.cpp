@@ -5,6 +5,7 @@
 #include <random>
 
 #include <gtest/gtest.h>
+#include <zstd.h>
 
 namespace trillium::format {
 namespace {
@@ -72,6 +73,34 @@ TEST(Zstd, RoundTripsAndRejectsBadFrames) {
   EXPECT_FALSE(zstd_decompress(flipped, in.size(), &out, &why));  // content checksum or corruption
   EXPECT_FALSE(zstd_decompress(in, in.size(), &out, &why));       // not a frame
   EXPECT_FALSE(zstd_decompress({}, 0, &out, &why));
+}
+
+// Frames without a content size are refused (the format requires it): the decoder would size its
+// window from the frame's own claim (up to 128 MiB) instead of decodedByteLength.
+TEST(Zstd, RefusesFramesWithoutContentSize) {
+  const std::vector<uint8_t> in = sample(50000, 5);
+  auto frame = [&](int content_size_flag, const std::vector<uint8_t>& data) {
+    ZSTD_CCtx* ctx = ZSTD_createCCtx();
+    ZSTD_CCtx_setParameter(ctx, ZSTD_c_contentSizeFlag, content_size_flag);
+    ZSTD_CCtx_setParameter(ctx, ZSTD_c_checksumFlag, 1);
+    std::vector<uint8_t> out(ZSTD_compressBound(data.size()) + 64);
+    ZSTD_outBuffer o{out.data(), out.size(), 0};
+    ZSTD_inBuffer i{data.data(), data.size(), 0};
+    while (ZSTD_compressStream2(ctx, &o, &i, ZSTD_e_end) != 0) {
+    }
+    ZSTD_freeCCtx(ctx);
+    out.resize(o.pos);
+    return out;
+  };
+  std::vector<uint8_t> out;
+  std::string why;
+  const std::vector<uint8_t> no_size = frame(0, in);
+  EXPECT_EQ(ZSTD_getFrameContentSize(no_size.data(), no_size.size()), ZSTD_CONTENTSIZE_UNKNOWN);
+  EXPECT_FALSE(zstd_decompress(no_size, in.size(), &out, &why));
+  EXPECT_NE(why.find("content size"), std::string::npos) << why;
+  // The same data with its size decodes (the writer's frames have it).
+  ASSERT_TRUE(zstd_decompress(frame(1, in), in.size(), &out, &why)) << why;
+  EXPECT_EQ(out, in);
 }
 
 TEST(Names, ParseWhatTheyPrint) {

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "format/container/json_io.h"
+
 namespace trillium::format {
 namespace {
 
@@ -130,6 +132,39 @@ TEST(JsonSchema, EmbeddedSchemasAreAllThere) {
         "bufferView.TRILLIUM_prt_relighting.schema.json", "glTFid.schema.json"}) {
     EXPECT_TRUE(s.contains(id)) << id;
   }
+}
+
+// The one checked path of integers: integral values within the range, whatever the JSON number
+// type; nothing that does not fit is converted.
+TEST(CheckedInteger, TakesIntegralValuesInRangeOnly) {
+  using nlohmann::json;
+  EXPECT_EQ(checked_integer(json(3), 0, 10), 3);
+  EXPECT_EQ(checked_integer(json(3.0), 0, 10), 3);  // an integer in JSON Schema
+  EXPECT_EQ(checked_integer(json(-4), -5, 0), -4);
+  EXPECT_EQ(checked_integer(json(uint64_t{1} << 40), 0, int64_t{1} << 44), int64_t{1} << 40);
+  EXPECT_EQ(checked_integer(json::parse("9007199254740993"), 0, INT64_MAX), 9007199254740993);
+  EXPECT_FALSE(checked_integer(json(3.5), 0, 10));
+  EXPECT_FALSE(checked_integer(json(11), 0, 10));
+  EXPECT_FALSE(checked_integer(json(-1), 0, 10));
+  EXPECT_FALSE(checked_integer(json(1e19), 0, INT64_MAX));
+  EXPECT_FALSE(checked_integer(json(-1e19), INT64_MIN, INT64_MAX));
+  EXPECT_FALSE(checked_integer(json(1e300), 0, INT64_MAX));
+  EXPECT_FALSE(checked_integer(json(INFINITY), 0, INT64_MAX));  // (JSON text cannot hold it)
+  EXPECT_FALSE(checked_integer(json(~uint64_t{0}), 0, INT64_MAX));
+  EXPECT_FALSE(checked_integer(json("3"), 0, 10));
+  EXPECT_FALSE(checked_integer(json(true), 0, 10));
+  EXPECT_FALSE(checked_integer(json(nullptr), 0, 10));
+  // JsonFields reports with the pointer and the range.
+  Diagnostics d("f", Diagnostics::Mode::kCollect);
+  JsonFields f(d);
+  int64_t out = 7;
+  EXPECT_FALSE(f.integer_value(json(1e19), "/x", 0, 1048575, &out));
+  EXPECT_EQ(out, 7);
+  ASSERT_EQ(d.findings().size(), 1u);
+  EXPECT_EQ(d.findings()[0].code, "TRL_JSON_TYPE");
+  EXPECT_EQ(d.findings()[0].pointer, "/x");
+  EXPECT_NE(d.findings()[0].message.find("[0, 1048575]"), std::string::npos)
+      << d.findings()[0].message;
 }
 
 }  // namespace

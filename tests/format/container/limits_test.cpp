@@ -144,6 +144,13 @@ std::vector<Hostile> hostile_files() {
     auto& v = j["extensions"][ext]["visibility"][0];
     v["width"] = v["height"] = 16384;
   });
+  // Decoded bytes summed over references: 70 weight textures share one 16 MiB view (1.1 GiB).
+  h.push_back({"16 MiB view shared by 70 references", testing::shared_view_bomb(valid, 70),
+               "TRL_LIMIT_DECODED_BYTES"});
+  edit("visibility 16384^2 texels, tiny coverage", "TRL_LIMIT_ATLAS_TEXELS", [&](json& j) {
+    auto& v = j["extensions"][ext]["visibility"][0];
+    v["width"] = v["height"] = 16384;
+  });
   edit("70000 coefficient sets", "TRL_SCHEMA_ARRAY_LENGTH", [&](json& j) {
     json& sets = j["extensions"][ext]["coefficientSets"];
     for (int i = 0; i < 70000; ++i) sets.push_back(i);

@@ -1,7 +1,9 @@
 // The JSON of written archives against the schema files of format/spec/schema/ as they are on
 // disk (not the copies built into the library), with no finding at all; and the README's
 // example against them too.
+#include <algorithm>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -55,6 +57,37 @@ void expect_valid(const SchemaSet& set, const json& gltf) {
     }
   }
   for (const Finding& f : d.findings()) ADD_FAILURE() << format_finding("archive", f);
+}
+
+// Every integer of the extension has a maximum (and a minimum) in its schema, so no id or count
+// reaches a reader unbounded; ids share glTFid's 0..2^20 - 1.
+TEST(SchemaFiles, EveryIntegerHasARange) {
+  size_t integers = 0;
+  std::function<void(const json&, const std::string&)> walk = [&](const json& s,
+                                                                  const std::string& where) {
+    if (s.is_object()) {
+      const auto type = s.find("type");
+      if (type != s.end() &&
+          (*type == "integer" || (type->is_array() && std::find(type->begin(), type->end(),
+                                                                json("integer")) != type->end()))) {
+        ++integers;
+        EXPECT_TRUE(s.contains("maximum") && s["maximum"].is_number())
+            << where << " has no maximum";
+        EXPECT_TRUE(s.contains("minimum")) << where << " has no minimum";
+      }
+      for (const auto& [k, v] : s.items()) walk(v, where + "/" + k);
+    } else if (s.is_array()) {
+      for (size_t i = 0; i < s.size(); ++i) walk(s[i], where + "/" + std::to_string(i));
+    }
+  };
+  for (const auto& e : std::filesystem::directory_iterator(kSpec / "schema")) {
+    if (e.path().extension() != ".json") continue;
+    std::ifstream in(e.path());
+    walk(json::parse(in), e.path().filename().string());
+  }
+  EXPECT_GE(integers, 19u);  // as of format 1.2
+  std::ifstream in(kSpec / "schema" / "glTFid.schema.json");
+  EXPECT_EQ(json::parse(in)["maximum"].get<int64_t>(), (int64_t{1} << 20) - 1);
 }
 
 TEST(SchemaFiles, WrittenArchivesValidateAgainstTheFilesOnDisk) {

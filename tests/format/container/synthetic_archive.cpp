@@ -11,6 +11,7 @@
 
 #include "format/basis/haar_basis.h"
 #include "format/basis/projection.h"
+#include "format/container/buffer_codec.h"
 #include "format/container/glb.h"
 #include "format/container/half_float.h"
 
@@ -334,6 +335,50 @@ std::vector<uint8_t> with_json(const std::vector<uint8_t>& glb, const nlohmann::
   out.insert(out.end(), text.begin(), text.end());
   out.insert(out.end(), glb.begin() + static_cast<std::ptrdiff_t>(rest), glb.end());
   return out;
+}
+
+std::vector<uint8_t> with_appended_view(std::vector<uint8_t> glb, nlohmann::json& j,
+                                        const std::vector<uint8_t>& stored, nlohmann::json ext,
+                                        size_t* view) {
+  const uint64_t bin = bin_data_offset(glb);
+  const uint64_t offset = (glb.size() - bin + 7) / 8 * 8;
+  glb.resize(bin + offset, 0);
+  glb.insert(glb.end(), stored.begin(), stored.end());
+  glb.resize((glb.size() + 3) / 4 * 4, 0);
+  const uint32_t bin_length = static_cast<uint32_t>(glb.size() - bin);  // the BIN chunk header's
+  std::memcpy(&glb[bin - 8], &bin_length, 4);
+  ext["checksum"] = format::checksum_hex(format::checksum_xxh3(stored));
+  *view = j["bufferViews"].size();
+  j["bufferViews"].push_back({{"buffer", 0},
+                              {"byteOffset", offset},
+                              {"byteLength", stored.size()},
+                              {"extensions", {{format::kExtensionName, ext}}}});
+  j["buffers"][0]["byteLength"] = offset + stored.size();
+  return with_json(glb, j);
+}
+
+std::vector<uint8_t> shared_view_bomb(const std::vector<uint8_t>& glb, int references) {
+  // float16 zeros with a pseudo-random (finite) first 8 KiB, so the zstd frame (about 9 KiB)
+  // stays within the ratio cap of 4096x.
+  const uint32_t side = 1024, lobes = 2;
+  std::vector<uint8_t> decoded(size_t{side} * side * lobes * 8, 0);
+  uint32_t state = 12345;
+  for (size_t i = 0; i < 8192; i += 2) {
+    state = state * 1664525u + 1013904223u;
+    const uint16_t h = static_cast<uint16_t>((state >> 16) & 0x3bffu);
+    std::memcpy(&decoded[i], &h, 2);
+  }
+  nlohmann::json j = glb_json(glb);
+  size_t view = 0;
+  const std::vector<uint8_t> out =
+      with_appended_view(glb, j, format::zstd_compress(decoded, 6),
+                         {{"compression", "zstd"}, {"decodedByteLength", decoded.size()}}, &view);
+  auto& weights = j["extensions"][format::kExtensionName]["weightTextures"];
+  for (int k = 0; k < references; ++k) {
+    weights.push_back(
+        {{"width", side}, {"height", side}, {"lobeCount", lobes}, {"bufferView", view}});
+  }
+  return with_json(out, j);
 }
 
 }  // namespace trillium::testing

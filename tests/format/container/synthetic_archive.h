@@ -53,5 +53,16 @@ std::vector<uint8_t> with_json(const std::vector<uint8_t>& glb, const nlohmann::
 // File offset of the BIN chunk's data, and of a bufferView's bytes.
 uint64_t bin_data_offset(const std::vector<uint8_t>& glb);
 uint64_t view_file_offset(const std::vector<uint8_t>& glb, size_t view);
+// Appends `stored` to the BIN chunk (8-aligned, zeros between) as a new signed bufferView whose
+// TRILLIUM_prt_relighting extension holds `ext` (compression etc.) and the checksum; `j` (the
+// GLB's JSON, possibly already edited) gains the view and the longer buffer and becomes the
+// result's JSON. The view's index is returned in *view.
+std::vector<uint8_t> with_appended_view(std::vector<uint8_t> glb, nlohmann::json& j,
+                                        const std::vector<uint8_t>& stored, nlohmann::json ext,
+                                        size_t* view);
+// An in-cap decompression bomb shared by many references: `glb` (an object archive) with one
+// appended bufferView (a zstd frame of about 9 KiB decoding to 16 MiB of float16 weights) that
+// `references` new 1024 x 1024 x 2-lobe weight textures all refer to.
+std::vector<uint8_t> shared_view_bomb(const std::vector<uint8_t>& glb, int references);
 
 }  // namespace trillium::testing

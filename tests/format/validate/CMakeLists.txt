@@ -1,6 +1,6 @@
 trillium_test(format_validate_tests
   SOURCES corpus.cpp corpus_test.cpp validator_test.cpp
-  LINKS trillium_test_archives trillium::validate
+  LINKS trillium_test_archives trillium::validate zstd
   LABELS format)
 target_compile_definitions(format_validate_tests PRIVATE
   TRILLIUM_VALIDATE_TOOL="$<TARGET_FILE:trillium_validate>")

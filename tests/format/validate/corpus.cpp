@@ -4,9 +4,12 @@
 #include <cstring>
 #include <functional>
 
+#include <zstd.h>
+
 #include "format/container/archive_io.h"
 #include "format/container/buffer_codec.h"
 #include "format/container/glb.h"
+#include "format/container/limits.h"
 #include "tests/format/container/synthetic_archive.h"
 
 namespace trillium::testing {
@@ -36,6 +39,22 @@ std::vector<uint8_t> patch_view(std::vector<uint8_t> glb, size_t view,
   j["bufferViews"][view]["extensions"][kExt]["checksum"] =
       format::checksum_hex(format::checksum_xxh3({&glb[at], length}));
   return with_json(glb, j);
+}
+
+// One Zstandard frame of `in` whose header does not declare the content size.
+std::vector<uint8_t> zstd_frame_without_size(const std::vector<uint8_t>& in) {
+  ZSTD_CCtx* ctx = ZSTD_createCCtx();
+  ZSTD_CCtx_setParameter(ctx, ZSTD_c_contentSizeFlag, 0);
+  ZSTD_CCtx_setParameter(ctx, ZSTD_c_checksumFlag, 1);
+  std::vector<uint8_t> out(ZSTD_compressBound(in.size()) + 64);
+  ZSTD_outBuffer output{out.data(), out.size(), 0};
+  ZSTD_inBuffer input{in.data(), in.size(), 0};
+  // Streaming without a pledged size leaves the content size out of the frame header.
+  while (ZSTD_compressStream2(ctx, &output, &input, ZSTD_e_end) != 0) {
+  }
+  ZSTD_freeCCtx(ctx);
+  out.resize(output.pos);
+  return out;
 }
 
 size_t set_view(const json& j, size_t set, const char* key) {
@@ -268,6 +287,186 @@ std::vector<Variant> damaged_corpus(const SyntheticOptions& base) {
       }
     }
   });
+  // --- Integers, parsed once through the checked path: huge floats, beyond uint32 and int64,
+  // negative and fractional values on every id and count of the extension. The schema bounds
+  // each (glTFid: 0..2^20 - 1), so none reaches a conversion.
+  {
+    struct Field {
+      std::string pointer;
+      const std::vector<uint8_t>* base;
+    };
+    const std::string e = "/extensions/" + kExt;
+    const std::string prim = "/meshes/0/primitives/0" + e;
+    const std::vector<Field> ids = {
+        {prim + "/visibility", &object},
+        {"/materials/0" + e + "/lobes/0", &object},
+        {e + "/visibility/0/coverage", &object},
+        {e + "/visibility/0/coefficients", &object},
+        {e + "/lobes/0/slices", &object},
+        {e + "/weightTextures/0/bufferView", &object},
+        {e + "/coefficientSets/0/roots", &object},
+        {e + "/coefficientSets/0/rootScales", &object},
+        {e + "/coefficientSets/0/scales", &object},
+        {e + "/coefficientSets/0/bands/1/offsets", &object},
+        {e + "/coefficientSets/0/bands/1/nodes", &object},
+        {e + "/coefficientSets/0/bands/1/codes", &object},
+        {e + "/lighting/rotationTable/coefficients", &light},
+        {e + "/lighting/prefiltered/bufferView", &light},
+    };
+    const std::vector<Field> counts = {
+        {prim + "/atlasTexCoord", &object},
+        {e + "/basis/level", &object},
+        {e + "/coefficientSets/0/itemCount", &object},
+        {e + "/coefficientSets/0/level", &object},
+        {e + "/coefficientSets/0/bands/0/depthBegin", &object},
+        {e + "/coefficientSets/0/bands/0/depthEnd", &object},
+        {e + "/coefficientSets/0/bands/2/entryCount", &object},
+        {e + "/visibility/0/width", &object},
+        {e + "/visibility/0/height", &object},
+        {e + "/lobes/1/views/resolution", &object},
+        {e + "/weightTextures/0/width", &object},
+        {e + "/weightTextures/0/lobeCount", &object},
+        {e + "/lighting/rotationTable/dims/0", &light},
+        {e + "/lighting/prefiltered/baseSize", &light},
+        {e + "/lighting/prefiltered/mipCount", &light},
+    };
+    // The view fields of the first compressed bufferView (elementSize, decodedByteLength).
+    for (size_t i = 0; i < oj["bufferViews"].size(); ++i) {
+      const json& x = oj["bufferViews"][i]["extensions"][kExt];
+      if (x.value("compression", "") == "zstd" && x.contains("elementSize")) {
+        const std::string vp = "/bufferViews/" + std::to_string(i) + e;
+        v.push_back({"elementSize 1e19 at " + vp, {}, "TRL_SCHEMA_VALUE_RANGE"});
+        json j = oj;
+        j[json::json_pointer(vp + "/elementSize")] = 1e19;
+        v.back().bytes = with_json(object, j);
+        j = oj;
+        j[json::json_pointer(vp + "/decodedByteLength")] = 1e300;
+        v.push_back(
+            {"decodedByteLength 1e300 at " + vp, with_json(object, j), "TRL_SCHEMA_VALUE_RANGE"});
+        break;
+      }
+    }
+    struct Bad {
+      const char* text;
+      json value;
+      const char* code;
+    };
+    const std::vector<Bad> bad_ids = {{"1e19", 1e19, "TRL_SCHEMA_VALUE_RANGE"},
+                                      {"1e300", 1e300, "TRL_SCHEMA_VALUE_RANGE"},
+                                      {"2^32", uint64_t{1} << 32, "TRL_SCHEMA_VALUE_RANGE"},
+                                      {"2^64 - 1", ~uint64_t{0}, "TRL_SCHEMA_VALUE_RANGE"},
+                                      {"2^20", 1 << 20, "TRL_SCHEMA_VALUE_RANGE"},
+                                      {"-1", -1, "TRL_SCHEMA_VALUE_RANGE"},
+                                      {"2.5", 2.5, "TRL_SCHEMA_TYPE"}};
+    for (const Field& f : ids) {
+      for (const Bad& b : bad_ids) {
+        json j = glb_json(*f.base);
+        j[json::json_pointer(f.pointer)] = b.value;
+        v.push_back(
+            {std::string("id ") + b.text + " at " + f.pointer, with_json(*f.base, j), b.code});
+      }
+    }
+    const std::vector<Bad> bad_counts = {{"1e19", 1e19, "TRL_SCHEMA_VALUE_RANGE"},
+                                         {"2^64 - 1", ~uint64_t{0}, "TRL_SCHEMA_VALUE_RANGE"},
+                                         {"-1", -1, "TRL_SCHEMA_VALUE_RANGE"},
+                                         {"0.5", 0.5, "TRL_SCHEMA_TYPE"}};
+    for (const Field& f : counts) {
+      for (const Bad& b : bad_counts) {
+        json j = glb_json(*f.base);
+        j[json::json_pointer(f.pointer)] = b.value;
+        v.push_back(
+            {std::string("count ") + b.text + " at " + f.pointer, with_json(*f.base, j), b.code});
+      }
+    }
+  }
+  // --- Unchecked values: lobe weights, the light's default intensity and rotation.
+  {
+    json j = oj;
+    json* weights = nullptr;
+    for (auto& m : j["materials"]) {
+      if (m["extensions"][kExt].contains("lobeWeights")) {
+        weights = &m["extensions"][kExt]["lobeWeights"];
+        break;
+      }
+    }
+    if (weights) {
+      const json saved = *weights;
+      for (const auto& [text, value] : std::vector<std::pair<std::string, double>>{
+               {"1e39 (beyond float32)", 1e39}, {"negative", -0.25}, {"-1e300", -1e300}}) {
+        (*weights)[0][1] = value;
+        v.push_back({"lobe weight " + text, with_json(object, j), "TRL_SCHEMA_VALUE_RANGE"});
+        *weights = saved;
+      }
+      (*weights)[0][2] = "NaN";
+      v.push_back({"lobe weight a string", with_json(object, j), "TRL_SCHEMA_TYPE"});
+    }
+  }
+  edit(
+      "intensity 1e39 (beyond float32)", "TRL_SCHEMA_VALUE_RANGE",
+      [](json& j) { j["extensions"][kExt]["lighting"]["intensity"] = 1e39; }, Severity::kError,
+      light);
+  edit(
+      "negative intensity", "TRL_SCHEMA_VALUE_RANGE",
+      [](json& j) { j["extensions"][kExt]["lighting"]["intensity"] = -1.0; }, Severity::kError,
+      light);
+  edit(
+      "rotationDegrees 1e300", "TRL_SCHEMA_VALUE_RANGE",
+      [](json& j) { j["extensions"][kExt]["lighting"]["rotationDegrees"] = 1e300; },
+      Severity::kError, light);
+  edit(
+      "rotationDegrees 720", "TRL_SCHEMA_VALUE_RANGE",
+      [](json& j) { j["extensions"][kExt]["lighting"]["rotationDegrees"] = 720; }, Severity::kError,
+      light);
+  // --- The resource budget.
+  {
+    // 1.1 GiB decoded from a file of about 100 KiB.
+    v.push_back({"one 16 MiB weight view shared by 70 weight textures",
+                 shared_view_bomb(object, 70), "TRL_LIMIT_DECODED_BYTES"});
+  }
+  {
+    // Budgets lowered below what the valid object needs.
+    format::ResourceBudget small;
+    small.decoded_bytes = 4096;
+    v.push_back({"decoded bytes beyond a budget of 4 KiB",
+                 object,
+                 "TRL_LIMIT_DECODED_BYTES",
+                 Severity::kError,
+                 {},
+                 small});
+    format::ResourceBudget few;
+    few.decompressions = 2;
+    v.push_back({"more decompressions than a budget of 2",
+                 object,
+                 "TRL_LIMIT_DECOMPRESSIONS",
+                 Severity::kError,
+                 {},
+                 few});
+    format::ResourceBudget texels;
+    texels.atlas_texels = 255;
+    v.push_back({"atlas texels beyond a budget of 255",
+                 object,
+                 "TRL_LIMIT_ATLAS_TEXELS",
+                 Severity::kError,
+                 {},
+                 texels});
+  }
+  edit("visibility texture of 16384 x 16384 texels", "TRL_LIMIT_ATLAS_TEXELS", [](json& j) {
+    auto& t = j["extensions"][kExt]["visibility"][0];
+    t["width"] = t["height"] = 16384;
+  });
+  {
+    // A zstd frame that does not declare its content size, in place of the weights' view.
+    json j = oj;
+    json& w = j["extensions"][kExt]["weightTextures"][0];
+    const size_t bytes =
+        w["width"].get<size_t>() * w["height"].get<size_t>() * w["lobeCount"].get<size_t>() * 8;
+    size_t view = 0;
+    const std::vector<uint8_t> frame = zstd_frame_without_size(std::vector<uint8_t>(bytes, 0));
+    std::vector<uint8_t> b = with_appended_view(
+        object, j, frame, {{"compression", "zstd"}, {"decodedByteLength", bytes}}, &view);
+    j["extensions"][kExt]["weightTextures"][0]["bufferView"] = view;
+    v.push_back({"zstd frame without a content size", with_json(b, j), "TRL_COMPRESSION_INVALID"});
+  }
   // --- The data (archive without the lossless stage, views re-signed after the damage).
   auto data = [&](std::string name, std::string code, size_t view,
                   const std::function<void(uint8_t*, size_t)>& change,

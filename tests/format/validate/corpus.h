@@ -3,10 +3,12 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "format/container/diagnostics.h"
+#include "format/container/limits.h"
 #include "tests/format/container/synthetic_archive.h"
 
 namespace trillium::testing {
@@ -17,6 +19,8 @@ struct Variant {
   std::string code;  // a finding that must be reported
   format::Severity severity = format::Severity::kError;
   std::vector<uint8_t> light;  // when set: validated together with this light archive
+  // When set: the validator and the reader run with this resource budget instead of the default.
+  std::optional<format::ResourceBudget> budget;
 };
 
 // Builds the corpus from synthetic archives of the given options (deterministic; the level must

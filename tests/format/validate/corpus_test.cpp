@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <optional>
 
 #include <gtest/gtest.h>
 
@@ -27,9 +28,12 @@ bool has(const std::vector<Finding>& f, const std::string& code, Severity s) {
 }
 
 // What the reader makes of the bytes: true when it reads everything without an error.
-bool reader_accepts(const std::vector<uint8_t>& bytes) {
+bool reader_accepts(const std::vector<uint8_t>& bytes,
+                    const std::optional<format::ResourceBudget>& budget = std::nullopt) {
   try {
-    const format::ArchiveReader r = format::ArchiveReader::from_bytes(bytes);
+    format::ReadOptions options;
+    if (budget) options.budget = *budget;
+    const format::ArchiveReader r = format::ArchiveReader::from_bytes(bytes, "<memory>", options);
     if (r.kind() == format::ArchiveKind::kObject) {
       r.read_object();
     } else {
@@ -48,7 +52,9 @@ TEST(Corpus, EveryDamagedVariantIsReportedWithItsCode) {
   table << "| variant | expected | all codes reported (severity) |\n|---|---|---|\n";
   for (const testing::Variant& v : corpus) {
     Report report;
-    report.files.push_back(validate_bytes(v.bytes, v.name));
+    Options options;
+    if (v.budget) options.budget = *v.budget;
+    report.files.push_back(validate_bytes(v.bytes, v.name, options));
     if (!v.light.empty()) report.files.push_back(validate_bytes(v.light, v.name + " (light)"));
     check_compatibility(report);
     std::vector<Finding> all = report.files[0].findings;
@@ -66,7 +72,7 @@ TEST(Corpus, EveryDamagedVariantIsReportedWithItsCode) {
     std::printf("%-48s -> %s\n", v.name.c_str(), codes.c_str());
     // The reader refuses what has an error, and reads what has none.
     const bool errors = report.files[0].errors > 0;
-    EXPECT_EQ(reader_accepts(v.bytes), !errors) << v.name;
+    EXPECT_EQ(reader_accepts(v.bytes, v.budget), !errors) << v.name;
     EXPECT_EQ(report.exit_status(), errors || report.compatibility_errors ? 1 : 0) << v.name;
   }
 }

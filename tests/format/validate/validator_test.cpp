@@ -116,10 +116,17 @@ TEST(Tool, ExitStatusesAndJson) {
   EXPECT_NE(run_tool("--no-such-flag " + o).first, 0);
   const auto [help_status, help] = run_tool("--help");
   EXPECT_EQ(help_status, 0);
-  for (const char* flag :
-       {"--json", "--strict", "--max-findings", "--progress", "--no-checksums"}) {
+  for (const char* flag : {"--json", "--strict", "--max-findings", "--progress", "--no-checksums",
+                           "--max-decoded-bytes", "--max-decompressions", "--max-atlas-texels"}) {
     EXPECT_NE(help.find(flag), std::string::npos) << flag;
   }
+  // The resource budget: the valid pair is refused under a small budget, with its code.
+  const auto [small_status, small] = run_tool("--json --max-decoded-bytes 1000 " + o);
+  EXPECT_EQ(small_status, 1);
+  EXPECT_NE(small.find("TRL_LIMIT_DECODED_BYTES"), std::string::npos) << small;
+  EXPECT_EQ(run_tool("--max-decompressions 1 " + o).first, 1);
+  EXPECT_EQ(run_tool("--max-atlas-texels 10 " + o).first, 1);
+  EXPECT_EQ(run_tool("--max-decoded-bytes 100000000 " + o).first, 0);
 }
 
 // Every code is sorted, unique and documented in format/spec/README.md.
