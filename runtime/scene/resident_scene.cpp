@@ -73,7 +73,162 @@ struct RhoFunctions {
   std::vector<basis::SparseWaveletsF> items;
 };
 
+// An offset into the packed word (or record) arrays: they are indexed by uint32 in the shaders.
+uint32_t word_offset(size_t at, const char* what) {
+  if (at > UINT32_MAX) {
+    throw SceneError(
+        "TRL_LIMIT_WORD_OFFSET",
+        fmt::format("object archive: {} at word {} is beyond the 32-bit offsets of the "
+                    "packed arrays ({} words)",
+                    what, at, uint64_t{UINT32_MAX} + 1));
+  }
+  return static_cast<uint32_t>(at);
+}
+
+std::string bytes_text(uint64_t b) {
+  return b >= (uint64_t{1} << 20) ? fmt::format("{} bytes ({:.1f} MiB)", b, double(b) / (1 << 20))
+                                  : fmt::format("{} bytes", b);
+}
+
+// Words of the GPU layout of a set of this shape (set_layout_plan.cpp's plan_sparse_set).
+uint64_t planned_set_words(const CoefficientSet& head, const std::vector<BandShape>& shapes) {
+  const uint64_t eb = format::encoding_bytes(head.encoding), items = head.item_count;
+  uint64_t words = (20 * items * eb + 3) / 4;
+  if (format::encoding_has_scales(head.encoding)) words += 2 * items;
+  for (const BandShape& b : shapes) {
+    words +=
+        head.dense ? format::band_node_count(b.depth_begin, b.depth_end) : items + 1 + b.entries;
+    words += (3 * b.entries * eb + 3) / 4;
+  }
+  return words;
+}
+
+// Throws SceneError with the budget's code when the plan exceeds it, naming the parts.
+void check_plan(const MemoryReport& plan, const format::ResourceBudget& budget,
+                uint64_t packed_words, uint64_t atlas_texels) {
+  if (atlas_texels > budget.atlas_texels) {
+    throw SceneError("TRL_LIMIT_ATLAS_TEXELS",
+                     fmt::format("object archive: visibility textures of {} texels, beyond the "
+                                 "budget of {} (4 bytes of item map per texel whatever the "
+                                 "coverage); raise it with SceneOptions::budget.atlas_texels or "
+                                 "--max-atlas-texels",
+                                 atlas_texels, budget.atlas_texels));
+  }
+  auto parts = [&](bool gpu) {
+    std::string out;
+    for (const PartMemory& p : plan.parts) {
+      const uint64_t b = gpu ? p.gpu_bytes : p.cpu_bytes;
+      if (b > 0) out += fmt::format("{}{} {}", out.empty() ? "" : ", ", p.part, bytes_text(b));
+    }
+    return out;
+  };
+  if (plan.total_cpu() > budget.host_bytes) {
+    throw SceneError(
+        "TRL_LIMIT_HOST_BYTES",
+        fmt::format("object archive: the resident scene plans {} of host memory, "
+                    "beyond the budget of {} (by part: {}); raise it with "
+                    "SceneOptions::budget.host_bytes or --max-host-bytes",
+                    bytes_text(plan.total_cpu()), bytes_text(budget.host_bytes), parts(false)));
+  }
+  if (plan.total_gpu() > budget.gpu_bytes) {
+    throw SceneError(
+        "TRL_LIMIT_GPU_BYTES",
+        fmt::format("object archive: the resident scene plans {} of GPU memory, "
+                    "beyond the budget of {} (by part: {}); raise it with "
+                    "SceneOptions::budget.gpu_bytes or --max-gpu-bytes",
+                    bytes_text(plan.total_gpu()), bytes_text(budget.gpu_bytes), parts(true)));
+  }
+  if (packed_words > UINT32_MAX) {
+    throw SceneError("TRL_LIMIT_WORD_OFFSET",
+                     fmt::format("object archive: the packed word array would hold {} words, "
+                                 "beyond its 32-bit offsets",
+                                 packed_words));
+  }
+}
+
+// Words of the packed array (item maps, weights, normal maps, rho nodes and floats).
+uint64_t planned_packed_words(const format::ObjectArchive& object, const SceneOptions& options,
+                              uint64_t* rho_words) {
+  uint64_t words = 0;
+  for (const format::VisibilityTexture& t : object.visibility)
+    words += uint64_t(t.width) * t.height;
+  for (const format::WeightTexture& w : object.weights)
+    words += 2 * uint64_t(w.width) * w.height * w.lobe_count;
+  for (const NormalMapSource& nm : options.normal_maps) {
+    if (nm.image)
+      words += uint64_t(std::max(nm.image->width, 0)) * uint64_t(std::max(nm.image->height, 0));
+  }
+  *rho_words = 0;
+  for (const format::BrdfLobe& lobe : object.lobes) {
+    const CoefficientSet& set = lobe.slices;
+    uint64_t entries = 0;
+    for (const format::CoefficientBand& b : set.bands)
+      entries += b.entry_count(set.item_count, set.level);
+    // Per slice: its node ids, 20 root floats and 3 floats per node; the albedo words are few.
+    *rho_words +=
+        20 * uint64_t(set.item_count) + 4 * entries + 2 * set.item_count + lobe.albedo.size();
+  }
+  return words + *rho_words;
+}
+
+// An on-demand float table (wavelet or paper mode) within the host budget.
+void check_table_budget(const std::string& light, const char* kind, uint64_t bytes,
+                        const format::ResourceBudget& budget) {
+  if (bytes > budget.host_bytes) {
+    throw SceneError("TRL_LIMIT_HOST_BYTES",
+                     fmt::format("{}: the {} table would take {} of host memory, beyond the "
+                                 "budget of {}; raise it with SceneOptions::budget.host_bytes or "
+                                 "--max-host-bytes",
+                                 light, kind, bytes_text(bytes), bytes_text(budget.host_bytes)));
+  }
+}
+
 }  // namespace
+
+MemoryReport planned_memory(const format::ObjectArchive& object,
+                            const std::vector<format::LightArchive>& lights,
+                            const std::vector<std::vector<BandShape>>& shapes,
+                            const SceneOptions& options) {
+  MemoryReport m;
+  auto both = [&](const std::string& part, uint64_t bytes) {
+    m.add_cpu(part, bytes);
+    m.add_gpu(part, bytes);
+  };
+  uint64_t vertices = 0, triangles = 0;
+  for (const format::Primitive& p : object.primitives) {
+    vertices += p.positions.size();
+    triangles += p.indices.size() / 3;
+  }
+  both("geometry", vertices * sizeof(gpu::RenderVertex) + triangles * 16);
+  for (size_t t = 0; t < object.visibility.size(); ++t) {
+    const format::VisibilityTexture& tex = object.visibility[t];
+    const uint64_t map = 4 * uint64_t(tex.width) * tex.height;
+    both("visibility/item-map", map);
+    m.add_cpu("visibility/item-map", map);  // the copy kept beside the packed words
+    if (t < shapes.size())
+      both("visibility/sets", 4 * planned_set_words(tex.coefficients, shapes[t]));
+  }
+  for (const format::WeightTexture& w : object.weights)
+    both("weights", 8 * uint64_t(w.width) * w.height * w.lobe_count);
+  for (const NormalMapSource& nm : options.normal_maps) {
+    if (nm.image)
+      both("normal-maps",
+           4 * uint64_t(std::max(nm.image->width, 0)) * uint64_t(std::max(nm.image->height, 0)));
+  }
+  uint64_t rho_words = 0;
+  planned_packed_words(object, options, &rho_words);
+  both("brdf/slices", 4 * rho_words);
+  m.add_cpu("brdf/slices", 4 * rho_words);  // the decoded functions kept for paper mode
+  for (const format::LightArchive& la : lights) {
+    if (!la.prefiltered) continue;
+    const uint64_t values = la.prefiltered->texel_value_count();
+    // The halves as stored, their float chain and its split for the lookup mode (CPU); the
+    // halves on the GPU.
+    m.add_cpu("lighting/prefiltered", values * (2 + 4 + 4));
+    m.add_gpu("lighting/prefiltered", values * 2);
+  }
+  return m;
+}
 
 std::vector<uint32_t> dilated_item_map(const format::VisibilityTexture& tex, uint32_t* items) {
   const uint32_t w = tex.width, h = tex.height;
@@ -146,6 +301,15 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
     check_basis(what, b);
   }
   if (object.primitives.empty()) throw SceneError("object archive: no primitives");
+  // The budget, from the counts, before the arrays below are allocated.
+  s.budget = options.budget;
+  {
+    uint64_t rho_words = 0, texels = 0;
+    for (const format::VisibilityTexture& t : object.visibility)
+      texels += uint64_t(t.width) * t.height;
+    check_plan(planned_memory(object, lights, shapes, options), options.budget,
+               planned_packed_words(object, options, &rho_words), texels);
+  }
 
   // Geometry.
   std::vector<glm::uvec4> prim_records;
@@ -336,7 +500,7 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
   // Words: item maps, weight textures, normal maps, rho nodes and floats.
   auto& words = s.words;
   for (size_t t = 0; t < s.visibility.size(); ++t) {
-    atlas_records[t].z = static_cast<uint32_t>(words.size());
+    atlas_records[t].z = word_offset(words.size(), "packed words");
     words.insert(words.end(), s.visibility[t].item_map.begin(), s.visibility[t].item_map.end());
   }
   std::vector<glm::uvec4> weight_records;
@@ -349,7 +513,7 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
                       wt.texels.size(), wt.width, wt.height, wt.lobe_count));
     }
     weight_records.push_back(
-        {wt.width, wt.height, wt.lobe_count, static_cast<uint32_t>(words.size())});
+        {wt.width, wt.height, wt.lobe_count, word_offset(words.size(), "packed words")});
     for (size_t i = 0; i < texels * wt.lobe_count; ++i) {
       words.push_back(uint32_t(wt.texels[4 * i]) | (uint32_t(wt.texels[4 * i + 1]) << 16));
       words.push_back(uint32_t(wt.texels[4 * i + 2]) | (uint32_t(wt.texels[4 * i + 3]) << 16));
@@ -369,7 +533,7 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
     }
     const uint32_t index = static_cast<uint32_t>(normal_records.size());
     normal_records.push_back({uint32_t(nm.image->width), uint32_t(nm.image->height),
-                              static_cast<uint32_t>(words.size()), float_bits(nm.scale)});
+                              word_offset(words.size(), "packed words"), float_bits(nm.scale)});
     const image::Image& img = *nm.image;
     for (int y = 0; y < img.height; ++y) {
       for (int x = 0; x < img.width; ++x) {
@@ -386,7 +550,7 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
       if (pr.x == material) pr.w = index;
     }
   }
-  s.words_a = glm::uvec4(static_cast<uint32_t>(words.size()),
+  s.words_a = glm::uvec4(word_offset(words.size(), "packed words"),
                          static_cast<uint32_t>(s.visibility.size()), 0u, 0u);
   std::vector<glm::uvec4> rho_records;
   {
@@ -394,26 +558,26 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
     for (const basis::SparseWaveletsF& f : rho) {
       rho_records.push_back({0u, entry, static_cast<uint32_t>(f.nodes.size()), 0u});
       words.insert(words.end(), f.nodes.begin(), f.nodes.end());
-      entry += static_cast<uint32_t>(f.nodes.size());
+      entry = word_offset(uint64_t{entry} + f.nodes.size(), "rho entries");
     }
     for (size_t i = 0; i < rho.size(); ++i) {
-      rho_records[i].x = static_cast<uint32_t>(words.size());
+      rho_records[i].x = word_offset(words.size(), "packed words");
       for (float r : rho[i].roots) words.push_back(float_bits(r));
-      rho_records[i].w = static_cast<uint32_t>(words.size());
+      rho_records[i].w = word_offset(words.size(), "packed words");
       for (const auto& d : rho[i].details) {
         for (float c : d) words.push_back(float_bits(c));
       }
     }
     for (size_t k = 0; k < s.lobes.size(); ++k) {
       if (s.lobes[k].albedo.empty()) continue;
-      lobe_records[k].z = static_cast<uint32_t>(words.size());
+      lobe_records[k].z = word_offset(words.size(), "packed words");
       for (float e : s.lobes[k].slice_energy) words.push_back(float_bits(e));
       for (float a : s.lobes[k].albedo) words.push_back(float_bits(a));
     }
   }
   // Records, table by table.
   auto append = [&](const std::vector<glm::uvec4>& table) {
-    const uint32_t at = static_cast<uint32_t>(s.records.size());
+    const uint32_t at = word_offset(s.records.size(), "records");
     s.records.insert(s.records.end(), table.begin(), table.end());
     return at;
   };
@@ -529,6 +693,7 @@ const PackedTable& ResidentScene::wavelet_table(int light) const {
   p.level = level;
   p.stride = 60u + 9u * wavelets;
   const uint32_t samples = d.rotations.samples;
+  check_table_budget(d.name, "wavelet", uint64_t{samples} * p.stride * 4, budget);
   p.floats.assign(size_t(samples) * p.stride, 0.0f);
   for (uint32_t item = 0; item < 3u * samples; ++item) {
     const uint32_t sample = item / 3u, c = item % 3u;
@@ -568,6 +733,7 @@ const PackedTable& ResidentScene::paper_table(int light, int p_level) const {
   p.level = p_level;
   p.stride = 3u * leaves;
   const uint32_t samples = d.rotations.samples;
+  check_table_budget(d.name, "paper", uint64_t{samples} * p.stride * 4, budget);
   p.floats.assign(size_t(samples) * p.stride, 0.0f);
   for (uint32_t item = 0; item < 3u * samples; ++item) {
     const std::vector<float> leaf =

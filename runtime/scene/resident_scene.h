@@ -37,6 +37,7 @@
 
 #include "format/basis/sparse_wavelets.h"
 #include "format/container/archive.h"
+#include "format/container/limits.h"
 #include "format/image/image.h"
 #include "runtime/gpu/sparse_set.h"
 #include "runtime/lighting/light_split.h"
@@ -50,6 +51,14 @@ namespace trillium::runtime {
 class SceneError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  // A finding with a code (a limit of the resource budget, format/container/limits.h): the
+  // message ends with " [CODE]", as an archive finding's does.
+  SceneError(std::string code, const std::string& message)
+      : std::runtime_error(message + " [" + code + "]"), code_(std::move(code)) {}
+  const std::string& code() const { return code_; }  // "" for other errors
+
+ private:
+  std::string code_;
 };
 
 // Where visibility bands that are not resident yet come from. Thread-safe: the renderer calls it
@@ -149,6 +158,8 @@ struct ResidentScene {
   std::vector<int> primitive_visibility;  // by primitive
   std::vector<LightData> lights;
   std::shared_ptr<const BandSource> band_source;
+  // What the on-demand tables may add (SceneOptions::budget).
+  format::ResourceBudget budget;
 
   // Makes bands [0, count) of texture t resident on the CPU (fetching from band_source).
   void ensure_bands(size_t texture, int count);
@@ -177,6 +188,11 @@ struct SceneOptions {
   bool ignore_unknown_materials = false;
   // How each prefiltered environment is split for the lookup mode (max_sources 0: no sources).
   lighting::LightSplitOptions light_split;
+  // The resource budget: the archives are read within its decoded-bytes, decompressions and
+  // atlas-texel parts (format::ReadOptions::budget), and the scene's planned host and GPU bytes
+  // are checked against host_bytes and gpu_bytes before anything is allocated
+  // (SceneError with TRL_LIMIT_HOST_BYTES / TRL_LIMIT_GPU_BYTES / TRL_LIMIT_WORD_OFFSET).
+  format::ResourceBudget budget;
 };
 
 // From archives in memory: `object` holds every band it has; those beyond resident_bands
@@ -191,6 +207,16 @@ ResidentScene make_resident_scene(format::ObjectArchive object,
 ResidentScene load_resident_scene(const std::string& object_path,
                                   const std::vector<std::string>& light_paths,
                                   const SceneOptions& options = {}, int resident_bands = 1);
+
+// The host (cpu_bytes) and GPU bytes a resident scene of these archives will hold in the arrays
+// that grow with the archives' counts (geometry, item maps, visibility sets with every band
+// planned, weights, normal maps, BRDF slices, prefiltered environments), computed from the
+// counts alone: what build checks against SceneOptions::budget before it allocates. `shapes`:
+// every band of every visibility texture (the object's visibility sets hold their heads only).
+MemoryReport planned_memory(const format::ObjectArchive& object,
+                            const std::vector<format::LightArchive>& lights,
+                            const std::vector<std::vector<BandShape>>& shapes,
+                            const SceneOptions& options = {});
 
 // The covered-texel rank map of a visibility texture, then dilated (see the header comment):
 // texel -> item. Exposed for tests.

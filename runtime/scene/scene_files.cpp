@@ -34,7 +34,10 @@ class ReaderBandSource final : public BandSource {
 ResidentScene load_resident_scene(const std::string& object_path,
                                   const std::vector<std::string>& light_paths,
                                   const SceneOptions& options, int resident_bands) {
-  auto reader = std::make_shared<format::ArchiveReader>(format::ArchiveReader::open(object_path));
+  format::ReadOptions read_options;
+  read_options.budget = options.budget;
+  auto reader = std::make_shared<format::ArchiveReader>(
+      format::ArchiveReader::open(object_path, read_options));
   if (reader->kind() != format::ArchiveKind::kObject) {
     throw SceneError(
         fmt::format("{}: a light archive where an object archive was expected", object_path));
@@ -64,7 +67,7 @@ ResidentScene load_resident_scene(const std::string& object_path,
   std::vector<format::LightArchive> lights;
   std::vector<std::string> names;
   for (const std::string& p : light_paths) {
-    format::ArchiveReader lr = format::ArchiveReader::open(p);
+    format::ArchiveReader lr = format::ArchiveReader::open(p, read_options);
     if (lr.kind() != format::ArchiveKind::kLight) {
       throw SceneError(fmt::format("{}: an object archive where a light archive was expected", p));
     }

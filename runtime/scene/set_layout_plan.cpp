@@ -83,7 +83,12 @@ gpu::SparseSetLayout plan_sparse_set(const format::CoefficientSet& head,
     r.end = at;
     out.bands.push_back(r);
   }
-  if (at * per_word > 0xfffffff0ull) throw SceneError("coefficient set exceeds 32-bit indexing");
+  if (at * per_word > 0xfffffff0ull) {
+    throw SceneError("TRL_LIMIT_WORD_OFFSET",
+                     fmt::format("coefficient set of {} items: {} words ({} codes a word) exceed "
+                                 "the layout's 32-bit indexing",
+                                 items, at, per_word));
+  }
   out.words.resize(at, 0u);
   return out;
 }

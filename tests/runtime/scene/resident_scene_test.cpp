@@ -9,6 +9,7 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
+#include <fstream>
 
 #include <unistd.h>
 
@@ -23,6 +24,7 @@
 #include "runtime/scene/render_frame.h"
 #include "runtime/scene/resident_scene.h"
 #include "runtime/scene/set_layout_plan.h"
+#include "tests/format/container/synthetic_archive.h"
 #include "tests/runtime/scene/analytic_scene.h"
 
 namespace trillium::runtime {
@@ -256,6 +258,78 @@ TEST(ResidentScene, PaperProjectionsAreCoarsenedLeafMeans) {
   fine.inverse(dense, ref);
   for (size_t t = 0; t < ref.size(); ++t)
     EXPECT_NEAR(leaf[t], ref[t], 1e-6 * std::max(1.0, std::fabs(ref[t])));
+}
+
+// The plan from the counts equals what the built scene holds in the parts it covers, and a
+// budget below it is refused with its code before anything is allocated.
+TEST(ResidentScene, PlannedMemoryIsCheckedAgainstTheBudget) {
+  const testing::AnalyticScene& a = analytic_scene();
+  std::vector<std::vector<BandShape>> shapes;
+  for (const format::VisibilityTexture& v : a.object.visibility)
+    shapes.push_back(band_shapes(v.coefficients));
+  SceneOptions so;
+  so.normal_maps = a.normal_maps;
+  const MemoryReport plan = planned_memory(a.object, a.lights, shapes, so);
+  ResidentScene s = make_resident_scene(a.object, a.lights, so);
+  s.ensure_all_bands();
+  const MemoryReport held = s.cpu_memory();
+  MemoryReport copy = held;
+  EXPECT_EQ(plan.parts.front().part, "geometry");
+  EXPECT_EQ(copy.part("geometry").cpu_bytes, plan.parts.front().cpu_bytes);
+  MemoryReport p = plan;
+  EXPECT_EQ(p.part("visibility/item-map").cpu_bytes, copy.part("visibility/item-map").cpu_bytes);
+  EXPECT_EQ(p.part("weights").cpu_bytes, copy.part("weights").cpu_bytes);
+  EXPECT_EQ(p.part("normal-maps").cpu_bytes, copy.part("normal-maps").cpu_bytes);
+  uint64_t set_words = 0;
+  for (const VisibilityData& v : s.visibility) set_words += v.layout.words.size();
+  EXPECT_EQ(p.part("visibility/sets").cpu_bytes, 4 * set_words);
+  EXPECT_GT(plan.total_cpu(), plan.total_gpu());
+
+  auto expect_code = [&](SceneOptions o, format::ObjectArchive obj, const std::string& code) {
+    try {
+      make_resident_scene(std::move(obj), a.lights, o);
+      ADD_FAILURE() << "no error; expected " << code;
+    } catch (const SceneError& e) {
+      EXPECT_EQ(e.code(), code) << e.what();
+      EXPECT_NE(std::string(e.what()).find("[" + code + "]"), std::string::npos) << e.what();
+    }
+  };
+  SceneOptions tight = so;
+  tight.budget.host_bytes = plan.total_cpu() - 1;
+  expect_code(tight, a.object, "TRL_LIMIT_HOST_BYTES");
+  tight.budget.host_bytes = plan.total_cpu();
+  EXPECT_NO_THROW(make_resident_scene(a.object, a.lights, tight));
+  tight.budget.gpu_bytes = plan.total_gpu() - 1;
+  expect_code(tight, a.object, "TRL_LIMIT_GPU_BYTES");
+  // An atlas of 16384^2 texels whatever its coverage: refused by the texel budget before its
+  // item map (1 GiB) is allocated.
+  format::ObjectArchive huge = a.object;
+  huge.visibility[0].width = huge.visibility[0].height = 16384;
+  expect_code(so, huge, "TRL_LIMIT_ATLAS_TEXELS");
+}
+
+// The player's load path reads integers through the reader's checked path: a primitive's
+// visibility id of 1e19 is refused with the validator's code and pointer.
+TEST(ResidentScene, LoadRefusesAnOutOfRangeIdWithItsCode) {
+  const testing::AnalyticScene& a = analytic_scene();
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) / ("resident-id-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::vector<uint8_t> bytes = format::object_archive_bytes(a.object);
+  nlohmann::json j = testing::glb_json(bytes);
+  j["meshes"][0]["primitives"][0]["extensions"][format::kExtensionName]["visibility"] = 1e19;
+  const std::vector<uint8_t> hostile = testing::with_json(bytes, j);
+  std::ofstream(dir / "object.glb", std::ios::binary)
+      .write(reinterpret_cast<const char*>(hostile.data()), std::streamsize(hostile.size()));
+  format::write_light_archive(dir / "light.glb", a.lights[0]);
+  try {
+    load_resident_scene((dir / "object.glb").string(), {(dir / "light.glb").string()});
+    ADD_FAILURE() << "the archive was loaded";
+  } catch (const format::ArchiveError& e) {
+    EXPECT_EQ(e.code(), "TRL_SCHEMA_VALUE_RANGE") << e.what();
+    EXPECT_EQ(e.finding().pointer, std::string("/meshes/0/primitives/0/extensions/") +
+                                       format::kExtensionName + "/visibility");
+  }
 }
 
 TEST(ResidentScene, RefusesIncompatibleArchives) {
