@@ -81,6 +81,21 @@ void add_flags(CLI::App& app, PlayerArgs& a) {
       ->capture_default_str();
   app.add_option("--quit-after", a.quit_after, "Window: quit after N frames (0: never)")
       ->capture_default_str();
+  app.add_option("--max-decoded-bytes", a.budget.decoded_bytes,
+                 "Resource budget: decoded bytes of every bufferView reference of an archive")
+      ->capture_default_str();
+  app.add_option("--max-decompressions", a.budget.decompressions,
+                 "Resource budget: references to compressed bufferViews of an archive")
+      ->capture_default_str();
+  app.add_option("--max-atlas-texels", a.budget.atlas_texels,
+                 "Resource budget: texels of the object's visibility textures")
+      ->capture_default_str();
+  app.add_option("--max-host-bytes", a.budget.host_bytes,
+                 "Resource budget: host bytes the resident scene plans")
+      ->capture_default_str();
+  app.add_option("--max-gpu-bytes", a.budget.gpu_bytes,
+                 "Resource budget: GPU bytes the resident scene plans")
+      ->capture_default_str();
 }
 
 runtime::CameraSpec parse_camera(const std::string& text) {
@@ -243,6 +258,7 @@ ResolvedSettings resolve_settings(const PlayerArgs& a) {
   o.intensity = intensity.value_or(NAN);
   for (const std::string& spec : a.normal_maps)
     s.scene_options.normal_maps.push_back(parse_normal_map(spec));
+  s.scene_options.budget = a.budget;
   return s;
 }
 

@@ -31,6 +31,7 @@ struct PlayerArgs {
       resident_bands = 1;
   bool no_normal_maps = false, no_stream = false, json = false, quiet = false;
   bool cpu = false;  // headless on the CPU evaluator (runtime/cpu), timed by wall clock
+  format::ResourceBudget budget;  // --max-* (format/container/limits.h)
   std::string out;
   std::vector<std::string> normal_maps;  // MATERIAL=FILE[:SCALE]
   // Window only.

@@ -3,7 +3,7 @@
 find_program(TRILLIUM_XVFB_RUN xvfb-run)
 trillium_test(player_tests
   SOURCES player_test.cpp
-  LINKS trillium::image trillium::runtime_cpu nlohmann_json::nlohmann_json
+  LINKS trillium::image trillium::runtime_cpu nlohmann_json::nlohmann_json trillium_test_archives
   LABELS samples player)
 add_dependencies(player_tests trillium_player trillium_write_test_archives)
 target_compile_definitions(player_tests PRIVATE

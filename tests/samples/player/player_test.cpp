@@ -14,7 +14,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -25,6 +28,7 @@
 #include "format/image/image.h"
 #include "runtime/cpu/evaluator.h"
 #include "runtime/scene/resident_scene.h"
+#include "tests/format/container/synthetic_archive.h"
 #include "tests/support/run_command.h"
 
 namespace trillium {
@@ -193,6 +197,40 @@ TEST(PlayerHeadless, BadInputExitsNonZeroNamingTheProblem) {
   EXPECT_NE(r.out.find("/nonexistent/object.glb"), std::string::npos) << r.out;
   r = run(base + "--out image.bmp");
   EXPECT_NE(r.out.find(".png or .exr"), std::string::npos) << r.out;
+}
+
+// Hostile archives on the player's load path: a malformed id and a resource budget are refused
+// with the validator's codes (exit 1), before anything is rendered.
+TEST(PlayerHeadless, HostileArchivesAndBudgetsExitOneWithTheirCode) {
+  std::ifstream in(obj(), std::ios::binary);
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+  nlohmann::json j = trillium::testing::glb_json(bytes);
+  j["meshes"][0]["primitives"][0]["extensions"]["TRILLIUM_prt_relighting"]["visibility"] = 1e19;
+  const fs::path hostile = data_dir() / "visibility-1e19.glb";
+  {
+    const std::vector<uint8_t> out = trillium::testing::with_json(bytes, j);
+    std::ofstream f(hostile, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(out.data()), static_cast<std::streamsize>(out.size()));
+  }
+  const std::string tail = " --light " + light() + " --headless --cpu --size 16x16 -q";
+  CommandResult r = run(player() + " " + hostile.string() + tail);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("TRL_SCHEMA_VALUE_RANGE"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("/visibility"), std::string::npos) << r.out;
+  for (const auto& [flag, code] : std::vector<std::pair<std::string, std::string>>{
+           {"--max-decoded-bytes 1000", "TRL_LIMIT_DECODED_BYTES"},
+           {"--max-decompressions 1", "TRL_LIMIT_DECOMPRESSIONS"},
+           {"--max-atlas-texels 10", "TRL_LIMIT_ATLAS_TEXELS"},
+           {"--max-host-bytes 1000", "TRL_LIMIT_HOST_BYTES"},
+           {"--max-gpu-bytes 1000", "TRL_LIMIT_GPU_BYTES"}}) {
+    r = run(player() + " " + obj() + tail + " " + flag);
+    EXPECT_EQ(r.status, 1) << flag;
+    EXPECT_NE(r.out.find(code), std::string::npos) << flag << ": " << r.out;
+  }
+  // The default budget holds the test archives.
+  r = run(player() + " " + obj() + tail + " --out " + (data_dir() / "budget.exr").string());
+  EXPECT_EQ(r.status, 0) << r.out;
 }
 
 TEST(PlayerWindow, RendersUnderXvfbAndTakesAScreenshot) {
