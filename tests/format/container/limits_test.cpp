@@ -2,8 +2,11 @@
 // while the reader and validator allocate little. The test replaces the global operator new to
 // measure the peak heap use of each validation.
 #include <atomic>
+#include <cctype>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <new>
 
 #include <gtest/gtest.h>
@@ -160,7 +163,17 @@ std::vector<Hostile> hostile_files() {
 
 TEST(Limits, HostileSizesAreRefusedBeforeAllocation) {
   (void)BasisId::current(3);  // the shared basis cache is not the file's doing
+  // The files are kept in <build>/tests/hostile/ to measure the tools on them (format/spec).
+  const std::filesystem::path dir =
+      std::filesystem::path(TRILLIUM_BINARY_DIR) / "tests" / "hostile";
+  std::filesystem::create_directories(dir);
   for (const Hostile& h : hostile_files()) {
+    std::string file = h.name;
+    for (char& c : file) {
+      if (!std::isalnum(static_cast<unsigned char>(c))) c = '-';
+    }
+    std::ofstream(dir / (file + ".glb"), std::ios::binary)
+        .write(reinterpret_cast<const char*>(h.bytes.data()), std::streamsize(h.bytes.size()));
     const int64_t base = g_current.load();
     g_peak = base;
     const validate::FileReport r = validate::validate_bytes(h.bytes, h.name);
