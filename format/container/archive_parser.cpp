@@ -1181,8 +1181,13 @@ void ArchiveParser::cross_check(Diagnostics& diag) {
       read_id(f, v, "coefficients", info.pointer, true, &info.set);
       check_view_ref(info.coverage, (uint64_t{info.width} * info.height + 7) / 8,
                      info.pointer + "/coverage", "coverage", diag);
-      if (!set_ref(info.set, info.pointer + "/coefficients", SetOwner::kVisibility, i))
+      if (!set_ref(info.set, info.pointer + "/coefficients", SetOwner::kVisibility, i)) {
         info.set = -1;
+      } else if (p_.sets[info.set].item_count == 0) {
+        diag.report("TRL_STRUCTURE", info.pointer + "/coefficients",
+                    "the visibility texture covers no texel (coefficient set " +
+                        std::to_string(info.set) + " has no item): nothing could be shaded");
+      }
       p_.visibility.push_back(std::move(info));
     }
   }
@@ -1261,6 +1266,17 @@ void ArchiveParser::cross_check(Diagnostics& diag) {
         L.table.dims.push_back(static_cast<uint32_t>(d));
       }
       read_id(f, *t, "coefficients", lptr + "/rotationTable", true, &L.table_set);
+      const std::vector<uint32_t>& d = L.table.dims;
+      const bool euler = L.table.grid == "euler-zyz";
+      if (euler ? (d.size() == 3 && (d[0] < 1 || d[1] < limits::kMinEulerBetaNodes || d[2] < 1))
+                : (d.size() == 2 && (d[0] > limits::kMaxHopfDepth || d[1] < 1))) {
+        diag.report("TRL_STRUCTURE", lptr + "/rotationTable/dims",
+                    std::string("the rotation grid's dims are outside what a runtime builds: ") +
+                        (euler ? "euler-zyz needs [>= 1, >= " +
+                                     std::to_string(limits::kMinEulerBetaNodes) + ", >= 1]"
+                               : "hopf-icosa needs [0.." + std::to_string(limits::kMaxHopfDepth) +
+                                     ", >= 1]"));
+      }
       const uint64_t samples = L.table.sample_count();
       if (samples == 0 || samples > limits::kMaxRotationSamples) {
         diag.report("TRL_LIMIT", lptr + "/rotationTable/dims",
@@ -1302,9 +1318,13 @@ void ArchiveParser::cross_check(Diagnostics& diag) {
                         " is not a finite positive float32 (radiance = texel * scale)");
         L.prefiltered.scale = 1.0f;
       }
-      const uint32_t full =
-          static_cast<uint32_t>(std::floor(std::log2(L.prefiltered.base_size))) + 1;
-      if (L.prefiltered.mip_count > full) {
+      const uint32_t base = L.prefiltered.base_size;
+      const uint32_t full = static_cast<uint32_t>(std::floor(std::log2(base))) + 1;
+      if (base == 0 || (base & (base - 1)) != 0) {
+        diag.report("TRL_STRUCTURE", lptr + "/prefiltered/baseSize",
+                    "baseSize " + std::to_string(base) +
+                        " is not a power of two (the octahedral mip chain halves it exactly)");
+      } else if (L.prefiltered.mip_count > full) {
         diag.report("TRL_STRUCTURE", lptr + "/prefiltered/mipCount",
                     std::to_string(L.prefiltered.mip_count) + " mips for a base of " +
                         std::to_string(L.prefiltered.base_size) + " (at most " +
@@ -1346,6 +1366,18 @@ void ArchiveParser::cross_check(Diagnostics& diag) {
             "TRL_REFERENCE", json_pointer(eptr + "/lobes", k),
             "lobe " + std::to_string(mat.lobes[k]) + " of " + std::to_string(p_.lobes.size()));
       }
+    }
+    uint64_t streams = 0;  // lobe slices blended per pixel
+    for (int k : mat.lobes) {
+      if (k >= 0 && static_cast<size_t>(k) < p_.lobes.size())
+        streams += p_.lobes[k].lobe.views.kind == "constant" ? 1 : 4;
+    }
+    if (streams > limits::kMaxRhoStreams) {
+      diag.report("TRL_LIMIT", eptr + "/lobes",
+                  "the material blends " + std::to_string(streams) +
+                      " lobe slices per pixel (1 per constant lobe, 4 per view-grid lobe); the "
+                      "cap is " +
+                      std::to_string(limits::kMaxRhoStreams));
     }
     if (mat.weight_texture >= 0) {
       if (static_cast<size_t>(mat.weight_texture) >= p_.weights.size()) {

@@ -49,6 +49,13 @@ inline constexpr uint64_t kMaxBandEntries = 0xffffffffull;
 inline constexpr uint32_t kMaxViewResolution = 256;
 // Rotation samples of a rotation table.
 inline constexpr uint64_t kMaxRotationSamples = 1u << 22;
+// Rotation grids the runtime builds (format/conventions/rotation_grid.h): hopf-icosa axes of
+// geodesic depth 0..kMaxHopfDepth; euler-zyz with at least 2 beta nodes (they span [0, pi]).
+inline constexpr uint32_t kMaxHopfDepth = 6;
+inline constexpr uint32_t kMinEulerBetaNodes = 2;
+// Lobe slices a material blends per pixel (1 per constant lobe, 4 per view-grid lobe): the
+// runtime's TRILLIUM_MAX_RHO_STREAMS (shaders/render/render_layout.h).
+inline constexpr uint32_t kMaxRhoStreams = 40;
 // Mip levels of a prefiltered environment.
 inline constexpr uint32_t kMaxMipCount = 15;
 

@@ -10,6 +10,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "format/basis/geodesic_tree.h"
+#include "format/container/limits.h"
 #include "format/conventions/local_frame.h"
 
 namespace trillium::conventions {
@@ -57,7 +58,7 @@ double rotation_angle_between(const glm::dmat3& a, const glm::dmat3& b) {
 }
 
 RotationGrid RotationGrid::euler(uint32_t na, uint32_t nb, uint32_t ng) {
-  if (na < 1 || nb < 2 || ng < 1)
+  if (na < 1 || nb < format::limits::kMinEulerBetaNodes || ng < 1)
     throw std::invalid_argument("euler-zyz grid needs dims >= {1, 2, 1}");
   RotationGrid g;
   g.kind_ = Kind::kEulerZyz;
@@ -66,7 +67,7 @@ RotationGrid RotationGrid::euler(uint32_t na, uint32_t nb, uint32_t ng) {
 }
 
 RotationGrid RotationGrid::hopf(int depth, uint32_t twists) {
-  if (depth < 0 || depth > 6 || twists < 1) {
+  if (depth < 0 || depth > static_cast<int>(format::limits::kMaxHopfDepth) || twists < 1) {
     throw std::invalid_argument("hopf-icosa grid needs depth 0..6 and >= 1 twist");
   }
   RotationGrid g;

@@ -13,6 +13,7 @@
 #include "format/basis/haar_basis.h"
 #include "format/basis/tree_shape.h"
 #include "format/container/half_float.h"
+#include "format/container/limits.h"
 #include "format/conventions/octahedral_map.h"
 #include "runtime/scene/level_maps.h"
 #include "runtime/scene/scene_build.h"
@@ -20,6 +21,9 @@
 
 namespace trillium::runtime {
 namespace {
+
+static_assert(TRILLIUM_MAX_RHO_STREAMS == format::limits::kMaxRhoStreams,
+              "the validator's cap of lobe slices per material is the renderer's");
 
 using format::CoefficientSet;
 

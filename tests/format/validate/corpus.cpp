@@ -417,6 +417,41 @@ std::vector<Variant> damaged_corpus(const SyntheticOptions& base) {
       "rotationDegrees 720", "TRL_SCHEMA_VALUE_RANGE",
       [](json& j) { j["extensions"][kExt]["lighting"]["rotationDegrees"] = 720; }, Severity::kError,
       light);
+  // --- What the player refuses, the validator reports (one definition of a valid archive).
+  edit(
+      "Hopf rotation grid of depth 7", "TRL_STRUCTURE",
+      [](json& j) { j["extensions"][kExt]["lighting"]["rotationTable"]["dims"][0] = 7; },
+      Severity::kError, light);
+  edit(
+      "Euler rotation grid with one beta node", "TRL_STRUCTURE",
+      [](json& j) {
+        auto& t = j["extensions"][kExt]["lighting"]["rotationTable"];
+        t["grid"] = "euler-zyz";
+        t["dims"] = {4, 1, 4};
+      },
+      Severity::kError, light);
+  edit(
+      "prefiltered baseSize not a power of two", "TRL_STRUCTURE",
+      [](json& j) {
+        auto& e = j["extensions"][kExt]["lighting"]["prefiltered"];
+        e["baseSize"] = e["baseSize"].get<int>() - 1;
+      },
+      Severity::kError, light);
+  edit("visibility texture covering no texel", "TRL_STRUCTURE", [](json& j) {
+    j["extensions"][kExt]["coefficientSets"]
+     [j["extensions"][kExt]["visibility"][0]["coefficients"].get<size_t>()]["itemCount"] = 0;
+  });
+  edit("material blending 44 lobe slices", "TRL_LIMIT", [](json& j) {
+    // Lobe 1 has a view grid (4 slices blended per pixel): 11 of it make 44 > 40.
+    auto& m = j["materials"][0]["extensions"][kExt];
+    m["lobes"] = json::array();
+    m["lobeWeights"] = json::array();
+    for (int k = 0; k < 11; ++k) {
+      m["lobes"].push_back(1);
+      m["lobeWeights"].push_back({0.1, 0.1, 0.1});
+    }
+    m.erase("weightTexture");
+  });
   // --- The resource budget.
   {
     // 1.1 GiB decoded from a file of about 100 KiB.

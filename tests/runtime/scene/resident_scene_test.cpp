@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <deque>
 #include <filesystem>
@@ -19,12 +20,14 @@
 #include "format/basis/haar_basis.h"
 #include "format/basis/projection.h"
 #include "format/container/archive_io.h"
+#include "format/validate/validator.h"
 #include "runtime/gpu/sparse_set.h"
 #include "runtime/scene/level_maps.h"
 #include "runtime/scene/render_frame.h"
 #include "runtime/scene/resident_scene.h"
 #include "runtime/scene/set_layout_plan.h"
 #include "tests/format/container/synthetic_archive.h"
+#include "tests/format/validate/corpus.h"
 #include "tests/runtime/scene/analytic_scene.h"
 
 namespace trillium::runtime {
@@ -330,6 +333,53 @@ TEST(ResidentScene, LoadRefusesAnOutOfRangeIdWithItsCode) {
     EXPECT_EQ(e.finding().pointer, std::string("/meshes/0/primitives/0/extensions/") +
                                        format::kExtensionName + "/visibility");
   }
+}
+
+// One definition of a valid archive, over the whole damaged corpus: what the validator passes
+// (no error in the file, its partner or the pair) the runtime builds into a resident scene with
+// every band; what it refuses, the reader or the runtime refuses too, with a code or a message.
+TEST(ResidentScene, BuildsExactlyTheCorpusArchivesTheValidatorPasses) {
+  const std::vector<testing::Variant> corpus = testing::damaged_corpus();
+  const std::vector<uint8_t> object = format::object_archive_bytes(testing::synthetic_object());
+  const std::vector<uint8_t> light = format::light_archive_bytes(testing::synthetic_light());
+  size_t built = 0, refused = 0;
+  for (const testing::Variant& v : corpus) {
+    validate::Options options;
+    SceneOptions so;
+    if (v.budget) options.budget = so.budget = *v.budget;
+    validate::Report report;
+    report.files.push_back(validate::validate_bytes(v.bytes, v.name, options));
+    const bool is_light = report.files[0].kind == format::ArchiveKind::kLight;
+    const std::vector<uint8_t>& obj_bytes = is_light ? object : v.bytes;
+    const std::vector<uint8_t>& light_bytes = is_light          ? v.bytes
+                                              : v.light.empty() ? light
+                                                                : v.light;
+    report.files.push_back(
+        validate::validate_bytes(is_light ? object : light_bytes, v.name + " (partner)", options));
+    validate::check_compatibility(report);
+    const bool valid = report.exit_status() == 0;
+    format::ReadOptions ro;
+    ro.budget = so.budget;
+    try {
+      const format::ArchiveReader o = format::ArchiveReader::from_bytes(obj_bytes, v.name, ro);
+      const format::ArchiveReader l = format::ArchiveReader::from_bytes(light_bytes, v.name, ro);
+      ResidentScene s = make_resident_scene(o.read_object(), {l.read_light()}, so);
+      s.ensure_all_bands();
+      EXPECT_TRUE(valid) << v.name << ": the runtime built what the validator refuses\n"
+                         << validate::report_text(report);
+      ++built;
+    } catch (const format::ArchiveError& e) {
+      EXPECT_FALSE(valid) << v.name << ": the reader refused a valid archive: " << e.what();
+      ++refused;
+    } catch (const SceneError& e) {
+      EXPECT_FALSE(valid) << v.name << ": the runtime refused a valid archive: " << e.what();
+      ++refused;
+    }
+  }
+  EXPECT_GE(built, 8u);
+  EXPECT_GE(refused, 100u);
+  std::printf("%zu corpus archives built, %zu refused by the reader or the runtime\n", built,
+              refused);
 }
 
 TEST(ResidentScene, RefusesIncompatibleArchives) {
