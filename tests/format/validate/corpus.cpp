@@ -4,6 +4,8 @@
 #include <cstring>
 #include <functional>
 
+#include <sys/wait.h>
+
 #include <zstd.h>
 
 #include "format/container/archive_io.h"
@@ -65,6 +67,34 @@ size_t band_view(const json& j, size_t set, size_t band, const char* key) {
 }
 
 }  // namespace
+
+std::string budget_flags(const Variant& v, bool runtime) {
+  if (!v.budget) return "";
+  const format::ResourceBudget& b = *v.budget;
+  std::string f = " --max-decoded-bytes " + std::to_string(b.decoded_bytes) +
+                  " --max-decompressions " + std::to_string(b.decompressions) +
+                  " --max-atlas-texels " + std::to_string(b.atlas_texels);
+  if (runtime) {
+    f += " --max-host-bytes " + std::to_string(b.host_bytes) + " --max-gpu-bytes " +
+         std::to_string(b.gpu_bytes);
+  }
+  return f;
+}
+
+LimitedRun run_limited(const std::string& command, uint64_t address_space, int seconds) {
+  const std::string cmd = "/bin/sh -c 'ulimit -v " + std::to_string(address_space / 1024) +
+                          " && exec timeout -s KILL " + std::to_string(seconds) + " " + command +
+                          "' 2>&1";
+  LimitedRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n = 0;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int s = pclose(p);
+  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  return r;
+}
 
 std::vector<Variant> truncations(size_t count) {
   const std::vector<uint8_t> valid = format::object_archive_bytes(synthetic_object());

@@ -5,8 +5,11 @@
 #include "tests/format/validate/corpus.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <optional>
+
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -75,6 +78,35 @@ TEST(Corpus, EveryDamagedVariantIsReportedWithItsCode) {
     EXPECT_EQ(reader_accepts(v.bytes, v.budget), !errors) << v.name;
     EXPECT_EQ(report.exit_status(), errors || report.compatibility_errors ? 1 : 0) << v.name;
   }
+}
+
+// Memory stays bounded when measured: trillium-validate on every corpus file under a hard
+// address-space limit of 2 GiB ends within 30 s with the exit status of the in-process report
+// (0 valid, 1 invalid) and, when invalid, names the expected code: no crash, hang or OOM kill.
+TEST(Corpus, TheValidatorToolEndsUnderA2GiBAddressSpaceLimit) {
+  const std::vector<testing::Variant> corpus = testing::damaged_corpus();
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) / ("corpus-rlimit-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  size_t n = 0;
+  for (const testing::Variant& v : corpus) {
+    const std::filesystem::path file = dir / (std::to_string(n++) + ".glb");
+    std::ofstream(file, std::ios::binary)
+        .write(reinterpret_cast<const char*>(v.bytes.data()), std::streamsize(v.bytes.size()));
+    Options options;
+    if (v.budget) options.budget = *v.budget;
+    const FileReport report = validate_bytes(v.bytes, v.name, options);
+    const int expected = report.errors > 0 ? 1 : 0;
+    const testing::LimitedRun r = testing::run_limited(
+        std::string(TRILLIUM_VALIDATE_TOOL) + testing::budget_flags(v, false) + " " + file.string(),
+        uint64_t{2} << 30, 30);
+    EXPECT_EQ(r.status, expected) << v.name << " (124: past 30 s, -1: killed)\n" << r.out;
+    if (expected == 1 && v.severity == Severity::kError) {
+      EXPECT_NE(r.out.find(v.code), std::string::npos) << v.name << "\n" << r.out;
+    }
+  }
+  std::filesystem::remove_all(dir);
+  EXPECT_GT(n, 200u);
 }
 
 TEST(Corpus, TruncationAtManyOffsetsIsAlwaysReported) {

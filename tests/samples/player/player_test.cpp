@@ -25,10 +25,13 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "format/container/archive_io.h"
 #include "format/image/image.h"
+#include "format/validate/validator.h"
 #include "runtime/cpu/evaluator.h"
 #include "runtime/scene/resident_scene.h"
 #include "tests/format/container/synthetic_archive.h"
+#include "tests/format/validate/corpus.h"
 #include "tests/support/run_command.h"
 
 namespace trillium {
@@ -231,6 +234,68 @@ TEST(PlayerHeadless, HostileArchivesAndBudgetsExitOneWithTheirCode) {
   // The default budget holds the test archives.
   r = run(player() + " " + obj() + tail + " --out " + (data_dir() / "budget.exr").string());
   EXPECT_EQ(r.status, 0) << r.out;
+}
+
+// Memory stays bounded when measured, and the player agrees with the validator: on every corpus
+// file (with its partner archive) under a hard address-space limit of 2 GiB, the headless player
+// renders a 16 x 16 CPU frame of what the validator passes (exit 0) and exits 1 naming one of
+// the validator's codes for what it refuses, within 30 s: no crash, hang or OOM kill.
+TEST(PlayerHeadless, EveryCorpusFileEndsUnderA2GiBAddressSpaceLimit) {
+  const std::vector<trillium::testing::Variant> corpus = trillium::testing::damaged_corpus();
+  const std::vector<uint8_t> object =
+      format::object_archive_bytes(trillium::testing::synthetic_object());
+  const std::vector<uint8_t> light =
+      format::light_archive_bytes(trillium::testing::synthetic_light());
+  const fs::path dir = data_dir() / "corpus";
+  fs::create_directories(dir);
+  auto save = [](const fs::path& p, const std::vector<uint8_t>& b) {
+    std::ofstream(p, std::ios::binary)
+        .write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
+  };
+  save(dir / "object.glb", object);
+  save(dir / "light.glb", light);
+  size_t n = 0, rendered = 0;
+  for (const trillium::testing::Variant& v : corpus) {
+    validate::Options options;
+    if (v.budget) options.budget = *v.budget;
+    validate::Report report;
+    report.files.push_back(validate::validate_bytes(v.bytes, v.name, options));
+    const bool is_light = report.files[0].kind == format::ArchiveKind::kLight;
+    const fs::path file = dir / (std::to_string(n++) + ".glb");
+    save(file, v.bytes);
+    fs::path partner = dir / (is_light ? "object.glb" : "light.glb");
+    if (!is_light && !v.light.empty()) {
+      partner = dir / (std::to_string(n - 1) + "-light.glb");
+      save(partner, v.light);
+    }
+    report.files.push_back(validate::validate_file(partner, options, 1));
+    validate::check_compatibility(report);
+    const int expected = report.exit_status() == 0 ? 0 : 1;
+    const std::string o = is_light ? partner.string() : file.string();
+    const std::string l = is_light ? file.string() : partner.string();
+    const trillium::testing::LimitedRun r = trillium::testing::run_limited(
+        player() + " " + o + " --light " + l + " --headless --cpu --size 16x16 -q" +
+            trillium::testing::budget_flags(v, true),
+        uint64_t{2} << 30, 30);
+    EXPECT_EQ(r.status, expected) << v.name << " (124: past 30 s, -1: killed)\n" << r.out;
+    if (expected == 1) {
+      // The player stops at its first error: it must be one the validator reports.
+      bool named = false;
+      for (const validate::FileReport& f : report.files) {
+        for (const format::Finding& x : f.findings) {
+          named |= x.severity == format::Severity::kError &&
+                   r.out.find("[" + x.code + "]") != std::string::npos;
+        }
+      }
+      for (const format::Finding& x : report.compatibility) {
+        named |= x.severity == format::Severity::kError;  // the runtime words these itself
+      }
+      EXPECT_TRUE(named) << v.name << ": not a code of the validator's report\n" << r.out;
+    }
+    rendered += r.status == 0;
+  }
+  EXPECT_GT(n, 200u);
+  EXPECT_GE(rendered, 8u);
 }
 
 TEST(PlayerWindow, RendersUnderXvfbAndTakesAScreenshot) {
