@@ -195,6 +195,29 @@ std::optional<std::vector<uint8_t>> ArchiveParser::view_bytes(int64_t view,
   return decoded;
 }
 
+bool ArchiveParser::verify_view_checksum(int64_t view, const std::string& pointer,
+                                         Diagnostics& diag) const {
+  if (view < 0 || static_cast<uint64_t>(view) >= p_.views.size()) return false;
+  const BufferViewInfo& v = p_.views[view];
+  if (!v.usable || !v.has_checksum) return false;
+  // Within the BIN chunk: bounded by the file's size.
+  std::vector<uint8_t> stored(static_cast<size_t>(v.length));
+  if (!source_->read(v.offset, stored)) {
+    diag.report("TRL_IO_ERROR", pointer, "cannot read bufferView " + std::to_string(view),
+                v.offset);
+    return false;
+  }
+  const uint64_t actual = checksum_xxh3(stored);
+  if (actual != v.checksum) {
+    diag.report("TRL_CHECKSUM_MISMATCH", pointer,
+                "bytes of bufferView " + std::to_string(view) + " hash to " + checksum_hex(actual) +
+                    ", the file says " + checksum_hex(v.checksum),
+                v.offset);
+    return false;
+  }
+  return true;
+}
+
 bool ArchiveParser::load_primitive(size_t index, Primitive* out, Diagnostics& diag) const {
   const PrimitiveInfo& info = p_.primitives.at(index);
   if (!info.usable) return false;

@@ -160,6 +160,10 @@ class ArchiveParser {
                                                  Diagnostics& diag,
                                                  bool always_verify = false) const;
 
+  // Only the checksum of a view's stored bytes (nothing is decompressed): for views nothing
+  // refers to, whose decoded bytes no reader uses and no budget counts.
+  bool verify_view_checksum(int64_t view, const std::string& pointer, Diagnostics& diag) const;
+
   bool load_primitive(size_t index, Primitive* out, Diagnostics& diag) const;
   bool load_visibility_coverage(size_t index, VisibilityTexture* out, Diagnostics& diag) const;
   bool load_weights(size_t index, WeightTexture* out, Diagnostics& diag) const;

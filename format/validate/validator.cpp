@@ -164,12 +164,14 @@ FileReport run(std::shared_ptr<format::ByteSource> source, const std::string& na
       if (options.progress) options.progress(file_index, done, total);
     });
     // Checksums of bufferViews nothing refers to (the others were verified as they were read).
+    // Their stored bytes only: decompressing them would decode bytes no reader uses and the
+    // resource budget does not count (up to 4096x each).
     const std::vector<int64_t> used = detail::referenced_views(p);
     const std::set<int64_t> referenced(used.begin(), used.end());
     for (size_t v = 0; v < p.views.size(); ++v) {
       if (!referenced.count(static_cast<int64_t>(v)) && p.views[v].has_checksum) {
-        parser.view_bytes(static_cast<int64_t>(v), format::json_pointer("/bufferViews", v),
-                          std::nullopt, diag);
+        parser.verify_view_checksum(static_cast<int64_t>(v),
+                                    format::json_pointer("/bufferViews", v), diag);
       }
     }
     check_padding(parser, diag);

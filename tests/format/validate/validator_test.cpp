@@ -30,6 +30,31 @@ TEST(Validator, ValidArchivesHaveNoFindings) {
   }
 }
 
+// A bufferView nothing refers to is checked by its checksum alone: never decompressed, so its
+// decodedByteLength (within the ratio cap) costs nothing; a wrong checksum is still an error.
+TEST(Validator, UnreferencedViewsAreCheckedButNotDecoded) {
+  const std::vector<uint8_t> object = format::object_archive_bytes(testing::synthetic_object());
+  nlohmann::json j = testing::glb_json(object);
+  // 64 KiB of garbage that claims to be a zstd frame of 256 MiB: decoding it would fail (and
+  // a real frame of that size would allocate its 256 MiB).
+  std::vector<uint8_t> garbage(65536);
+  for (size_t i = 0; i < garbage.size(); ++i) garbage[i] = static_cast<uint8_t>(i * 131 + 7);
+  size_t view = 0;
+  const std::vector<uint8_t> unused = testing::with_appended_view(
+      object, j, garbage, {{"compression", "zstd"}, {"decodedByteLength", 256u << 20}}, &view);
+  const FileReport r = validate_bytes(unused, "unused view");
+  EXPECT_EQ(r.errors, 0u);
+  for (const format::Finding& f : r.findings) EXPECT_NE(f.code, "TRL_COMPRESSION_INVALID");
+  j["bufferViews"][view]["extensions"][format::kExtensionName]["checksum"] = "0123456789abcdef";
+  const FileReport bad = validate_bytes(testing::with_json(unused, j), "unused view, bad checksum");
+  bool mismatch = false;
+  for (const format::Finding& f : bad.findings) {
+    mismatch |=
+        f.code == "TRL_CHECKSUM_MISMATCH" && f.pointer == "/bufferViews/" + std::to_string(view);
+  }
+  EXPECT_TRUE(mismatch);
+}
+
 TEST(Validator, StrictTurnsWarningsIntoErrors) {
   const std::vector<uint8_t> bytes = format::object_archive_bytes(testing::synthetic_object());
   nlohmann::json j = testing::glb_json(bytes);
