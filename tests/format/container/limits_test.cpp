@@ -2,8 +2,11 @@
 // while the reader and validator allocate little. The test replaces the global operator new to
 // measure the peak heap use of each validation.
 #include <atomic>
+#include <cctype>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <new>
 
 #include <gtest/gtest.h>
@@ -144,6 +147,13 @@ std::vector<Hostile> hostile_files() {
     auto& v = j["extensions"][ext]["visibility"][0];
     v["width"] = v["height"] = 16384;
   });
+  // Decoded bytes summed over references: 70 weight textures share one 16 MiB view (1.1 GiB).
+  h.push_back({"16 MiB view shared by 70 references", testing::shared_view_bomb(valid, 70),
+               "TRL_LIMIT_DECODED_BYTES"});
+  edit("visibility 16384^2 texels, tiny coverage", "TRL_LIMIT_ATLAS_TEXELS", [&](json& j) {
+    auto& v = j["extensions"][ext]["visibility"][0];
+    v["width"] = v["height"] = 16384;
+  });
   edit("70000 coefficient sets", "TRL_SCHEMA_ARRAY_LENGTH", [&](json& j) {
     json& sets = j["extensions"][ext]["coefficientSets"];
     for (int i = 0; i < 70000; ++i) sets.push_back(i);
@@ -153,7 +163,17 @@ std::vector<Hostile> hostile_files() {
 
 TEST(Limits, HostileSizesAreRefusedBeforeAllocation) {
   (void)BasisId::current(3);  // the shared basis cache is not the file's doing
+  // The files are kept in <build>/tests/hostile/ to measure the tools on them (format/spec).
+  const std::filesystem::path dir =
+      std::filesystem::path(TRILLIUM_BINARY_DIR) / "tests" / "hostile";
+  std::filesystem::create_directories(dir);
   for (const Hostile& h : hostile_files()) {
+    std::string file = h.name;
+    for (char& c : file) {
+      if (!std::isalnum(static_cast<unsigned char>(c))) c = '-';
+    }
+    std::ofstream(dir / (file + ".glb"), std::ios::binary)
+        .write(reinterpret_cast<const char*>(h.bytes.data()), std::streamsize(h.bytes.size()));
     const int64_t base = g_current.load();
     g_peak = base;
     const validate::FileReport r = validate::validate_bytes(h.bytes, h.name);

@@ -30,6 +30,31 @@ TEST(Validator, ValidArchivesHaveNoFindings) {
   }
 }
 
+// A bufferView nothing refers to is checked by its checksum alone: never decompressed, so its
+// decodedByteLength (within the ratio cap) costs nothing; a wrong checksum is still an error.
+TEST(Validator, UnreferencedViewsAreCheckedButNotDecoded) {
+  const std::vector<uint8_t> object = format::object_archive_bytes(testing::synthetic_object());
+  nlohmann::json j = testing::glb_json(object);
+  // 64 KiB of garbage that claims to be a zstd frame of 256 MiB: decoding it would fail (and
+  // a real frame of that size would allocate its 256 MiB).
+  std::vector<uint8_t> garbage(65536);
+  for (size_t i = 0; i < garbage.size(); ++i) garbage[i] = static_cast<uint8_t>(i * 131 + 7);
+  size_t view = 0;
+  const std::vector<uint8_t> unused = testing::with_appended_view(
+      object, j, garbage, {{"compression", "zstd"}, {"decodedByteLength", 256u << 20}}, &view);
+  const FileReport r = validate_bytes(unused, "unused view");
+  EXPECT_EQ(r.errors, 0u);
+  for (const format::Finding& f : r.findings) EXPECT_NE(f.code, "TRL_COMPRESSION_INVALID");
+  j["bufferViews"][view]["extensions"][format::kExtensionName]["checksum"] = "0123456789abcdef";
+  const FileReport bad = validate_bytes(testing::with_json(unused, j), "unused view, bad checksum");
+  bool mismatch = false;
+  for (const format::Finding& f : bad.findings) {
+    mismatch |=
+        f.code == "TRL_CHECKSUM_MISMATCH" && f.pointer == "/bufferViews/" + std::to_string(view);
+  }
+  EXPECT_TRUE(mismatch);
+}
+
 TEST(Validator, StrictTurnsWarningsIntoErrors) {
   const std::vector<uint8_t> bytes = format::object_archive_bytes(testing::synthetic_object());
   nlohmann::json j = testing::glb_json(bytes);
@@ -116,10 +141,17 @@ TEST(Tool, ExitStatusesAndJson) {
   EXPECT_NE(run_tool("--no-such-flag " + o).first, 0);
   const auto [help_status, help] = run_tool("--help");
   EXPECT_EQ(help_status, 0);
-  for (const char* flag :
-       {"--json", "--strict", "--max-findings", "--progress", "--no-checksums"}) {
+  for (const char* flag : {"--json", "--strict", "--max-findings", "--progress", "--no-checksums",
+                           "--max-decoded-bytes", "--max-decompressions", "--max-atlas-texels"}) {
     EXPECT_NE(help.find(flag), std::string::npos) << flag;
   }
+  // The resource budget: the valid pair is refused under a small budget, with its code.
+  const auto [small_status, small] = run_tool("--json --max-decoded-bytes 1000 " + o);
+  EXPECT_EQ(small_status, 1);
+  EXPECT_NE(small.find("TRL_LIMIT_DECODED_BYTES"), std::string::npos) << small;
+  EXPECT_EQ(run_tool("--max-decompressions 1 " + o).first, 1);
+  EXPECT_EQ(run_tool("--max-atlas-texels 10 " + o).first, 1);
+  EXPECT_EQ(run_tool("--max-decoded-bytes 100000000 " + o).first, 0);
 }
 
 // Every code is sorted, unique and documented in format/spec/README.md.
