@@ -14,6 +14,8 @@
 //
 // Convergence (sphere-sun, 64 kept nodes, lookup): the error against Cycles falls with the level,
 // measured 25.1 / 31.3 / 38.2 dB at levels 2 / 3 / 4 (39.6 at 5): each level must gain 3 dB.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -81,7 +83,9 @@ void run_ok(const std::string& cmd) {
 TEST_P(GoldenPrt, AllFrequencyPresetMatchesTheIndependentRenderer) {
   const Golden& g = GetParam();
   const fs::path golden = fs::path(TRILLIUM_SOURCE_DIR) / "tests" / "data" / "golden" / g.name;
-  const fs::path dir = fs::temp_directory_path() / fmt::format("trillium-golden-prt-{}", g.name);
+  // Per process, so two suites on one machine do not share (and delete) each other's files.
+  const fs::path dir =
+      fs::temp_directory_path() / fmt::format("trillium-golden-prt-{}-{}", g.name, ::getpid());
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path scene = golden / "scene.json";
@@ -118,7 +122,8 @@ TEST_P(GoldenPrt, AllFrequencyPresetMatchesTheIndependentRenderer) {
 TEST(GoldenPrtConvergence, LookupGainsWithEveryLevelOnTheSunScene) {
   const fs::path golden =
       fs::path(TRILLIUM_SOURCE_DIR) / "tests" / "data" / "golden" / "sphere-sun";
-  const fs::path dir = fs::temp_directory_path() / "trillium-golden-prt-convergence";
+  const fs::path dir =
+      fs::temp_directory_path() / fmt::format("trillium-golden-prt-convergence-{}", ::getpid());
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path scene = golden / "scene.json", light = dir / "light.glb";
