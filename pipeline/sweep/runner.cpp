@@ -71,6 +71,7 @@ class Sweep {
   image::Image reference_;
   double ref_samples_per_s_ = 0;
   double ref_noise_db_ = NAN;  // the truth's noise estimate (NaN: a fixed-spp truth)
+  double ref_noise_rmse_ = NAN;
   double best_psnr_db_ = NAN;  // the best row's PSNR against the final truth
   int max_spp_ = 0;
   std::vector<fs::path> row_images_;  // the image each row was scored on, in row order
@@ -106,25 +107,20 @@ class Sweep {
   }
 
   bool noise_driven() const { return o_.reference_spp <= 0; }
-  // The truth's noise as a relative MSE over its covered pixels: rmse^2 / mean(r^2), rmse from
-  // its noise estimate (ref_noise_db_, against the same 99.5th-percentile peak).
+  // The truth's noise as a relative MSE over its covered pixels: rmse^2 / mean(r^2), rmse the
+  // one its noise estimate reports.
   double noise_relmse() const {
-    std::vector<float> values;
     double sum2 = 0.0;
+    size_t n = 0;
     for (int y = 0; y < reference_.height; ++y)
       for (int x = 0; x < reference_.width; ++x) {
         if (reference_.channels == 4 && !(reference_.at(x, y, 3) > 0.0f)) continue;
-        for (int c = 0; c < 3; ++c) {
-          const float v = reference_.at(x, y, std::min(c, reference_.channels - 1));
-          values.push_back(v);
-          sum2 += double(v) * v;
+        for (int c = 0; c < 3; ++c, ++n) {
+          const double v = reference_.at(x, y, std::min(c, reference_.channels - 1));
+          sum2 += v * v;
         }
       }
-    if (values.empty() || !(sum2 > 0.0)) return 0.0;
-    std::sort(values.begin(), values.end());
-    const double peak = values[size_t(0.995 * double(values.size() - 1))];
-    const double rmse = peak * std::pow(10.0, -ref_noise_db_ / 20.0);
-    return rmse * rmse / (sum2 / double(values.size()));
+    return n > 0 && sum2 > 0.0 ? ref_noise_rmse_ * ref_noise_rmse_ / (sum2 / double(n)) : 0.0;
   }
   // Renders the truth (or reuses DIR's): noise-driven to target_db, or at the fixed spp.
   void reference(double target_db);
@@ -211,8 +207,10 @@ void Sweep::reference(double target_db) {
   }
   ref_samples_per_s_ = report.value("samples_per_second", 0.0);
   spp_ = report.value("spp", spp_);
-  if (report.contains("noise_estimate"))
+  if (report.contains("noise_estimate")) {
     ref_noise_db_ = report["noise_estimate"].value("psnr_db", NAN);
+    ref_noise_rmse_ = report["noise_estimate"].value("rmse", NAN);
+  }
   reference_ = image::read_image(exr);
 }
 
