@@ -1,6 +1,6 @@
-# trillium::gl: the OpenGL 4.5 context layer (EGL headless, GLFW windows), error routing,
-# shader programs from the embedded shaders/ folder, buffers, textures, streaming uploads,
-# timers and readback.
+# trillium::gl: the OpenGL 4.5 layer: error routing, shader programs from the embedded shaders/
+# folder, buffers, textures, streaming uploads, timers and readback. trillium::gl_context: the
+# contexts (EGL headless, GLFW windows).
 
 # trillium_embed_glsl(<target> FUNCTION <name> [NAMESPACE <ns>] FILES <absolute paths...>)
 # Adds to <target> a generated .cpp defining std::span<const trillium::gl::ShaderFile>
@@ -23,20 +23,18 @@ function(trillium_embed_glsl target)
   target_sources(${target} PRIVATE "${out}")
 endfunction()
 
+# The GL layer proper works on whatever context is current: no window system in it, so the
+# renderer and the embedding API (runtime/embed) link no GLFW and no EGL.
 trillium_library(trillium_runtime_gl
   SOURCES
     error.cpp
-    context.cpp
-    egl_context.cpp
-    glfw_context.cpp
     shader_library.cpp
     program.cpp
     resources.cpp
     upload_ring.cpp
     gpu_timer.cpp
     readback.cpp
-  PUBLIC OpenGL::OpenGL glm::glm glfw Threads::Threads trillium::image
-  PRIVATE OpenGL::EGL)
+  PUBLIC OpenGL::OpenGL glm::glm Threads::Threads trillium::image)
 
 # Every shader and shared C++/GLSL header of shaders/, embedded (see shader_library.h).
 file(GLOB trillium_shader_files CONFIGURE_DEPENDS
@@ -45,3 +43,14 @@ list(SORT trillium_shader_files)
 trillium_embed_glsl(trillium_runtime_gl FUNCTION builtin_shader_files FILES ${trillium_shader_files})
 
 add_library(trillium::gl ALIAS trillium_runtime_gl)
+
+# trillium::gl_context: the contexts Trillium's own programs create (context.h: EGL headless,
+# GLFW windows), for the player, the tools' GL checks and the tests.
+trillium_library(trillium_runtime_gl_context
+  SOURCES
+    context.cpp
+    egl_context.cpp
+    glfw_context.cpp
+  PUBLIC trillium::gl glfw
+  PRIVATE OpenGL::EGL)
+add_library(trillium::gl_context ALIAS trillium_runtime_gl_context)

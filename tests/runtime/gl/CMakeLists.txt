@@ -6,7 +6,7 @@ trillium_test(runtime_gl_tests
 # The window test needs a display: ctest runs it under a private Xvfb (xvfb-run -a).
 find_program(TRILLIUM_XVFB_RUN xvfb-run)
 add_executable(runtime_gl_window_tests window_test.cpp)
-target_link_libraries(runtime_gl_window_tests PRIVATE trillium::warnings trillium::gl
+target_link_libraries(runtime_gl_window_tests PRIVATE trillium::warnings trillium::gl_context
   GTest::gtest GTest::gtest_main)
 set_target_properties(runtime_gl_window_tests PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
