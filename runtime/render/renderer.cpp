@@ -46,12 +46,11 @@ struct Renderer::LightBuffers {
 
 struct Renderer::Targets {
   int width = 0, height = 0, n = 0;
-  gl::Texture2D ids, shaded, resolved;
-  GLuint ids_fbo = 0, depth = 0, shade_fbo = 0;
+  gl::Texture2D ids, depth, shaded, resolved;
+  GLuint ids_fbo = 0, shade_fbo = 0;
   ~Targets() {
     if (ids_fbo) glDeleteFramebuffers(1, &ids_fbo);
     if (shade_fbo) glDeleteFramebuffers(1, &shade_fbo);
-    if (depth) glDeleteRenderbuffers(1, &depth);
   }
   const gl::Texture2D& output() const { return n > 1 ? resolved : shaded; }
 };
@@ -215,11 +214,12 @@ void Renderer::ensure_targets(int width, int height, int n) {
     t->resolved = gl::Texture2D(width, height, GL_RGBA32F, 1, "resolved");
     t->resolved.set_nearest_clamp();
   }
-  glCreateRenderbuffers(1, &t->depth);
-  glNamedRenderbufferStorage(t->depth, GL_DEPTH_COMPONENT32F, tw, th);
+  // A texture, not a renderbuffer: runtime/embed's composite reads it.
+  t->depth = gl::Texture2D(tw, th, GL_DEPTH_COMPONENT32F, 1, "ids depth");
+  t->depth.set_nearest_clamp();
   glCreateFramebuffers(1, &t->ids_fbo);
   glNamedFramebufferTexture(t->ids_fbo, GL_COLOR_ATTACHMENT0, t->ids.id(), 0);
-  glNamedFramebufferRenderbuffer(t->ids_fbo, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t->depth);
+  glNamedFramebufferTexture(t->ids_fbo, GL_DEPTH_ATTACHMENT, t->depth.id(), 0);
   glCreateFramebuffers(1, &t->shade_fbo);
   glNamedFramebufferTexture(t->shade_fbo, GL_COLOR_ATTACHMENT0, t->shaded.id(), 0);
   for (GLuint fbo : {t->ids_fbo, t->shade_fbo}) {
@@ -234,12 +234,21 @@ void Renderer::ensure_targets(int width, int height, int n) {
 }
 
 void Renderer::render(const runtime::ShadingOptions& o, const runtime::ImageSpec& image) {
-  const gpu::RenderFrame frame = runtime::make_render_frame(scene_, o, image);
+  render_frame(o, runtime::make_render_frame(scene_, o, image));
+}
+
+void Renderer::render(const runtime::ShadingOptions& o, const conventions::CameraFrame& camera,
+                      int ssaa) {
+  render_frame(o, runtime::make_render_frame(scene_, o, camera, ssaa));
+}
+
+void Renderer::render_frame(const runtime::ShadingOptions& o, const gpu::RenderFrame& frame) {
+  const int n = int(frame.target.x), tw = int(frame.target.y), th = int(frame.target.z);
+  const int width = tw / n, height = th / n;
   pump();
   frame_bands_ = resident_bands();
-  ensure_targets(image.width, image.height, image.ssaa);
+  ensure_targets(width, height, n);
   const Targets& t = *targets_;
-  const int tw = image.width * image.ssaa, th = image.height * image.ssaa;
   frame_ubo_.write(0, &frame, sizeof(frame));
   frame_ubo_.bind_uniform(TRILLIUM_RENDER_UBO_FRAME);
   vertices_.bind_storage(TRILLIUM_RENDER_BINDING_VERTICES);
@@ -321,12 +330,12 @@ void Renderer::render(const runtime::ShadingOptions& o, const runtime::ImageSpec
 
   // 3. resolve.
   resolve_timer_.begin();
-  if (image.ssaa > 1) {
+  if (n > 1) {
     glBindImageTexture(TRILLIUM_RENDER_IMAGE_SHADED, t.shaded.id(), 0, GL_FALSE, 0, GL_READ_ONLY,
                        GL_RGBA32F);
     glBindImageTexture(TRILLIUM_RENDER_IMAGE_RESOLVED, t.resolved.id(), 0, GL_FALSE, 0,
                        GL_WRITE_ONLY, GL_RGBA32F);
-    resolve_program_.dispatch(groups(uint32_t(image.width), 8), groups(uint32_t(image.height), 8));
+    resolve_program_.dispatch(groups(uint32_t(width), 8), groups(uint32_t(height), 8));
     glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT |
                     GL_FRAMEBUFFER_BARRIER_BIT);
   }
@@ -339,6 +348,20 @@ void Renderer::render(const runtime::ShadingOptions& o, const runtime::ImageSpec
 image::Image Renderer::read_linear() const {
   if (!targets_) throw gl::GlError("Renderer::read_linear before the first frame");
   return gl::read_texture(targets_->output(), 0, 4);
+}
+
+const gl::Texture2D& Renderer::output_texture() const {
+  if (!targets_) throw gl::GlError("Renderer::output_texture before the first frame");
+  return targets_->output();
+}
+
+const gl::Texture2D& Renderer::depth_texture() const {
+  if (!targets_) throw gl::GlError("Renderer::depth_texture before the first frame");
+  return targets_->depth;
+}
+
+float Renderer::near_plane() const {
+  return cpu::near_plane(scene_);
 }
 
 cpu::IdBuffer Renderer::read_ids() const {
@@ -415,9 +438,8 @@ runtime::MemoryReport Renderer::gpu_memory() const {
   m.add_gpu("basis-tables", basis_->bytes());
   m.add_gpu("upload-ring", ring_.capacity());
   if (targets_) {
-    const uint64_t tw = uint64_t(targets_->width) * targets_->n,
-                   th = uint64_t(targets_->height) * targets_->n;
-    m.add_gpu("targets", targets_->ids.bytes() + targets_->shaded.bytes() + tw * th * 4 +
+    m.add_gpu("targets", targets_->ids.bytes() + targets_->depth.bytes() +
+                             targets_->shaded.bytes() +
                              (targets_->n > 1 ? targets_->resolved.bytes() : 0));
   }
   m.add_gpu("frame", frame_ubo_.size());

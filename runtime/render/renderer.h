@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "format/conventions/camera.h"
 #include "format/image/image.h"
 #include "runtime/cpu/rasterizer.h"
 #include "runtime/gl/gpu_timer.h"
@@ -72,11 +73,23 @@ class Renderer {
   // Issues the finished uploads, then the frame's passes. Throws SceneError for options the
   // scene cannot serve.
   void render(const runtime::ShadingOptions& options, const runtime::ImageSpec& image);
+  // The same with the camera frame given directly (runtime/embed: from a caller's matrices); the
+  // image is camera.width x camera.height with ssaa x ssaa samples per pixel.
+  void render(const runtime::ShadingOptions& options, const conventions::CameraFrame& camera,
+              int ssaa);
 
   // The last frame's linear RGBA (W x H, row 0 at the top; A = coverage), waits for the GPU.
   image::Image read_linear() const;
   // The last frame's id pass (N W x N H, rows top-down; ids only).
   cpu::IdBuffer read_ids() const;
+  // The last frame's targets, for passes that read them (runtime/embed's composite): the
+  // resolved linear RGBA (W x H, GL rows bottom-up) and the id pass's depth (N W x N H,
+  // GL_DEPTH_COMPONENT32F, near_plane() / (d . f), 0 where no triangle was drawn). Throw before
+  // the first frame.
+  const gl::Texture2D& output_texture() const;
+  const gl::Texture2D& depth_texture() const;
+  // The id pass's near plane (world units): cpu::near_plane(scene).
+  float near_plane() const;
   // Draws the last frame tone-mapped into the current draw framebuffer at (x, y, w, h) of the
   // viewport (its size must be the image's).
   void display(int x, int y, const runtime::ShadingOptions& options);
@@ -108,6 +121,7 @@ class Renderer {
   const gl::Program& shading_program(runtime::ShadingMode mode, int grid, int bands);
   const LightBuffers& light_buffers(const runtime::ShadingOptions& options);
   const gl::Buffer& paper_buffer(int level);
+  void render_frame(const runtime::ShadingOptions& options, const gpu::RenderFrame& frame);
   void ensure_targets(int width, int height, int ssaa);
   void pump();
   const gl::ShaderLibrary& library() const;

@@ -52,23 +52,39 @@ const PackedTable* mode_table(const ResidentScene& scene, const ShadingOptions& 
   return nullptr;
 }
 
+namespace {
+
+void check_image(int width, int height, int ssaa) {
+  if (width < 1 || height < 1 || ssaa < 1) {
+    throw SceneError(
+        fmt::format("image {} x {} with {} x {} samples per pixel", width, height, ssaa, ssaa));
+  }
+}
+
+}  // namespace
+
 gpu::RenderFrame make_render_frame(const ResidentScene& scene, const ShadingOptions& o,
                                    const ImageSpec& image) {
   check_shading_options(scene, o);
-  if (image.width < 1 || image.height < 1 || image.ssaa < 1) {
-    throw SceneError(fmt::format("image {} x {} with {} x {} samples per pixel", image.width,
-                                 image.height, image.ssaa, image.ssaa));
-  }
-  const conventions::CameraFrame cam =
+  check_image(image.width, image.height, image.ssaa);
+  return make_render_frame(
+      scene, o,
       conventions::make_camera(image.camera.position, image.camera.target, image.camera.up,
-                               image.camera.fov_y_deg, image.width, image.height);
+                               image.camera.fov_y_deg, image.width, image.height),
+      image.ssaa);
+}
+
+gpu::RenderFrame make_render_frame(const ResidentScene& scene, const ShadingOptions& o,
+                                   const conventions::CameraFrame& cam, int ssaa) {
+  check_shading_options(scene, o);
+  check_image(cam.width, cam.height, ssaa);
   gpu::RenderFrame f{};
   f.camera_position = glm::vec4(glm::vec3(cam.position), 1.0f);
   f.camera_forward = glm::vec4(glm::vec3(cam.forward), 0.0f);
   f.camera_right = glm::vec4(glm::vec3(cam.right), 0.0f);
   f.camera_up = glm::vec4(glm::vec3(cam.up), 0.0f);
-  f.image = glm::vec4(float(cam.tan_half_fov_x), float(cam.tan_half_fov_y), float(image.width),
-                      float(image.height));
+  f.image = glm::vec4(float(cam.tan_half_fov_x), float(cam.tan_half_fov_y), float(cam.width),
+                      float(cam.height));
   // Columns of R_y(phi): the images of the axes under conventions::rotate_y.
   f.env_rotation0 =
       glm::vec4(glm::vec3(conventions::rotate_y({1, 0, 0}, o.env_rotation_deg)), 0.0f);
@@ -76,8 +92,8 @@ gpu::RenderFrame make_render_frame(const ResidentScene& scene, const ShadingOpti
       glm::vec4(glm::vec3(conventions::rotate_y({0, 1, 0}, o.env_rotation_deg)), 0.0f);
   f.env_rotation2 =
       glm::vec4(glm::vec3(conventions::rotate_y({0, 0, 1}, o.env_rotation_deg)), 0.0f);
-  const uint32_t n = static_cast<uint32_t>(image.ssaa);
-  f.target = glm::uvec4(n, n * uint32_t(image.width), n * uint32_t(image.height), 0u);
+  const uint32_t n = static_cast<uint32_t>(ssaa);
+  f.target = glm::uvec4(n, n * uint32_t(cam.width), n * uint32_t(cam.height), 0u);
   const LightData& light = scene.lights[size_t(o.light)];
   // The stored prefiltered map is radiance / scale: the lookup mode's shading (linear in L) and
   // the background, which read it, multiply the scale back with the intensity.

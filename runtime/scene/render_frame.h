@@ -4,6 +4,7 @@
 // renderer uploads it as a uniform block; the CPU evaluator reads the same struct.
 #pragma once
 
+#include "format/conventions/camera.h"
 #include "runtime/scene/resident_scene.h"
 #include "runtime/scene/shading_options.h"
 #include "shaders/render/render_layout.h"
@@ -14,6 +15,10 @@ namespace trillium::runtime {
 // environment, levels that do not fit), naming what is missing.
 gpu::RenderFrame make_render_frame(const ResidentScene& scene, const ShadingOptions& options,
                                    const ImageSpec& image);
+// The same from a camera frame given directly (its width x height is the image, `ssaa` x `ssaa`
+// samples per pixel): runtime/embed builds it from a caller's view and projection matrices.
+gpu::RenderFrame make_render_frame(const ResidentScene& scene, const ShadingOptions& options,
+                                   const conventions::CameraFrame& camera, int ssaa);
 
 // Checks that `options` can run on `scene` (the same errors as make_render_frame).
 void check_shading_options(const ResidentScene& scene, const ShadingOptions& options);
