@@ -27,7 +27,7 @@ set(TRILLIUM_FORMAT_ENTRY_HEADERS
   format/conventions/local_frame.h format/conventions/octahedral_map.h
   format/conventions/rotation_grid.h format/conventions/view_grid.h)
 set(TRILLIUM_RUNTIME_ENTRY_HEADERS
-  runtime/render/renderer.h runtime/scene/resident_scene.h runtime/scene/render_frame.h
+  runtime/embed/trillium_view.h runtime/render/renderer.h runtime/scene/resident_scene.h runtime/scene/render_frame.h
   runtime/scene/shading_options.h runtime/cpu/evaluator.h runtime/gl/context.h
   runtime/gl/readback.h runtime/gl/gpu_timer.h)
 set(TRILLIUM_PIPELINE_ENTRY_HEADERS
@@ -64,9 +64,11 @@ set_target_properties(trillium_format PROPERTIES EXPORT_NAME format)
 set(trillium_layers trillium_format)
 if(TRILLIUM_BUILD_RUNTIME)
   add_library(trillium_runtime INTERFACE)
-  target_link_libraries(trillium_runtime INTERFACE trillium_format trillium_runtime_render
-    trillium_runtime_cpu trillium_runtime_scene trillium_runtime_gpu trillium_runtime_gl
-    trillium_runtime_lighting trillium_runtime_triple)
+  # No context library: the embedding API draws on the caller's context, so Trillium::runtime
+  # links no GLFW and no EGL (Trillium::runtime_gl_context has runtime/gl/context.h's).
+  target_link_libraries(trillium_runtime INTERFACE trillium_format trillium_runtime_embed
+    trillium_runtime_render trillium_runtime_cpu trillium_runtime_scene trillium_runtime_gpu
+    trillium_runtime_gl trillium_runtime_lighting trillium_runtime_triple)
   set_target_properties(trillium_runtime PROPERTIES EXPORT_NAME runtime)
   list(APPEND trillium_layers trillium_runtime)
 endif()
