@@ -1,4 +1,5 @@
-# trillium-player: the sample player (window with Dear ImGui, or --headless through EGL).
+# trillium-player: the sample player (window with Dear ImGui, or --headless through EGL), a
+# client of the embedding API (runtime/embed/trillium_view.h) on contexts of its own.
 trillium_executable(trillium_player OUTPUT_NAME trillium-player
   SOURCES
     main.cpp
@@ -8,6 +9,6 @@ trillium_executable(trillium_player OUTPUT_NAME trillium-player
     orbit_camera.cpp
     player_options.cpp
     window.cpp
-  LINKS trillium::runtime_render trillium::runtime_cpu trillium::scene trillium::container trillium::image
-        CLI11::CLI11 PkgConfig::IMGUI glfw nlohmann_json::nlohmann_json fmt::fmt)
+  LINKS trillium::runtime_embed trillium::gl_context trillium::runtime_cpu trillium::scene
+        trillium::container trillium::image CLI11::CLI11 PkgConfig::IMGUI glfw nlohmann_json::nlohmann_json fmt::fmt)
 target_include_directories(trillium_player PRIVATE "${TRILLIUM_SOURCE_ROOT}")

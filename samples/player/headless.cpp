@@ -1,4 +1,5 @@
-// trillium-player --headless: the window's renderer through EGL, timed over --frames frames.
+// trillium-player --headless: the window's renderer through EGL, timed over --frames frames,
+// drawn through the embedding API (runtime/embed/trillium_view.h) into a target of its own.
 //
 // Timings: load (archives read and decoded), first frame (renderer construction, the resident
 // bands uploaded and the first frame finished on the GPU), upload (construction until every band
@@ -14,9 +15,12 @@
 
 #include "format/image/image.h"
 #include "format/image/tonemap.h"
+#include "runtime/embed/trillium_view.h"
 #include "runtime/gl/context.h"
+#include "runtime/gl/readback.h"
 #include "runtime/render/renderer.h"
 #include "samples/player/frame_output.h"
+#include "samples/player/orbit_camera.h"
 #include "samples/player/player.h"
 
 namespace trillium::player {
@@ -33,6 +37,24 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
+// The player's own target: linear RGBA32F colour with a depth buffer, cleared each frame, that
+// the embedding API composites into (its colour is then the renderer's image exactly).
+class HeadlessTarget {
+ public:
+  explicit HeadlessTarget(const runtime::ImageSpec& image)
+      : framebuffer_(image.width, image.height, GL_RGBA32F, true) {}
+  embed::Target clear() const {
+    const GLfloat zero[4] = {0, 0, 0, 0}, far = 1.0f;
+    glClearNamedFramebufferfv(framebuffer_.id(), GL_COLOR, 0, zero);
+    glClearNamedFramebufferfv(framebuffer_.id(), GL_DEPTH, 0, &far);
+    return embed::Target{framebuffer_.id(), 0, 0, framebuffer_.width(), framebuffer_.height()};
+  }
+  image::Image read() const { return gl::read_framebuffer(framebuffer_, 4); }
+
+ private:
+  gl::Framebuffer framebuffer_;
+};
+
 }  // namespace
 
 runtime::ResidentScene load_session(const PlayerArgs& a, const ResolvedSettings& s) {
@@ -40,24 +62,34 @@ runtime::ResidentScene load_session(const PlayerArgs& a, const ResolvedSettings&
                                       std::max(a.resident_bands, 0));
 }
 
+embed::ViewOptions view_options(const PlayerArgs& a) {
+  embed::ViewOptions vo;
+  vo.compute_shading = a.shading == "compute";
+  vo.stream = !a.no_stream;
+  return vo;
+}
+
 int run_headless(const PlayerArgs& a) {
   const auto t_load = Clock::now();
   ResolvedSettings s = resolve_settings(a);
   std::unique_ptr<gl::Context> context = gl::create_headless_context();
-  runtime::ResidentScene scene = load_session(a, s);
-  finish_settings(a, scene, s);
+  runtime::ResidentScene loaded = load_session(a, s);
+  finish_settings(a, loaded, s);
   const double load_ms = ms_since(t_load);
   if (!a.quiet && !a.json) {
     fmt::print(stderr, "trillium-player: {}\n  {} triangles, level {}, {} light archive(s); {}\n",
-               context->info().summary(), scene.triangles.size(), scene.level, scene.lights.size(),
-               runtime::describe(s.shading));
+               context->info().summary(), loaded.triangles.size(), loaded.level,
+               loaded.lights.size(), runtime::describe(s.shading));
   }
   const auto t_start = Clock::now();
-  render::RendererOptions ro;
-  ro.compute = a.shading == "compute";
-  ro.stream = !a.no_stream;
-  render::Renderer r(scene, ro);
-  r.render(s.shading, s.image);
+  embed::View view(std::move(loaded), view_options(a));
+  const runtime::ResidentScene& scene = view.scene();
+  render::Renderer& r = view.renderer();
+  const embed::Camera camera = embed_camera(s.image.camera, view.near_plane());
+  const embed::FrameSettings settings{s.shading, s.image.ssaa, embed::Output::kLinear};
+  const HeadlessTarget target(s.image);
+  auto draw = [&] { view.draw(camera, target.clear(), settings); };
+  draw();
   glFinish();
   const double first_frame_ms = ms_since(t_start);
   const int first_frame_bands = r.frame_bands();
@@ -69,7 +101,7 @@ int run_headless(const PlayerArgs& a) {
   };
   for (int f = 1; f < a.frames; ++f) {
     const auto t0 = Clock::now();
-    r.render(s.shading, s.image);
+    draw();
     cpu_ms.push_back(ms_since(t0));
     if (upload_ms < 0 && r.streaming_done()) upload_ms = ms_since(t_start);
     collect(false);
@@ -89,8 +121,8 @@ int run_headless(const PlayerArgs& a) {
   std::string preview;  // the PNG beside an EXR --out
   if (!a.out.empty()) {
     // The image of the last frame (fully refined once streaming is done).
-    r.render(s.shading, s.image);
-    const image::Image img = r.read_linear();
+    draw();
+    const image::Image img = target.read();
     const std::filesystem::path out(a.out);
     preview = write_frame(out, img, s.shading, s.image.ssaa, "trillium-player");
   }

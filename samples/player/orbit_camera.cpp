@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <glm/geometric.hpp>
 
@@ -43,6 +44,11 @@ void OrbitCamera::pan(double right, double up) {
 
 void OrbitCamera::zoom(double steps) {
   distance_ = std::max(distance_ * std::exp(-steps / 8.0), 1e-4);
+}
+
+embed::Camera embed_camera(const runtime::CameraSpec& c, float near) {
+  return embed::Camera::look_at(c.position, c.target, c.up, c.fov_y_deg, near,
+                                std::numeric_limits<double>::infinity());
 }
 
 }  // namespace trillium::player

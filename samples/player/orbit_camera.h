@@ -4,6 +4,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "runtime/embed/trillium_view.h"
 #include "runtime/scene/shading_options.h"
 
 namespace trillium::player {
@@ -24,5 +25,9 @@ class OrbitCamera {
   double distance_, yaw_, pitch_, fov_;
   glm::dvec3 up_;
 };
+
+// The embedding API's camera for a player camera: the look-at convention as it is (so images
+// match those of runtime::ImageSpec), depth from `near` (the view's near plane) to infinity.
+embed::Camera embed_camera(const runtime::CameraSpec& c, float near);
 
 }  // namespace trillium::player

@@ -1,4 +1,5 @@
-// trillium-player's window: GLFW + Dear ImGui over the GL renderer.
+// trillium-player's window: GLFW + Dear ImGui over the GL renderer, drawn through the embedding
+// API (runtime/embed/trillium_view.h) into the window's framebuffer, display-encoded.
 //
 // Mouse: left drag orbits, middle drag (or shift + left) pans, wheel zooms, right drag rotates
 // the environment. Keys: 1 / 2 / 3 paper / wavelet-lookup / wavelet-table, L next light
@@ -19,6 +20,7 @@
 #include <fmt/core.h>
 
 #include "format/image/image.h"
+#include "runtime/embed/trillium_view.h"
 #include "runtime/gl/context.h"
 #include "runtime/gl/readback.h"
 #include "runtime/render/renderer.h"
@@ -80,14 +82,13 @@ int run_window(const PlayerArgs& a) {
   wo.height = s.image.height;
   wo.title = "trillium-player: " + a.object;
   auto window = gl::create_window_context(wo);
-  runtime::ResidentScene scene = load_session(a, s);
-  finish_settings(a, scene, s);
-  render::RendererOptions ro;
-  ro.compute = a.shading == "compute";
-  ro.stream = !a.no_stream;
-  render::Renderer renderer(scene, ro);
+  runtime::ResidentScene loaded = load_session(a, s);
+  finish_settings(a, loaded, s);
+  embed::View view(std::move(loaded), view_options(a));
+  const runtime::ResidentScene& scene = view.scene();
+  render::Renderer& renderer = view.renderer();
   OrbitCamera camera(s.image.camera);
-  runtime::ShadingOptions o = s.shading;
+  runtime::ShadingOptions o = s.shading, last_good = s.shading;
 
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
@@ -151,15 +152,21 @@ int run_window(const PlayerArgs& a) {
     int fw = 0, fh = 0;
     window->framebuffer_size(&fw, &fh);
     if (fw < 1 || fh < 1) continue;
-    runtime::ImageSpec spec = s.image;
-    spec.width = fw;
-    spec.height = fh;
-    spec.camera = camera.spec();
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(0, 0, fw, fh);
+    glClearColor(0, 0, 0, 1);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    const embed::Camera cam = embed_camera(camera.spec(), view.near_plane());
+    const embed::Target target{0, 0, 0, fw, fh};
     try {
-      renderer.render(o, spec);
+      view.draw(cam, target, {o, s.image.ssaa, embed::Output::kDisplay});
+      last_good = o;
       error.clear();
     } catch (const runtime::SceneError& e) {
-      error = e.what();  // e.g. a mode the light cannot serve: keep the last image
+      // E.g. a mode the light cannot serve: the last settings that could.
+      error = e.what();
+      view.draw(cam, target, {last_good, s.image.ssaa, embed::Output::kDisplay});
     }
     while (auto t = renderer.poll_times()) {
       const double k = frame < 3 ? 1.0 : 0.1;
@@ -167,11 +174,6 @@ int run_window(const PlayerArgs& a) {
       smoothed.shade_ms += k * (t->shade_ms - smoothed.shade_ms);
       smoothed.resolve_ms += k * (t->resolve_ms - smoothed.resolve_ms);
     }
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    glViewport(0, 0, fw, fh);
-    glClearColor(0, 0, 0, 1);
-    glClear(GL_COLOR_BUFFER_BIT);
-    renderer.display(0, 0, o);
 
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
@@ -183,7 +185,8 @@ int run_window(const PlayerArgs& a) {
       ImGui::Text("GPU %.3f ms (ids %.3f, shade %.3f, resolve %.3f)", smoothed.total_ms(),
                   smoothed.ids_ms, smoothed.shade_ms, smoothed.resolve_ms);
       ImGui::Text("%.0f FPS (GPU), %d x %d x %d^2 samples",
-                  smoothed.total_ms() > 0 ? 1000.0 / smoothed.total_ms() : 0.0, fw, fh, spec.ssaa);
+                  smoothed.total_ms() > 0 ? 1000.0 / smoothed.total_ms() : 0.0, fw, fh,
+                  s.image.ssaa);
       ImGui::Text("bands resident %d / %d", renderer.resident_bands(), renderer.total_bands());
       int mode = int(o.mode);
       if (ImGui::Combo("mode", &mode, modes, 3)) o.mode = runtime::ShadingMode(mode);
