@@ -11,14 +11,10 @@
 #   embed_test.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build="$1" src="$2"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
-prefix="$tmp/prefix"
+# shellcheck source=tests/install/install_prefix.sh
+source "$(dirname "${BASH_SOURCE[0]}")/install_prefix.sh"
 size=96x72 camera=1.6,1.2,2.4,0,0.35,0,40
 
-cmake --install "$build" --prefix "$prefix" > "$tmp/install.log" 2>&1 ||
-  { cat "$tmp/install.log" >&2; fail "cmake --install"; }
 [ -f "$prefix/include/trillium/runtime/embed/trillium_view.h" ] || fail "trillium_view.h is not installed"
 
 cmake -S "$src/samples/embed" -B "$tmp/embed" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" \

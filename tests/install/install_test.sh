@@ -12,13 +12,8 @@
 #   install_test.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build="$1" src="$2"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
-prefix="$tmp/prefix"
-
-cmake --install "$build" --prefix "$prefix" > "$tmp/install.log" 2>&1 ||
-  { cat "$tmp/install.log" >&2; fail "cmake --install"; }
+# shellcheck source=tests/install/install_prefix.sh
+source "$(dirname "${BASH_SOURCE[0]}")/install_prefix.sh"
 
 for f in bin/trillium bin/trillium-validate bin/trillium-player \
          lib/cmake/Trillium/TrilliumConfig.cmake lib/cmake/Trillium/TrilliumConfigVersion.cmake \
