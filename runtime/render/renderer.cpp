@@ -123,8 +123,6 @@ Renderer::Renderer(const runtime::ResidentScene& scene, const RendererOptions& o
   }
   ids_program_ = gl::Program::graphics(lib, "render_ids.vert.glsl", "render_ids.frag.glsl");
   resolve_program_ = gl::Program::compute(lib, "render_resolve.comp.glsl");
-  display_program_ =
-      gl::Program::graphics(lib, "render_fullscreen.vert.glsl", "render_display.frag.glsl");
   glCreateVertexArrays(1, &vao_);
   gl::check("Renderer");
 }
@@ -378,22 +376,6 @@ cpu::IdBuffer Renderer::read_ids() const {
                 size_t(w) * 4);
   }
   return ids;
-}
-
-void Renderer::display(int x, int y, const runtime::ShadingOptions& o) {
-  if (!targets_) return;
-  const gl::Texture2D& img = targets_->output();
-  glViewport(x, y, img.width(), img.height());
-  glDisable(GL_DEPTH_TEST);
-  glDisable(GL_BLEND);
-  display_program_.use();
-  img.bind(0);
-  glProgramUniform2i(display_program_.id(), display_program_.uniform_location("u_origin"), x, y);
-  display_program_.set("u_mapper", int(o.tone_mapper));
-  display_program_.set("u_exposure", float(o.exposure_stops));
-  glBindVertexArray(vao_);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  gl::check("Renderer::display");
 }
 
 std::optional<FrameTimes> Renderer::poll_times() {

@@ -9,7 +9,7 @@
 //               with its V set bound: the sample's ray meets its triangle's plane, the frame is
 //               rebuilt, and the mode's integral is evaluated (shaders/render/render_shade.glsl)
 //   3. resolve  the N x N box average (N > 1), RGB radiance and A coverage, linear RGBA32F
-// then, for a window, display(): exposure, tone mapper and sRGB (shaders/tonemap.glsl).
+// then, for a window, the embedding API's composite (runtime/embed) encodes it for display.
 //
 // Residency and streaming: everything but the visibility bands is uploaded at construction.
 // Each V set's buffer is allocated whole (runtime/scene/set_layout_plan.h) with the bands the
@@ -90,9 +90,6 @@ class Renderer {
   const gl::Texture2D& depth_texture() const;
   // The id pass's near plane (world units): cpu::near_plane(scene).
   float near_plane() const;
-  // Draws the last frame tone-mapped into the current draw framebuffer at (x, y, w, h) of the
-  // viewport (its size must be the image's).
-  void display(int x, int y, const runtime::ShadingOptions& options);
 
   // Streaming state: bands resident on the GPU (the minimum over visibility textures).
   int resident_bands() const;
@@ -138,7 +135,7 @@ class Renderer {
   std::map<std::string, std::unique_ptr<LightBuffers>> lights_;
   std::map<int, gl::Buffer> paper_;
   std::map<std::string, gl::Program> programs_;
-  gl::Program ids_program_, resolve_program_, display_program_;
+  gl::Program ids_program_, resolve_program_;
   std::unique_ptr<Targets> targets_;
   GLuint vao_ = 0;
   gl::GpuTimer ids_timer_{8}, shade_timer_{8}, resolve_timer_{8};
