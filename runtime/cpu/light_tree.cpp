@@ -49,6 +49,28 @@ vec3 remainder_lookup(const LightView& l, const glm::mat3& rotation, const vec4&
                                 l.remainder->lod(ca.w) + TRILLIUM_TRIANGLE_LOD_BIAS);
 }
 
+uint32_t fine_light_span(const gpu::TrilliumBasisInfo& info) {
+  // A node at depth d has child span (4^(L-1-d) - 1) / 3; depth < D means a span of at least
+  // depth D - 1's, and children with children of their own a span of at least 1.
+  const uint32_t rest =
+      info.level >= TRILLIUM_FINE_LIGHT_DEPTH ? 2u * (info.level - TRILLIUM_FINE_LIGHT_DEPTH) : 0u;
+  return std::max(1u, ((1u << rest) - 1u) / 3u);
+}
+
+vec3 child_remainder(const LightView& l, const glm::mat3& rotation, uint32_t w, uint32_t c,
+                     const vec4& ca) {
+  const uint32_t span = l.basis->nodes[w].child_span;
+  if (span < fine_light_span(l.basis->info)) return remainder_lookup(l, rotation, ca);
+  const gpu::TrilliumLookupNode& grand = l.basis->lookup[w + 1u + c * span];
+  vec3 sum(0.0f);
+  float area = 0.0f;
+  for (uint32_t g = 0u; g < 4u; ++g) {
+    sum = sum + remainder_lookup(l, rotation, grand.child[g]) * grand.child[g].w;
+    area = area + grand.child[g].w;
+  }
+  return sum / area;
+}
+
 void root_light_means(const LightView& l, const glm::mat3& rotation, vec3 out[20]) {
   const gpu::BasisTables& bt = *l.basis;
   vec3 raw(0.0f);
@@ -57,8 +79,12 @@ void root_light_means(const LightView& l, const glm::mat3& rotation, vec3 out[20
     const vec4 ca = bt.roots[r].centre_area;
     vec3 m(0.0f);
     for (uint32_t c = 0; c < 4u; ++c) {
+      // Root r's wavelet has the root's children as its own (levels >= 1).
       const vec4 cc = bt.locate[TRILLIUM_LOCATE_ROOT_CHILDREN + 4u * r + c];
-      m = m + remainder_lookup(l, rotation, cc) * cc.w;
+      const vec3 cm = bt.info.level > 0u
+                          ? child_remainder(l, rotation, r * bt.info.wavelet_root_span, c, cc)
+                          : remainder_lookup(l, rotation, cc);
+      m = m + cm * cc.w;
     }
     m = m / ca.w;
     out[r] = m;
@@ -80,7 +106,7 @@ NodeLight node_light(const LightView& l, const glm::mat3& rotation, uint32_t w, 
   float area = 0.0f;
   for (uint32_t c = 0; c < 4u; ++c) {
     const vec4 ca = ln.child[c], p = node.psi[c];
-    const vec3 cm = remainder_lookup(l, rotation, ca);
+    const vec3 cm = child_remainder(l, rotation, w, c, ca);
     raw = raw + cm * ca.w;
     area = area + ca.w;
     out.f0 = out.f0 + cm * (p.x * ca.w);

@@ -106,6 +106,13 @@ using uvec4 = glm::uvec4;
 // triangle of area a has that of a box 1.075 sqrt(a) wide, so h^2 = 0.385 a, i.e.
 // 0.5 log2(0.385) = -0.69 levels.
 #define TRILLIUM_TRIANGLE_LOD_BIAS (-0.69f)
+// Nodes shallower than this depth (and the roots) read each child's mean of the remainder as the
+// area-weighted mean of four taps at the grandchildren's centres instead of one tap at the
+// child's: a coarse child is too large for one isotropic tap, whose footprint leaks light across
+// its edges (on the forest map it moved 1.5 % of the power towards the horizon). Measured on
+// bunny-forest (docs/all-frequency-lighting.md): depth 0 only 45.0 dB, 2 45.9 dB, every depth
+// 46.0 dB at 3.4x the frame time; 2 costs a few per cent.
+#define TRILLIUM_FINE_LIGHT_DEPTH 2u
 
 struct RenderVertex {  // 80 bytes
   vec4 position;       // xyz world (metres)

@@ -19,6 +19,26 @@ vec3 trillium_remainder_lookup(vec4 ca) {
                                  trillium_octa_lod(u_remainder, ca.w) + TRILLIUM_TRIANGLE_LOD_BIAS);
 }
 
+uint trillium_fine_light_span() {
+  uint level = trillium_basis_info.level;
+  uint rest = level >= TRILLIUM_FINE_LIGHT_DEPTH ? 2u * (level - TRILLIUM_FINE_LIGHT_DEPTH) : 0u;
+  return max(1u, ((1u << rest) - 1u) / 3u);
+}
+
+vec3 trillium_child_remainder(uint w, uint c, vec4 ca) {
+  uint span = trillium_haar_nodes[w].child_span;
+  if (span < trillium_fine_light_span()) return trillium_remainder_lookup(ca);
+  uint grand = w + 1u + c * span;
+  vec3 sum = vec3(0.0);
+  float area = 0.0;
+  for (uint g = 0u; g < 4u; ++g) {
+    vec4 ga = trillium_lookup_nodes[grand].child[g];
+    sum = sum + trillium_remainder_lookup(ga) * ga.w;
+    area = area + ga.w;
+  }
+  return sum / area;
+}
+
 vec3 trillium_mass_scale(vec3 target, vec3 raw) {
   return vec3(raw.x > 0.0 ? target.x / raw.x : -1.0, raw.y > 0.0 ? target.y / raw.y : -1.0,
               raw.z > 0.0 ? target.z / raw.z : -1.0);
@@ -41,7 +61,10 @@ void trillium_root_light_means(out vec3 means[20]) {
     vec3 m = vec3(0.0);
     for (uint c = 0u; c < 4u; ++c) {
       vec4 cc = trillium_locate[TRILLIUM_LOCATE_ROOT_CHILDREN + 4u * r + c];
-      m = m + trillium_remainder_lookup(cc) * cc.w;
+      vec3 cm = trillium_basis_info.level > 0u
+                    ? trillium_child_remainder(r * trillium_basis_info.wavelet_root_span, c, cc)
+                    : trillium_remainder_lookup(cc);
+      m = m + cm * cc.w;
     }
     m = m / ca.w;
     means[r] = m;
@@ -65,7 +88,7 @@ void trillium_node_light(uint w, vec3 mean, uint pick, out vec3 f0, out vec3 f1,
   for (uint c = 0u; c < 4u; ++c) {
     vec4 ca = trillium_lookup_nodes[w].child[c];
     vec4 p = trillium_haar_nodes[w].psi[c];
-    vec3 cm = trillium_remainder_lookup(ca);
+    vec3 cm = trillium_child_remainder(w, c, ca);
     raw = raw + cm * ca.w;
     area = area + ca.w;
     f0 = f0 + cm * (p.x * ca.w);

@@ -17,11 +17,13 @@
 //                suns      <= 4.6 % to level 4 (texel edges crossed by leaf edges: each source
 //                          texel goes whole to one leaf), 7 % at 5 and 15 % at 6, where a leaf
 //                          (0.8 deg) is as small as a texel of these 256^2 maps
-//                gradient  <= 2.7 % to level 5, 4.4 % at 6 (single-tap filtering of the
-//                          remainder, refined mass-conservingly)
-//                forest    4.4 % at level 0 rising to 30 % at level 6: texel-scale detail that
-//                          one filtered tap per child cannot place; this is the open part of
-//                          issue 12's leaf requirement for real maps
+//                gradient  1.5 % and 2.0 % at levels 0 and 1, 0.6 % at 2 and 3, 0.9 % at 4,
+//                          1.5 % at 5, 3.7 % at 6: filtered taps of the remainder, refined
+//                          mass-conservingly; from level 2 the coarse nodes' children read
+//                          four taps each (TRILLIUM_FINE_LIGHT_DEPTH; 2.1 % at 2 to 4 without)
+//                forest    4.4 % at level 0 rising to 27 % at level 6 (30 % with one tap per
+//                          child): texel-scale detail that filtered taps cannot place; this is
+//                          the open part of issue 12's leaf requirement for real maps
 //                          (docs/all-frequency-lighting.md)
 #include <cmath>
 #include <cstdio>
@@ -96,7 +98,7 @@ Environment gradient() {
   pipeline::EnvironmentSource env;
   env.map = std::make_shared<const image::Image>(std::move(map));
   return {
-      "sky gradient", stored_chain(env, 128), {0.035, 0.035, 0.035, 0.035, 0.035, 0.035, 0.055}};
+      "sky gradient", stored_chain(env, 128), {0.019, 0.025, 0.0075, 0.0075, 0.011, 0.019, 0.047}};
 }
 
 Environment forest() {
@@ -105,7 +107,7 @@ Environment forest() {
   lo.warnings = &warnings;
   const pipeline::EnvironmentSource env = pipeline::load_environment_file(
       std::string(TRILLIUM_SOURCE_DIR) + "/tests/data/golden/bunny-forest/forest.exr", lo);
-  return {"forest.exr", stored_chain(env, 256), {0.055, 0.095, 0.14, 0.175, 0.28, 0.35, 0.38}};
+  return {"forest.exr", stored_chain(env, 256), {0.055, 0.095, 0.11, 0.12, 0.235, 0.29, 0.33}};
 }
 
 const std::vector<Environment>& environments() {

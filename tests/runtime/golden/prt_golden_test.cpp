@@ -5,15 +5,17 @@
 // (masks.exr G), P the README's peak, and the mean ratio over the same pixels.
 //
 // Thresholds are a little under the values measured (printed):
-//   sphere-sun    lookup 38.23 dB, mean ratio 0.9933; the level-4 rotation table 37.85 dB, so
+//   sphere-sun    lookup 38.25 dB, mean ratio 0.9934; the level-4 rotation table 37.85 dB, so
 //                 the lookup is at least as good as the exact table at its level
-//   bunny-forest  lookup 40.67 dB, mean ratio 0.985: above issue 12's 35 dB, but 1.5 % dark
-//                 (the 1 % target is not met: the remainder's taps blur the forest's sky
-//                 towards the horizon, docs/all-frequency-lighting.md); the level-4 table
-//                 scores 46.2 dB there, a gap the test does not hide by asserting it
+//   bunny-forest  lookup 45.81 dB, mean ratio 0.9949; the level-4 table 46.16 dB, 0.9968 (with
+//                 one tap per child at every depth the lookup was 40.67 dB, 0.985: the coarse
+//                 taps blurred the forest's sky towards the horizon; the roots' and depth 0-1
+//                 nodes' children now read four taps each, docs/all-frequency-lighting.md)
 //
-// Convergence (sphere-sun, 64 kept nodes, lookup): the error against Cycles falls with the level,
-// measured 25.1 / 31.3 / 38.2 dB at levels 2 / 3 / 4 (39.6 at 5): each level must gain 3 dB.
+// Convergence (64 kept nodes, lookup): the error against Cycles falls with the level.
+//   sphere-sun    25.1 / 31.3 / 38.2 dB at levels 2 / 3 / 4 (39.6 at 5): each level gains 3 dB
+//   bunny-forest  LEVEL1 / 43.4 / 46.2 dB at levels 1 / 2 / 3 (45.8 at 4, LEVEL5 at 5): +3 dB
+//                 from 1 to 2, +2 dB from 2 to 3, and level 3 at least 45.5 dB
 #include <unistd.h>
 
 #include <algorithm>
@@ -119,41 +121,60 @@ TEST_P(GoldenPrt, AllFrequencyPresetMatchesTheIndependentRenderer) {
   fs::remove_all(dir);
 }
 
-TEST(GoldenPrtConvergence, LookupGainsWithEveryLevelOnTheSunScene) {
-  const fs::path golden =
-      fs::path(TRILLIUM_SOURCE_DIR) / "tests" / "data" / "golden" / "sphere-sun";
-  const fs::path dir =
-      fs::temp_directory_path() / fmt::format("trillium-golden-prt-convergence-{}", ::getpid());
+// The lookup mode at 64 kept nodes and levels `levels` on golden scene `name` (lit by `env`):
+// the PSNR against Cycles at each level, printed.
+std::vector<double> convergence(const char* name, const char* env, double peak,
+                                const std::vector<int>& levels) {
+  const fs::path golden = fs::path(TRILLIUM_SOURCE_DIR) / "tests" / "data" / "golden" / name;
+  const fs::path dir = fs::temp_directory_path() /
+                       fmt::format("trillium-golden-prt-convergence-{}-{}", name, ::getpid());
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path scene = golden / "scene.json", light = dir / "light.glb";
-  ASSERT_NO_FATAL_FAILURE(
-      run_ok(fmt::format("{} light {} -o {} -q --strategy lookup", tool("trillium"),
-                         (golden / "sun_sky.exr").string(), light.string())));
-  double previous = 0.0;
-  for (int level : {2, 3, 4}) {
+  std::vector<double> psnr;
+  run_ok(fmt::format("{} light {} -o {} -q --strategy lookup", tool("trillium"),
+                     (golden / env).string(), light.string()));
+  for (int level : levels) {
     const fs::path obj = dir / fmt::format("level{}.glb", level), out = dir / "lookup.exr";
-    ASSERT_NO_FATAL_FAILURE(
-        run_ok(fmt::format("{} bake {} --level {} --coeffs 64 -o {} -q", tool("trillium"),
-                           scene.string(), level, obj.string())));
-    ASSERT_NO_FATAL_FAILURE(run_ok(fmt::format(
+    run_ok(fmt::format("{} bake {} --preset all-frequency --level {} --coeffs 64 -o {} -q",
+                       tool("trillium"), scene.string(), level, obj.string()));
+    run_ok(fmt::format(
         "{} {} --light {} --scene {} --headless --cpu --ssaa 2 --mode wavelet-lookup --out {} "
         "--no-stream -q",
-        tool("trillium-player"), obj.string(), light.string(), scene.string(), out.string())));
-    const Score s = score(golden, image::read_image(out, false), 0.8295);
-    std::printf("[convergence] sphere-sun level %d, 64 nodes: %.2f dB, mean ratio %.4f\n", level,
+        tool("trillium-player"), obj.string(), light.string(), scene.string(), out.string()));
+    if (::testing::Test::HasFatalFailure()) break;
+    const Score s = score(golden, image::read_image(out, false), peak);
+    std::printf("[convergence] %s level %d, 64 nodes: %.2f dB, mean ratio %.4f\n", name, level,
                 s.psnr, s.ratio);
-    if (level > 2) {
-      EXPECT_GE(s.psnr, previous + 3.0) << "level " << level;
-    }
-    previous = s.psnr;
+    psnr.push_back(s.psnr);
   }
   fs::remove_all(dir);
+  return psnr;
+}
+
+TEST(GoldenPrtConvergence, LookupGainsWithEveryLevelOnTheSunScene) {
+  const std::vector<double> psnr = convergence("sphere-sun", "sun_sky.exr", 0.8295, {2, 3, 4});
+  ASSERT_EQ(psnr.size(), 3u);
+  for (size_t i = 1; i < psnr.size(); ++i) {
+    EXPECT_GE(psnr[i], psnr[i - 1] + 3.0) << "level " << i + 2;
+  }
+}
+
+// Under the forest map the error falls to level 3 and is then level (docs/all-frequency-
+// lighting.md: the leaves' share of a real map's remainder, not V, limits levels 4-5). Level 3
+// is 2.7 dB from what a noise-free exact render scores against Cycles (the 45.9 dB seed floor
+// + 3 dB).
+TEST(GoldenPrtConvergence, LookupGainsWithEveryLevelOnTheMapScene) {
+  const std::vector<double> psnr = convergence("bunny-forest", "forest.exr", 1.0665, {1, 2, 3});
+  ASSERT_EQ(psnr.size(), 3u);
+  EXPECT_GE(psnr[1], psnr[0] + 3.0) << "level 2";
+  EXPECT_GE(psnr[2], psnr[1] + 2.0) << "level 3";
+  EXPECT_GE(psnr[2], 45.5) << "level 3";
 }
 
 INSTANTIATE_TEST_SUITE_P(Golden, GoldenPrt,
                          ::testing::Values(Golden{"sphere-sun", 0.8295, 37.7, 0.01, true},
-                                           Golden{"bunny-forest", 1.0665, 40.0, 0.02, false}),
+                                           Golden{"bunny-forest", 1.0665, 45.3, 0.01, true}),
                          [](const ::testing::TestParamInfo<Golden>& i) {
                            std::string n = i.param.name;
                            std::replace(n.begin(), n.end(), '-', '_');
