@@ -8,6 +8,7 @@ trillium_library(trillium_pipeline_sweep
     pareto.cpp
     tables.cpp
     plot.cpp
+    convergence.cpp
     subprocess.cpp
     runner.cpp
   PUBLIC trillium::pipeline_reference trillium::metrics trillium::image trillium::scene

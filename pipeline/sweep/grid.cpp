@@ -267,12 +267,14 @@ Grid default_grid() {
       {"name": "table-l2-c64-hopf1x12", "level": 2, "coeffs": 64, "mode": "wavelet-table",
        "grid_dims": "1,12"},
       {"name": "lookup-l2-c64", "level": 2, "coeffs": 64},
+      {"name": "lookup-l2-c128", "level": 2, "coeffs": 128},
       {"name": "lookup-l3-c32", "level": 3, "coeffs": 32},
       {"name": "lookup-l3-c128", "level": 3, "coeffs": 128},
       {"name": "lookup-l3-c128-atlas64", "level": 3, "coeffs": 128, "atlas_res": 64},
       {"name": "lookup-l3-c128-atlas256", "level": 3, "coeffs": 128, "atlas_res": 256},
       {"name": "lookup-l3-c128-subdiv1", "level": 3, "coeffs": 128, "subdiv": 1},
       {"name": "lookup-l4-c128", "level": 4, "coeffs": 128, "default": true},
+      {"name": "lookup-l5-c128", "level": 5, "coeffs": 128},
       {"name": "lookup-l4-e0.05", "level": 4, "error": 0.05},
       {"name": "lookup-l4-c128-snorm8", "level": 4, "coeffs": 128, "encoding": "snorm8"},
       {"name": "lookup-l4-c128-float16", "level": 4, "coeffs": 128, "encoding": "float16"}
@@ -285,13 +287,15 @@ Grid default_grid() {
 
 Grid quick_grid() {
   // Small: level <= 2, a 64-texel atlas, 2 view slices per side (the glossy slices dominate a
-  // bake's time otherwise), a 1 x 12 Hopf table; five settings, four bakes.
+  // bake's time otherwise), a 1 x 12 Hopf table; six settings, five bakes (two lookup levels
+  // for the convergence plot).
   const json j = R"({
     "defaults": {"atlas_res": 64, "views": 2, "grid_dims": "1,12"},
     "settings": [
       {"name": "paper-d1", "level": 1, "dense": 1, "mode": "paper", "paper": true},
       {"name": "table-d1", "level": 1, "dense": 1, "mode": "wavelet-table",
        "table_lookup": "nearest"},
+      {"name": "lookup-l1-c32", "level": 1, "coeffs": 32},
       {"name": "lookup-l2-c32", "level": 2, "coeffs": 32, "default": true},
       {"name": "lookup-l2-e0.1", "level": 2, "error": 0.1},
       {"name": "lookup-l2-c32-snorm8", "level": 2, "coeffs": 32, "encoding": "snorm8"}

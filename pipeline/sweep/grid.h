@@ -90,7 +90,7 @@ struct Grid {
 Grid parse_grid(const nlohmann::json& j, const std::string& source);
 Grid load_grid(const std::filesystem::path& file);
 
-// The built-in grids: the full default (about 16 settings over every axis) and --quick.
+// The built-in grids: the full default (18 settings over every axis) and --quick.
 Grid default_grid();
 Grid quick_grid();
 

@@ -78,33 +78,58 @@ std::string decade_label(int e) {
   return fmt::format("1e{}", e);
 }
 
+bool plottable(double x, double y, bool log_x) {
+  return (x > 0 || !log_x) && y > 0 && std::isfinite(x) && std::isfinite(y);
+}
+
+// A series' colour: a qualitative palette, repeated past its end.
+Rgb series_colour(size_t i) {
+  constexpr Rgb kPalette[] = {{0.15f, 0.4f, 0.8f},   {0.85f, 0.35f, 0.1f}, {0.2f, 0.6f, 0.3f},
+                              {0.55f, 0.25f, 0.75f}, {0.6f, 0.45f, 0.2f},  {0.1f, 0.6f, 0.65f}};
+  return kPalette[i % std::size(kPalette)];
+}
+
 Scene2 layout(const PlotSpec& s) {
   Scene2 g;
   const double left = 90, right = 280, top = 50, bottom = 70;
   const double pw = s.width - left - right, ph = s.height - top - bottom;
   std::vector<PlotPoint> pts;
   for (const PlotPoint& p : s.points)
-    if (p.x > 0 && p.y > 0 && std::isfinite(p.x) && std::isfinite(p.y)) pts.push_back(p);
-  double xmin = 1, xmax = 10, ymin = 1, ymax = 10;
-  if (!pts.empty()) {
-    xmin = ymin = INFINITY;
-    xmax = ymax = -INFINITY;
-    for (const PlotPoint& p : pts) {
-      xmin = std::min(xmin, p.x), xmax = std::max(xmax, p.x);
-      ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
-    }
+    if (plottable(p.x, p.y, s.log_x)) pts.push_back(p);
+  std::vector<PlotSeries> curves;
+  for (const PlotSeries& c : s.series) {
+    PlotSeries kept{c.label, {}};
+    for (const auto& [x, y] : c.points)
+      if (plottable(x, y, s.log_x)) kept.points.emplace_back(x, y);
+    std::sort(kept.points.begin(), kept.points.end());
+    if (!kept.points.empty()) curves.push_back(std::move(kept));
   }
+  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+  auto extend = [&](double x, double y) {
+    xmin = std::min(xmin, x), xmax = std::max(xmax, x);
+    ymin = std::min(ymin, y), ymax = std::max(ymax, y);
+  };
+  for (const PlotPoint& p : pts) extend(p.x, p.y);
+  for (const PlotSeries& c : curves)
+    for (const auto& [x, y] : c.points) extend(x, y);
+  if (!std::isfinite(xmin)) xmin = 1, xmax = 10, ymin = 1, ymax = 10;
   const bool floor = s.floor_y > 0 && std::isfinite(s.floor_y);
   if (floor) ymin = std::min(ymin, s.floor_y);
-  const int ex0 = int(std::floor(std::log10(xmin))),
-            ex1 = std::max(ex0 + 1, int(std::ceil(std::log10(xmax))));
+  // x: decades (log) or integers with half a step of margin (linear).
+  const double lx0 = s.log_x ? std::floor(std::log10(xmin)) : std::floor(xmin) - 0.5;
+  const double lx1 = s.log_x ? std::max(lx0 + 1, std::ceil(std::log10(xmax)))
+                             : std::max(lx0 + 1.0, std::ceil(xmax) + 0.5);
   const int ey0 = int(std::floor(std::log10(ymin))),
             ey1 = std::max(ey0 + 1, int(std::ceil(std::log10(ymax))));
-  auto X = [&](double x) { return left + pw * (std::log10(x) - ex0) / (ex1 - ex0); };
+  auto X = [&](double x) {
+    return left + pw * ((s.log_x ? std::log10(x) : x) - lx0) / (lx1 - lx0);
+  };
   auto Y = [&](double y) { return top + ph * (1.0 - (std::log10(y) - ey0) / (ey1 - ey0)); };
-  for (int e = ex0; e <= ex1; ++e) {
-    g.lines.push_back({X(std::pow(10, e)), top, X(std::pow(10, e)), top + ph, kGrid, 1, false});
-    g.texts.push_back({X(std::pow(10, e)), top + ph + 20, decade_label(e), 13, 1, false, kBlack});
+  for (int e = int(std::ceil(lx0)); e <= int(std::floor(lx1)); ++e) {
+    const double x = s.log_x ? std::pow(10, e) : double(e);
+    g.lines.push_back({X(x), top, X(x), top + ph, kGrid, 1, false});
+    g.texts.push_back({X(x), top + ph + 20, s.log_x ? decade_label(e) : fmt::format("{}", e), 13, 1,
+                       false, kBlack});
   }
   for (int e = ey0; e <= ey1; ++e) {
     g.lines.push_back({left, Y(std::pow(10, e)), left + pw, Y(std::pow(10, e)), kGrid, 1, false});
@@ -112,7 +137,8 @@ Scene2 layout(const PlotSpec& s) {
   }
   g.lines.push_back({left, top + ph, left + pw, top + ph, kBlack, 1.5, false});
   g.lines.push_back({left, top, left, top + ph, kBlack, 1.5, false});
-  g.texts.push_back({left + pw / 2, top + ph + 45, s.x_label + " (log)", 14, 1, false, kBlack});
+  g.texts.push_back(
+      {left + pw / 2, top + ph + 45, s.x_label + (s.log_x ? " (log)" : ""), 14, 1, false, kBlack});
   g.texts.push_back({22, top + ph / 2, s.y_label + " (log)", 14, 1, true, kBlack});
   g.texts.push_back({left + pw / 2, 18, s.title, 16, 1, false, kBlack});
   // The front as a staircase: sorted by x, each step down to the next point's error.
@@ -139,13 +165,31 @@ Scene2 layout(const PlotSpec& s) {
         g.texts.push_back({X(p.x) + 16, Y(p.y) - 14, p.label + " (paper)", 11, 0, false, kBlack});
     }
   }
+  for (size_t i = 0; i < curves.size(); ++i) {
+    const Rgb c = series_colour(i);
+    const auto& p = curves[i].points;
+    for (size_t j = 0; j + 1 < p.size(); ++j)
+      g.lines.push_back(
+          {X(p[j].first), Y(p[j].second), X(p[j + 1].first), Y(p[j + 1].second), c, 2, false});
+    for (const auto& [x, y] : p)
+      g.markers.push_back({X(x), Y(y), "circle", 5, c, true, kBlack, 0.8});
+  }
   if (floor) {
     g.lines.push_back({left, Y(s.floor_y), left + pw, Y(s.floor_y), kGrey, 1.5, true});
     g.texts.push_back({left + pw - 4, Y(s.floor_y) + 6, s.floor_label, 11, 2, false, kGrey});
   }
-  // Legend.
+  // Legend: the series, or the kinds, the front and the paper's point.
   double ly = top + 10;
   const double lx = left + pw + 25;
+  if (!curves.empty()) {
+    for (size_t i = 0; i < curves.size(); ++i) {
+      g.lines.push_back({lx - 10, ly, lx + 10, ly, series_colour(i), 2, false});
+      g.markers.push_back({lx, ly, "circle", 5, series_colour(i), true, kBlack, 0.8});
+      g.texts.push_back({lx + 16, ly - 6, curves[i].label, 12, 0, false, kBlack});
+      ly += 24;
+    }
+    return g;
+  }
   for (const char* k : {"prt", "sh", "ibl", "mc"}) {
     g.markers.push_back({lx, ly, kind_shape(k), 6, kind_colour(k), true, kBlack, 0.8});
     g.texts.push_back({lx + 14, ly - 6, kind_name(k), 12, 0, false, kBlack});

@@ -15,6 +15,7 @@
 #include "pipeline/import/scene_import.h"
 #include "pipeline/metrics/metrics.h"
 #include "pipeline/reference/lighting.h"
+#include "pipeline/sweep/convergence.h"
 #include "pipeline/sweep/pareto.h"
 #include "pipeline/sweep/plot.h"
 #include "pipeline/sweep/sh.h"
@@ -609,6 +610,17 @@ SweepResult Sweep::run() {
   }
   write_plot(pt, dir_ / "error-vs-frame-time");
   write_plot(ps, dir_ / "error-vs-size");
+  PlotSpec pl;
+  pl.series = level_series(rows);
+  if (!pl.series.empty()) {
+    pl.title = "Error vs level: " + o_.scene.filename().string();
+    pl.x_label = "basis level of the bake";
+    pl.y_label = "relative MSE";
+    pl.log_x = false;
+    pl.floor_y = pt.floor_y;
+    pl.floor_label = pt.floor_label;
+    write_plot(pl, dir_ / "error-vs-level");
+  }
   say(fmt::format("wrote {}/results.csv, results.md, results.json and the plots ({:.0f} s)",
                   dir_.string(), wall));
   return res;

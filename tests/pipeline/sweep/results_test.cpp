@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "format/image/image.h"
+#include "pipeline/sweep/convergence.h"
 #include "pipeline/sweep/pareto.h"
 #include "pipeline/sweep/plot.h"
 #include "pipeline/sweep/tables.h"
@@ -147,6 +148,72 @@ TEST(Plot, PngDecodesAndHasInk) {
   EXPECT_GT(red, 50u);     // the front
   EXPECT_EQ(test::xml_problem(plot_svg(s)), "");
   EXPECT_TRUE(std::filesystem::exists(stem.string() + ".svg"));
+}
+
+// The convergence curves: rows that differ only in level form a series; a lone level, a
+// baseline and a row without an error do not.
+Row prt_row(const std::string& mode, const std::string& budget, double level, double relmse) {
+  Row r;
+  r.set("kind", std::string("prt"));
+  r.set("mode", mode);
+  r.set("budget", budget);
+  r.set("encoding", std::string("snorm16"));
+  r.set("level", level);
+  r.set("relmse", relmse);
+  return r;
+}
+
+TEST(Convergence, SeriesAreTheSettingsThatDifferOnlyInLevel) {
+  std::vector<Row> rows = {prt_row("wavelet-lookup", "coeffs 64", 2, 0.02),
+                           prt_row("wavelet-lookup", "coeffs 64", 3, 0.008),
+                           prt_row("paper", "dense 1", 1, 0.01),
+                           prt_row("wavelet-lookup", "coeffs 16", 3, 0.01),
+                           prt_row("wavelet-lookup", "coeffs 16", 4, 0.009),
+                           prt_row("wavelet-lookup", "coeffs 64", 4, 0.004),
+                           prt_row("wavelet-lookup", "coeffs 64", 5, NAN)};
+  Row sh;
+  sh.set("kind", std::string("sh"));
+  sh.set("level", 3.0);
+  sh.set("relmse", 0.1);
+  rows.push_back(sh);
+  std::vector<PlotSeries> s = level_series(rows);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[0].label, "wavelet-lookup, coeffs 64");
+  ASSERT_EQ(s[0].points.size(), 3u);
+  EXPECT_EQ(s[0].points[2], std::make_pair(4.0, 0.004));
+  EXPECT_EQ(s[1].label, "wavelet-lookup, coeffs 16");
+  // A column other than mode and budget that tells series apart is named in the labels.
+  rows[3].set("encoding", std::string("snorm8"));
+  rows[4].set("encoding", std::string("snorm8"));
+  s = level_series(rows);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[1].label, "wavelet-lookup, coeffs 16, encoding snorm8");
+  rows.resize(1);
+  EXPECT_TRUE(level_series(rows).empty());
+}
+
+TEST(Plot, SeriesOnALinearLevelAxis) {
+  PlotSpec s;
+  s.title = "Error vs level";
+  s.x_label = "basis level";
+  s.y_label = "relative MSE";
+  s.log_x = false;
+  s.series = {{"lookup, coeffs 64", {{3, 0.008}, {2, 0.02}, {4, 0.004}}},
+              {"lookup, coeffs 16", {{3, 0.01}, {4, 0.009}}}};
+  s.floor_y = 0.001;
+  s.floor_label = "the reference's own noise";
+  const std::string svg = plot_svg(s);
+  EXPECT_EQ(test::xml_problem(svg), "");
+  for (const char* tick : {">2<", ">3<", ">4<"}) EXPECT_NE(svg.find(tick), std::string::npos);
+  EXPECT_EQ(svg.find("(log)</text>"), svg.rfind("(log)</text>")) << "only y is logarithmic";
+  EXPECT_NE(svg.find("lookup, coeffs 64"), std::string::npos);
+  EXPECT_EQ(svg.find("Pareto front"), std::string::npos) << "series replace the kinds' legend";
+  // 2 + 1 segments joining the points, each a solid line of width 2.
+  size_t segments = 0;
+  for (size_t at = svg.find("stroke-width=\"2\"/>"); at != std::string::npos;
+       at = svg.find("stroke-width=\"2\"/>", at + 1))
+    ++segments;
+  EXPECT_EQ(segments, 3u + 2u);  // and one legend swatch per series
 }
 
 }  // namespace

@@ -2,10 +2,11 @@
 // `trillium generate sphere-box` (no downloads). Checks: exit 0; results.csv has >= 4 settings
 // and one row of each baseline kind (sh, ibl, mc); every number finite; linear PSNR > 10 dB for
 // every setting and baseline; both Pareto fronts non-empty; the paper's row present; the plots
-// exist, the SVGs are well formed and the PNGs decode; results.json parses with one entry per
-// row; a second run reuses the reference, the bake and the light. Then bad input: a missing scene,
-// a grid with a bad key (the pointer is named), and a failing tool (a stand-in player that exits 3:
-// the setting and the log are named), each with a non-zero exit.
+// (the convergence curve of the two lookup levels included) exist, the SVGs are well formed and the
+// PNGs decode; results.json parses with one entry per row; a second run reuses the reference, the
+// bake and the light. Then bad input: a missing scene, a grid with a bad key (the pointer is
+// named), and a failing tool (a stand-in player that exits 3: the setting and the log are named),
+// each with a non-zero exit.
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -121,7 +122,9 @@ TEST(SweepQuick, EndToEnd) {
   EXPECT_DOUBLE_EQ(j["best_psnr_linear_db"].get<double>(), best);
   EXPECT_GE(j["reference_noise_psnr_db"].get<double>(), best + 6.0) << j.dump();
   EXPECT_NE(slurp(out / "results.md").find("| setting |"), std::string::npos);
-  for (const char* stem : {"error-vs-frame-time", "error-vs-size"}) {
+  // The quick grid's lookup-l1-c32 and lookup-l2-c32 differ only in level: a convergence curve.
+  EXPECT_NE(slurp(out / "error-vs-level.svg").find("wavelet-lookup, coeffs 32"), std::string::npos);
+  for (const char* stem : {"error-vs-frame-time", "error-vs-size", "error-vs-level"}) {
     const fs::path svg = out / (std::string(stem) + ".svg"),
                    png = out / (std::string(stem) + ".png");
     ASSERT_TRUE(fs::exists(svg) && fs::exists(png)) << stem;
