@@ -230,24 +230,30 @@ TEST(ExtremeScenes, LevelSevenOnASingleQuad) {
 }
 
 TEST(ExtremeScenes, OneCoefficientAndAllCoefficients) {
-  const Outcome one = box_on_quad("k1", 1.0, "--level 3 --atlas-res 32 --coeffs 1");
-  const Outcome all = box_on_quad("kall", 1.0, "--level 3 --atlas-res 32 --dense 3");
+  const Outcome one = box_on_quad("k1", 1.0, "--level 3 --atlas-res 128 --coeffs 1", 1024);
+  const Outcome all = box_on_quad("kall", 1.0, "--level 3 --atlas-res 128 --dense 3", 1024);
   ASSERT_TRUE(all_finite(one.runtime));
   ASSERT_TRUE(all_finite(all.runtime));
   std::cout << "k = 1: " << describe(one.report) << "\nk = all (dense 3): " << describe(all.report)
             << "\n";
   // All coefficients: only the atlas and the level-3 lookup remain. k = 1: V is its 20 roots
-  // and one node; finite and bounded (the furnace keeps it within a few %). Since V = 1 below
-  // the shading horizon, the quad's V has detail only where the box is, so one node already
-  // holds most of it. Measured against the Sobol reference (2 dB less noise than the old one):
-  // relative MSE 1.57e-3 (k = 1) and 1.70e-3 (dense); the old reference's noise (2.8e-3) hid
-  // the difference. All coefficients 8 % worse than one is a defect of the lookup path, open in
-  // issue 12 (its cause is not yet measured; the remainder's single-tap leaf means are the first
-  // suspect). Bound: 10 %, so it cannot grow unseen.
-  EXPECT_LT(all.report.relmse, 1e-2) << describe(all.report);
+  // and one node; finite and bounded. Since V = 1 below the shading horizon, the quad's V has
+  // detail only where the box is, so one node already holds most of it, and the two agree.
+  // The light is constant, so the lookup's light is exact here, and the two differ only by
+  // the V the triple product reads. Measured (relative MSE, k = 1 / dense):
+  //   atlas 32,  64 spp    1.571e-3 / 1.697e-3 (+8 %)
+  //   atlas 32,  1024 spp  1.297e-3 / 1.417e-3 (+9 %)
+  //   atlas 128, 64 spp    8.89e-4 / 9.01e-4 (+1.3 %)
+  //   atlas 128, 1024 spp  6.044e-4 / 6.072e-4 (+0.5 %)
+  // The 8 % gap that a 32-texel atlas showed follows the atlas, not the spp, and it cannot come
+  // from the lookup path, whose light is exact here. Most likely the smoother one-node V offsets
+  // part of the texels' bilinear blend across the contact shadow. So the test runs at 128
+  // texels and 1024 spp, where neither the atlas nor the reference's noise hides a difference.
+  // Bound: all coefficients at most 2 % above one.
+  EXPECT_LT(all.report.relmse, 2e-3) << describe(all.report);
   EXPECT_NEAR(all.report.mean_ratio, 1.0, 0.02) << describe(all.report);
-  EXPECT_LT(one.report.relmse, 0.05) << describe(one.report);
-  EXPECT_LE(all.report.relmse, 1.10 * one.report.relmse);
+  EXPECT_LT(one.report.relmse, 2e-3) << describe(one.report);
+  EXPECT_LE(all.report.relmse, 1.02 * one.report.relmse);
 }
 
 }  // namespace
