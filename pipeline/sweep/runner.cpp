@@ -83,6 +83,11 @@ class Sweep {
   }
   fs::path tool(const char* name) const { return tools_ / name; }
   std::string size_arg() const { return fmt::format("{}x{}", width_, height_); }
+  // The scene as the titles name it: a scene.json by its folder too (tests/data/golden/*).
+  std::string scene_name() const {
+    const fs::path folder = o_.scene.parent_path().filename();
+    return folder.empty() ? o_.scene.filename().string() : (folder / o_.scene.filename()).string();
+  }
   std::string threads_arg() const { return std::to_string(o_.threads); }
 
   json run_tool(const std::string& who, std::vector<std::string> argv, const fs::path& log,
@@ -584,15 +589,14 @@ SweepResult Sweep::run() {
   for (const Column& c : columns())
     res.report["columns"].push_back({{"name", c.name}, {"description", c.description}});
   image::write_file_atomically(dir_ / "results.csv", to_csv(rows));
-  image::write_file_atomically(
-      dir_ / "results.md",
-      to_markdown(rows, "trillium sweep: " + o_.scene.filename().string(), notes));
+  image::write_file_atomically(dir_ / "results.md",
+                               to_markdown(rows, "trillium sweep: " + scene_name(), notes));
   image::write_file_atomically(dir_ / "results.json", res.report.dump(2));
   PlotSpec pt, ps;
-  pt.title = "Error vs frame time: " + o_.scene.filename().string();
+  pt.title = "Error vs frame time: " + scene_name();
   pt.x_label = "frame time, ms (settings: GL; baselines: CPU)";
   pt.y_label = "relative MSE";
-  ps.title = "Error vs size: " + o_.scene.filename().string();
+  ps.title = "Error vs size: " + scene_name();
   ps.x_label = "object + light archive, bytes";
   ps.y_label = "relative MSE";
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -613,7 +617,7 @@ SweepResult Sweep::run() {
   PlotSpec pl;
   pl.series = level_series(rows);
   if (!pl.series.empty()) {
-    pl.title = "Error vs level: " + o_.scene.filename().string();
+    pl.title = "Error vs level: " + scene_name();
     pl.x_label = "basis level of the bake";
     pl.y_label = "relative MSE";
     pl.log_x = false;
