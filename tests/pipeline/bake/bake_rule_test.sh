@@ -70,7 +70,9 @@ first="$(sha256sum < "$tmp/build/box.glb")"
 [ "$(sha256sum < "$tmp/build/box4.glb")" = "$first" ] ||
   fail "the 4-shard fan-out merged to other bytes than the single bake"
 
+start=$(date +%s%N)
 out="$(build "$tmp/build")"
+noop_ms=$(( ($(date +%s%N) - start) / 1000000 ))
 grep -q "no work to do" <<< "$out" || { echo "$out" >&2; fail "a build with no change did work"; }
 
 touch "$tmp/project/scene/notes.txt"
@@ -98,4 +100,4 @@ configure "$tmp/elsewhere/deeper/project" "$tmp/elsewhere/build"
 build "$tmp/elsewhere/build" > /dev/null || fail "build in the second checkout"
 [ "$(sha256sum < "$tmp/elsewhere/build/box.glb")" = "$first" ] ||
   fail "the same scene in another directory gives other bytes"
-echo "bake rule: 4 shards merge to the single bake's bytes; no-op build does nothing; touched mesh re-bakes in ${ms} ms to the same bytes; the light and an unread file are left alone; another checkout gives the same bytes"
+echo "bake rule: 4 shards merge to the single bake's bytes; no-op build does nothing (${noop_ms} ms); touched mesh re-bakes in ${ms} ms to the same bytes; the light and an unread file are left alone; another checkout gives the same bytes"
