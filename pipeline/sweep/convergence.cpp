@@ -6,6 +6,10 @@
 
 namespace trillium::sweep {
 
+namespace {
+
+// The columns that, with the level left out, name a series: a setting's mode and budget first
+// (every label starts with them), then encoding, atlas, subdivision, views and lighting strategy.
 const std::vector<const char*>& series_columns() {
   static const std::vector<const char*> c = {"mode",         "budget",        "encoding",
                                              "atlas_res",    "subdiv",        "views",
@@ -13,12 +17,14 @@ const std::vector<const char*>& series_columns() {
   return c;
 }
 
-namespace {
-
 struct Group {
-  std::vector<std::string> key;  // cell_text of series_columns(), in order
-  std::vector<std::pair<double, double>> points;
-  std::set<double> levels;
+  std::vector<std::string> key;                   // cell_text of series_columns(), in order
+  std::vector<std::pair<double, double>> points;  // (level, relmse)
+  size_t distinct_levels() const {
+    std::set<double> levels;
+    for (const auto& p : points) levels.insert(p.first);
+    return levels.size();
+  }
 };
 
 std::string label(const Group& g, const std::vector<bool>& differs) {
@@ -44,11 +50,10 @@ std::vector<PlotSeries> level_series(const std::vector<Row>& rows) {
     Group* g = nullptr;
     for (Group& h : groups)
       if (h.key == key) g = &h;
-    if (!g) g = &groups.emplace_back(Group{key, {}, {}});
+    if (!g) g = &groups.emplace_back(Group{key, {}});
     g->points.emplace_back(level, error);
-    g->levels.insert(level);
   }
-  std::erase_if(groups, [](const Group& g) { return g.levels.size() < 2; });
+  std::erase_if(groups, [](const Group& g) { return g.distinct_levels() < 2; });
   std::vector<bool> differs(series_columns().size(), false);
   for (const Group& g : groups)
     for (size_t i = 0; i < differs.size(); ++i)

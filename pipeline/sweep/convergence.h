@@ -11,12 +11,9 @@
 
 namespace trillium::sweep {
 
-// The columns that, with the level left out, name a series (a setting's budget, encoding,
-// atlas, subdivision, views, mode and lighting strategy).
-const std::vector<const char*>& series_columns();
-
-// One series per group of "prt" rows that agree on series_columns() and hold at least two
-// distinct levels, in the order the groups first appear; each labelled by the columns that tell
+// One series per group of "prt" rows that agree on everything a setting has but its level (mode,
+// budget, encoding, atlas, subdivision, views, lighting strategy) and hold at least two distinct
+// levels, in the order the groups first appear; each labelled by the columns that tell
 // the series apart (mode and budget when there is one series or nothing else differs).
 std::vector<PlotSeries> level_series(const std::vector<Row>& rows);
 

@@ -57,11 +57,8 @@ uint32_t fine_light_span(const gpu::TrilliumBasisInfo& info) {
   return std::max(1u, ((1u << rest) - 1u) / 3u);
 }
 
-vec3 child_remainder(const LightView& l, const glm::mat3& rotation, uint32_t w, uint32_t c,
-                     const vec4& ca) {
-  const uint32_t span = l.basis->nodes[w].child_span;
-  if (span < fine_light_span(l.basis->info)) return remainder_lookup(l, rotation, ca);
-  const gpu::TrilliumLookupNode& grand = l.basis->lookup[w + 1u + c * span];
+vec3 fine_remainder(const LightView& l, const glm::mat3& rotation, uint32_t child_wavelet) {
+  const gpu::TrilliumLookupNode& grand = l.basis->lookup[child_wavelet];
   vec3 sum(0.0f);
   float area = 0.0f;
   for (uint32_t g = 0u; g < 4u; ++g) {
@@ -75,15 +72,18 @@ void root_light_means(const LightView& l, const glm::mat3& rotation, vec3 out[20
   const gpu::BasisTables& bt = *l.basis;
   vec3 raw(0.0f);
   float area = 0.0f;
+  // Root r's wavelet (levels >= 1) has the root's children as its own; every root's has the same
+  // child span.
+  const uint32_t span = bt.info.level > 0u ? bt.nodes[0].child_span : 0u;
+  const bool fine = bt.info.level > 0u && span >= fine_light_span(bt.info);
   for (uint32_t r = 0; r < 20u; ++r) {
     const vec4 ca = bt.roots[r].centre_area;
+    const uint32_t w = r * bt.info.wavelet_root_span;
     vec3 m(0.0f);
     for (uint32_t c = 0; c < 4u; ++c) {
-      // Root r's wavelet has the root's children as its own (levels >= 1).
       const vec4 cc = bt.locate[TRILLIUM_LOCATE_ROOT_CHILDREN + 4u * r + c];
-      const vec3 cm = bt.info.level > 0u
-                          ? child_remainder(l, rotation, r * bt.info.wavelet_root_span, c, cc)
-                          : remainder_lookup(l, rotation, cc);
+      const vec3 cm =
+          fine ? fine_remainder(l, rotation, w + 1u + c * span) : remainder_lookup(l, rotation, cc);
       m = m + cm * cc.w;
     }
     m = m / ca.w;
@@ -104,9 +104,12 @@ NodeLight node_light(const LightView& l, const glm::mat3& rotation, uint32_t w, 
   NodeLight out;
   vec3 raw(0.0f), picked(0.0f);
   float area = 0.0f;
+  const uint32_t span = node.child_span;
+  const bool fine = span >= fine_light_span(l.basis->info);
   for (uint32_t c = 0; c < 4u; ++c) {
     const vec4 ca = ln.child[c], p = node.psi[c];
-    const vec3 cm = child_remainder(l, rotation, w, c, ca);
+    const vec3 cm =
+        fine ? fine_remainder(l, rotation, w + 1u + c * span) : remainder_lookup(l, rotation, ca);
     raw = raw + cm * ca.w;
     area = area + ca.w;
     out.f0 = out.f0 + cm * (p.x * ca.w);

@@ -8,7 +8,7 @@
 //   children   a visited node's four child lookups, scaled per channel so that their
 //              area-weighted sum is the node's own integral (mass-conserving refinement);
 //              a child of a root or of a node shallower than TRILLIUM_FINE_LIGHT_DEPTH is
-//              looked up as four taps at its own children's centres (child_remainder);
+//              looked up as four taps at its own children's centres (fine_remainder);
 //   sources    each located in the basis (root, then one plane test per level), so it lies in
 //              exactly one node per level; the traversal adds power x V x rho at its leaf.
 //
@@ -48,11 +48,10 @@ glm::vec3 remainder_lookup(const LightView& l, const glm::mat3& rotation, const 
 // TRILLIUM_FINE_LIGHT_DEPTH, and children that have children.
 uint32_t fine_light_span(const gpu::TrilliumBasisInfo& info);
 
-// R's mean over child c (its lookup entry `ca`) of wavelet node w: one tap at its centre, or for
-// the coarse nodes (fine_light_span) the area-weighted mean of four taps at its own children's
-// centres (the lookup entry of the child's wavelet).
-glm::vec3 child_remainder(const LightView& l, const glm::mat3& rotation, uint32_t w, uint32_t c,
-                          const glm::vec4& ca);
+// R's mean over the triangle of wavelet `child_wavelet` (a coarse node's child, see
+// fine_light_span): the area-weighted mean of four taps at its own children's centres (its
+// lookup entry). Other children are read with one remainder_lookup at their centre.
+glm::vec3 fine_remainder(const LightView& l, const glm::mat3& rotation, uint32_t child_wavelet);
 
 // The 20 roots' means of R, normalised to R's integral.
 void root_light_means(const LightView& l, const glm::mat3& rotation, glm::vec3 out[20]);

@@ -25,14 +25,11 @@ uint trillium_fine_light_span() {
   return max(1u, ((1u << rest) - 1u) / 3u);
 }
 
-vec3 trillium_child_remainder(uint w, uint c, vec4 ca) {
-  uint span = trillium_haar_nodes[w].child_span;
-  if (span < trillium_fine_light_span()) return trillium_remainder_lookup(ca);
-  uint grand = w + 1u + c * span;
+vec3 trillium_fine_remainder(uint child_wavelet) {
   vec3 sum = vec3(0.0);
   float area = 0.0;
   for (uint g = 0u; g < 4u; ++g) {
-    vec4 ga = trillium_lookup_nodes[grand].child[g];
+    vec4 ga = trillium_lookup_nodes[child_wavelet].child[g];
     sum = sum + trillium_remainder_lookup(ga) * ga.w;
     area = area + ga.w;
   }
@@ -56,14 +53,15 @@ vec3 trillium_scaled(vec3 value, vec3 scale, vec3 even) {
 void trillium_root_light_means(out vec3 means[20]) {
   vec3 raw = vec3(0.0);
   float area = 0.0;
+  uint span = trillium_basis_info.level > 0u ? trillium_haar_nodes[0].child_span : 0u;
+  bool fine = trillium_basis_info.level > 0u && span >= trillium_fine_light_span();
   for (uint r = 0u; r < 20u; ++r) {
     vec4 ca = trillium_basis_roots[r].centre_area;
+    uint w = r * trillium_basis_info.wavelet_root_span;
     vec3 m = vec3(0.0);
     for (uint c = 0u; c < 4u; ++c) {
       vec4 cc = trillium_locate[TRILLIUM_LOCATE_ROOT_CHILDREN + 4u * r + c];
-      vec3 cm = trillium_basis_info.level > 0u
-                    ? trillium_child_remainder(r * trillium_basis_info.wavelet_root_span, c, cc)
-                    : trillium_remainder_lookup(cc);
+      vec3 cm = fine ? trillium_fine_remainder(w + 1u + c * span) : trillium_remainder_lookup(cc);
       m = m + cm * cc.w;
     }
     m = m / ca.w;
@@ -85,10 +83,12 @@ void trillium_node_light(uint w, vec3 mean, uint pick, out vec3 f0, out vec3 f1,
   f0 = vec3(0.0);
   f1 = vec3(0.0);
   f2 = vec3(0.0);
+  uint span = trillium_haar_nodes[w].child_span;
+  bool fine = span >= trillium_fine_light_span();
   for (uint c = 0u; c < 4u; ++c) {
     vec4 ca = trillium_lookup_nodes[w].child[c];
     vec4 p = trillium_haar_nodes[w].psi[c];
-    vec3 cm = trillium_child_remainder(w, c, ca);
+    vec3 cm = fine ? trillium_fine_remainder(w + 1u + c * span) : trillium_remainder_lookup(ca);
     raw = raw + cm * ca.w;
     area = area + ca.w;
     f0 = f0 + cm * (p.x * ca.w);

@@ -14,7 +14,7 @@
 //
 // Convergence (64 kept nodes, lookup): the error against Cycles falls with the level.
 //   sphere-sun    25.1 / 31.3 / 38.2 dB at levels 2 / 3 / 4 (39.6 at 5): each level gains 3 dB
-//   bunny-forest  LEVEL1 / 43.4 / 46.2 dB at levels 1 / 2 / 3 (45.8 at 4, LEVEL5 at 5): +3 dB
+//   bunny-forest  35.9 / 43.4 / 46.2 dB at levels 1 / 2 / 3 (45.8 at 4, 46.1 at 5): +3 dB
 //                 from 1 to 2, +2 dB from 2 to 3, and level 3 at least 45.5 dB
 #include <unistd.h>
 
@@ -135,6 +135,7 @@ std::vector<double> convergence(const char* name, const char* env, double peak,
   run_ok(fmt::format("{} light {} -o {} -q --strategy lookup", tool("trillium"),
                      (golden / env).string(), light.string()));
   for (int level : levels) {
+    if (::testing::Test::HasFatalFailure()) break;
     const fs::path obj = dir / fmt::format("level{}.glb", level), out = dir / "lookup.exr";
     run_ok(fmt::format("{} bake {} --preset all-frequency --level {} --coeffs 64 -o {} -q",
                        tool("trillium"), scene.string(), level, obj.string()));
@@ -142,7 +143,7 @@ std::vector<double> convergence(const char* name, const char* env, double peak,
         "{} {} --light {} --scene {} --headless --cpu --ssaa 2 --mode wavelet-lookup --out {} "
         "--no-stream -q",
         tool("trillium-player"), obj.string(), light.string(), scene.string(), out.string()));
-    if (::testing::Test::HasFatalFailure()) break;
+    if (::testing::Test::HasFatalFailure()) break;  // the bake or the render failed
     const Score s = score(golden, image::read_image(out, false), peak);
     std::printf("[convergence] %s level %d, 64 nodes: %.2f dB, mean ratio %.4f\n", name, level,
                 s.psnr, s.ratio);
