@@ -21,6 +21,13 @@ function(trillium_test name)
     PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${labels}")
 endfunction()
 
+# Synthetic archives shared by the container, validator, player and fuzzer tests (the fuzz
+# configuration builds them too: tests/fuzz).
+add_library(trillium_test_archives STATIC format/container/synthetic_archive.cpp)
+target_include_directories(trillium_test_archives PUBLIC "${TRILLIUM_SOURCE_ROOT}")
+target_link_libraries(trillium_test_archives PUBLIC trillium::container trillium::basis
+                      PRIVATE trillium::warnings)
+
 if(TRILLIUM_BUILD_TESTS)
   add_subdirectory(format)
   if(TRILLIUM_BUILD_RUNTIME)

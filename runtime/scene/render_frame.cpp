@@ -1,8 +1,10 @@
 #include "runtime/scene/render_frame.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/core.h>
+#include <glm/geometric.hpp>
 
 #include "format/conventions/camera.h"
 #include "format/conventions/environment_mapping.h"
@@ -121,6 +123,18 @@ gpu::RenderFrame make_render_frame(const ResidentScene& scene, const ShadingOpti
   // Normal maps can be switched off without repacking: flags in target.w.
   f.target.w = o.normal_maps ? 1u : 0u;
   return f;
+}
+
+CameraSpec frame_bounds(const ResidentScene& scene, double fov_y_deg) {
+  const glm::dvec3 lo(scene.bounds_min), hi(scene.bounds_max);
+  const glm::dvec3 c = 0.5 * (lo + hi);
+  const double r = std::max(0.5 * glm::length(hi - lo), 1e-3);
+  const double dist = r / std::sin(fov_y_deg * 3.14159265358979323846 / 360.0);
+  CameraSpec cam;
+  cam.target = c;
+  cam.position = c + dist * glm::normalize(glm::dvec3(0.6, 0.45, 1.0));
+  cam.fov_y_deg = fov_y_deg;
+  return cam;
 }
 
 }  // namespace trillium::runtime

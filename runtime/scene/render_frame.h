@@ -31,4 +31,8 @@ ShadingMode default_shading_mode(const ResidentScene& scene, int light);
 // The light floats the mode reads: the wavelet table, the paper table, or none (lookup).
 const PackedTable* mode_table(const ResidentScene& scene, const ShadingOptions& options);
 
+// A camera looking at the scene's bounding box from the +Z, +X, +Y octant, far enough for its
+// bounding sphere to fill the vertical field of view (the player's camera when none is given).
+CameraSpec frame_bounds(const ResidentScene& scene, double fov_y_deg = 35.0);
+
 }  // namespace trillium::runtime

@@ -37,6 +37,7 @@
 
 #include "format/basis/sparse_wavelets.h"
 #include "format/container/archive.h"
+#include "format/container/archive_io.h"
 #include "format/container/limits.h"
 #include "format/image/image.h"
 #include "runtime/gpu/sparse_set.h"
@@ -202,10 +203,16 @@ ResidentScene make_resident_scene(format::ObjectArchive object,
                                   const SceneOptions& options = {}, int resident_bands = -1);
 
 // From archive files: the object's visibility sets are read with their first `resident_bands`
-// bands (the rest stream
-// from the file through a BandSource); BRDF slices and light archives are read whole.
+// bands (the rest stream from the file through a BandSource); BRDF slices and light archives are
+// read whole.
 ResidentScene load_resident_scene(const std::string& object_path,
                                   const std::vector<std::string>& light_paths,
+                                  const SceneOptions& options = {}, int resident_bands = 1);
+// The same from open readers (files or bytes; errors name each reader's name()), e.g. archives
+// that arrive over a network, or the fuzzer's inputs (tests/fuzz/fuzz_player.cpp). The readers'
+// own ReadOptions apply; the object's reader is shared with the BandSource that streams it.
+ResidentScene load_resident_scene(std::shared_ptr<format::ArchiveReader> object,
+                                  std::vector<format::ArchiveReader> lights,
                                   const SceneOptions& options = {}, int resident_bands = 1);
 
 // The host (cpu_bytes) and GPU bytes a resident scene of these archives will hold in the arrays

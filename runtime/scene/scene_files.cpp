@@ -36,11 +36,21 @@ ResidentScene load_resident_scene(const std::string& object_path,
                                   const SceneOptions& options, int resident_bands) {
   format::ReadOptions read_options;
   read_options.budget = options.budget;
-  auto reader = std::make_shared<format::ArchiveReader>(
+  auto object = std::make_shared<format::ArchiveReader>(
       format::ArchiveReader::open(object_path, read_options));
+  std::vector<format::ArchiveReader> lights;
+  for (const std::string& p : light_paths) {
+    lights.push_back(format::ArchiveReader::open(p, read_options));
+  }
+  return load_resident_scene(std::move(object), std::move(lights), options, resident_bands);
+}
+
+ResidentScene load_resident_scene(std::shared_ptr<format::ArchiveReader> reader,
+                                  std::vector<format::ArchiveReader> light_readers,
+                                  const SceneOptions& options, int resident_bands) {
   if (reader->kind() != format::ArchiveKind::kObject) {
     throw SceneError(
-        fmt::format("{}: a light archive where an object archive was expected", object_path));
+        fmt::format("{}: a light archive where an object archive was expected", reader->name()));
   }
   format::ObjectArchive object = reader->read_object(std::max(resident_bands, 0));
   std::vector<size_t> set_of_texture(object.visibility.size(), 0);
@@ -61,23 +71,24 @@ ResidentScene load_resident_scene(const std::string& object_path,
     for (const auto& b : l.bands)
       shapes[l.owner_index].push_back({b.depth_begin, b.depth_end, b.entry_count});
   }
-  // The bands read with the object are copied into the layout; the rest come from the file.
+  // The bands read with the object are copied into the layout; the rest come from the reader.
   for (format::VisibilityTexture& v : object.visibility) v.coefficients.bands.clear();
-  auto source = std::make_shared<ReaderBandSource>(reader, std::move(set_of_texture));
+  const std::string object_name = reader->name();
+  auto source = std::make_shared<ReaderBandSource>(std::move(reader), std::move(set_of_texture));
   std::vector<format::LightArchive> lights;
   std::vector<std::string> names;
-  for (const std::string& p : light_paths) {
-    format::ArchiveReader lr = format::ArchiveReader::open(p, read_options);
+  for (const format::ArchiveReader& lr : light_readers) {
     if (lr.kind() != format::ArchiveKind::kLight) {
-      throw SceneError(fmt::format("{}: an object archive where a light archive was expected", p));
+      throw SceneError(
+          fmt::format("{}: an object archive where a light archive was expected", lr.name()));
     }
     lights.push_back(lr.read_light());
-    names.push_back(p);
+    names.push_back(lr.name());
   }
   ResidentScene s =
       detail::build_resident_scene(std::move(object), std::move(lights), options, resident_bands,
                                    std::move(source), shapes, std::move(names));
-  s.name = object_path;
+  s.name = object_name;
   return s;
 }
 

@@ -125,7 +125,9 @@ std::vector<uint32_t> band_words(const gpu::SparseSetLayout& layout, int b,
     }
     std::memcpy(w.data(), band.offsets.data(), (items + 1) * 4);
     at = items + 1;
-    std::memcpy(w.data() + at, band.nodes.data(), entries * 4);
+    // A band may hold no entry (every item's list empty): nodes.data() may then be null, which
+    // memcpy must not be given even for 0 bytes.
+    if (entries > 0) std::memcpy(w.data() + at, band.nodes.data(), entries * 4);
     at += entries;
   }
   if (band.codes.size() != 3 * entries * eb ||

@@ -262,18 +262,6 @@ ResolvedSettings resolve_settings(const PlayerArgs& a) {
   return s;
 }
 
-runtime::CameraSpec frame_bounds(const runtime::ResidentScene& scene, double fov) {
-  const glm::dvec3 lo(scene.bounds_min), hi(scene.bounds_max);
-  const glm::dvec3 c = 0.5 * (lo + hi);
-  const double r = std::max(0.5 * glm::length(hi - lo), 1e-3);
-  const double dist = r / std::sin(fov * 3.14159265358979323846 / 360.0);
-  runtime::CameraSpec cam;
-  cam.target = c;
-  cam.position = c + dist * glm::normalize(glm::dvec3(0.6, 0.45, 1.0));
-  cam.fov_y_deg = fov;
-  return cam;
-}
-
 void finish_settings(const PlayerArgs& a, const runtime::ResidentScene& scene,
                      ResolvedSettings& s) {
   const runtime::LightData& l = scene.lights.at(size_t(s.shading.light));
@@ -283,7 +271,7 @@ void finish_settings(const PlayerArgs& a, const runtime::ResidentScene& scene,
   }
   if (std::isnan(s.shading.env_rotation_deg)) s.shading.env_rotation_deg = l.default_rotation_deg;
   if (std::isnan(s.shading.intensity)) s.shading.intensity = l.default_intensity;
-  if (!s.camera_given) s.image.camera = frame_bounds(scene, s.image.camera.fov_y_deg);
+  if (!s.camera_given) s.image.camera = runtime::frame_bounds(scene, s.image.camera.fov_y_deg);
 }
 
 }  // namespace trillium::player

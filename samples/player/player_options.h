@@ -56,8 +56,6 @@ ResolvedSettings resolve_settings(const PlayerArgs& args);
 // "px,py,pz,tx,ty,tz[,fov]" -> camera; "WxH" -> size.
 runtime::CameraSpec parse_camera(const std::string& text);
 void parse_size(const std::string& text, int* width, int* height);
-// A camera looking at the scene's bounding box from the +Z, +X, +Y octant.
-runtime::CameraSpec frame_bounds(const runtime::ResidentScene& scene, double fov_y_deg = 35.0);
 // Fills in what depends on the loaded scene: the light's default rotation and intensity where
 // neither a flag nor the scene file gave one, the framing camera where none was given.
 void finish_settings(const PlayerArgs& args, const runtime::ResidentScene& scene,

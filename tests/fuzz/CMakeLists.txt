@@ -5,8 +5,19 @@
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "TRILLIUM_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++")
 endif()
-add_executable(trillium_fuzz_archive fuzz_archive.cpp)
-target_link_libraries(trillium_fuzz_archive PRIVATE trillium::warnings trillium_sanitizers trillium::validate)
-target_compile_options(trillium_fuzz_archive PRIVATE -fsanitize=fuzzer)
-target_link_options(trillium_fuzz_archive PRIVATE -fsanitize=fuzzer)
-set_target_properties(trillium_fuzz_archive PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+
+function(trillium_fuzzer name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE trillium::warnings trillium_sanitizers ${ARGN})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+endfunction()
+
+# The reader and the validator.
+trillium_fuzzer(trillium_fuzz_archive fuzz_archive.cpp trillium::validate)
+# The player's load path: the resident-scene build and CPU-evaluator frames (needs the runtime's
+# libraries: the fuzz configuration is made with TRILLIUM_BUILD_RUNTIME=ON).
+if(TRILLIUM_BUILD_RUNTIME)
+  trillium_fuzzer(trillium_fuzz_player fuzz_player.cpp trillium::runtime_cpu trillium_test_archives)
+endif()

@@ -1,9 +1,3 @@
-# Synthetic archives shared by the container, validator and fuzzer tests.
-add_library(trillium_test_archives STATIC synthetic_archive.cpp)
-target_include_directories(trillium_test_archives PUBLIC "${TRILLIUM_SOURCE_ROOT}")
-target_link_libraries(trillium_test_archives PUBLIC trillium::container trillium::basis
-                      PRIVATE trillium::warnings)
-
 # Khronos' glTF-Validator, as ./run setup installs it (npm gltf-validator in the build tree).
 set(TRILLIUM_GLTF_VALIDATOR_DIR "${CMAKE_BINARY_DIR}/tools/gltf-validator" CACHE PATH
     "Folder whose node_modules holds the npm gltf-validator package (tests fail without it)")

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -139,6 +140,53 @@ TEST(SchemaFiles, TheReadmeExampleIsValid) {
   const size_t end = text.find("```", start + 8);
   const json example = json::parse(text.substr(start + 8, end - start - 8));
   expect_valid(load_schema_files(), example);
+}
+
+// The fuzzers' dictionary (tests/fuzz/trillium.dict) names every property and every enumerated
+// string of the schema files, so mutations can insert any key the extension has: a key added to
+// a schema without a dictionary entry fails here.
+void collect_names(const json& node, std::set<std::string>& out) {
+  if (node.is_object()) {
+    if (node.contains("properties") && node["properties"].is_object()) {
+      for (const auto& [key, value] : node["properties"].items()) out.insert(key);
+    }
+    for (const char* word : {"enum", "const"}) {
+      if (!node.contains(word)) continue;
+      const json& e = node[word];
+      for (const json& v : e.is_array() ? e : json::array({e})) {
+        if (v.is_string()) out.insert(v.get<std::string>());
+      }
+    }
+    for (const auto& [key, value] : node.items()) collect_names(value, out);
+  } else if (node.is_array()) {
+    for (const json& v : node) collect_names(v, out);
+  }
+}
+
+TEST(SchemaFiles, TheFuzzDictionaryNamesEveryKeyAndEnumeration) {
+  std::set<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(kSpec / "schema")) {
+    if (e.path().extension() != ".json") continue;
+    std::ifstream in(e.path());
+    collect_names(json::parse(in), names);
+  }
+  EXPECT_GE(names.size(), 70u);
+  std::ifstream in(std::filesystem::path(TRILLIUM_SOURCE_DIR) / "tests" / "fuzz" / "trillium.dict");
+  ASSERT_TRUE(in) << "tests/fuzz/trillium.dict is missing";
+  std::set<std::string> entries;  // the values of name="value" lines, \" unescaped
+  for (std::string line; std::getline(in, line);) {
+    const size_t q = line.find('"');
+    if (line.empty() || line[0] == '#' || q == std::string::npos || line.back() != '"') continue;
+    std::string value;
+    for (size_t i = q + 1; i + 1 < line.size(); ++i) {
+      if (line[i] == '\\' && line[i + 1] == '"') continue;  // \" is a quote
+      value += line[i];
+    }
+    entries.insert(value);
+  }
+  for (const std::string& n : names) {
+    EXPECT_TRUE(entries.count("\"" + n + "\"")) << "tests/fuzz/trillium.dict lacks \"" << n << "\"";
+  }
 }
 
 }  // namespace

@@ -357,11 +357,11 @@ std::vector<uint8_t> with_appended_view(std::vector<uint8_t> glb, nlohmann::json
   return with_json(glb, j);
 }
 
-std::vector<uint8_t> shared_view_bomb(const std::vector<uint8_t>& glb, int references) {
+std::vector<uint8_t> shared_view_bomb(const std::vector<uint8_t>& glb, int references,
+                                      const BombReference& refer) {
   // float16 zeros with a pseudo-random (finite) first 8 KiB, so the zstd frame (about 9 KiB)
   // stays within the ratio cap of 4096x.
-  const uint32_t side = 1024, lobes = 2;
-  std::vector<uint8_t> decoded(size_t{side} * side * lobes * 8, 0);
+  std::vector<uint8_t> decoded(kBombDecodedBytes, 0);
   uint32_t state = 12345;
   for (size_t i = 0; i < 8192; i += 2) {
     state = state * 1664525u + 1013904223u;
@@ -373,12 +373,16 @@ std::vector<uint8_t> shared_view_bomb(const std::vector<uint8_t>& glb, int refer
   const std::vector<uint8_t> out =
       with_appended_view(glb, j, format::zstd_compress(decoded, 6),
                          {{"compression", "zstd"}, {"decodedByteLength", decoded.size()}}, &view);
-  auto& weights = j["extensions"][format::kExtensionName]["weightTextures"];
-  for (int k = 0; k < references; ++k) {
-    weights.push_back(
-        {{"width", side}, {"height", side}, {"lobeCount", lobes}, {"bufferView", view}});
-  }
+  for (int k = 0; k < references; ++k) refer(j, view, k);
   return with_json(out, j);
+}
+
+std::vector<uint8_t> shared_view_bomb(const std::vector<uint8_t>& glb, int references) {
+  return shared_view_bomb(glb, references, [](nlohmann::json& j, size_t view, int) {
+    // 1024 x 1024 texels x 2 lobes x 8 bytes: the bomb's decoded size exactly.
+    j["extensions"][format::kExtensionName]["weightTextures"].push_back(
+        {{"width", 1024}, {"height", 1024}, {"lobeCount", 2}, {"bufferView", view}});
+  });
 }
 
 }  // namespace trillium::testing

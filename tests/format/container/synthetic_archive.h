@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "format/basis/sparse_wavelets.h"
@@ -60,9 +61,14 @@ uint64_t view_file_offset(const std::vector<uint8_t>& glb, size_t view);
 std::vector<uint8_t> with_appended_view(std::vector<uint8_t> glb, nlohmann::json& j,
                                         const std::vector<uint8_t>& stored, nlohmann::json ext,
                                         size_t* view);
-// An in-cap decompression bomb shared by many references: `glb` (an object archive) with one
-// appended bufferView (a zstd frame of about 9 KiB decoding to 16 MiB of float16 weights) that
-// `references` new 1024 x 1024 x 2-lobe weight textures all refer to.
+// An in-cap decompression bomb shared by many references: `glb` with one appended bufferView (a
+// zstd frame of about 9 KiB decoding to kBombDecodedBytes, 16 MiB of float16 weights) that
+// `refer(json, view, k)` makes the k-th of `references` references point at; by default new
+// 1024 x 1024 x 2-lobe weight textures.
+inline constexpr size_t kBombDecodedBytes = size_t{1024} * 1024 * 2 * 8;
+using BombReference = std::function<void(nlohmann::json& j, size_t view, int k)>;
+std::vector<uint8_t> shared_view_bomb(const std::vector<uint8_t>& glb, int references,
+                                      const BombReference& refer);
 std::vector<uint8_t> shared_view_bomb(const std::vector<uint8_t>& glb, int references);
 
 }  // namespace trillium::testing

@@ -330,6 +330,7 @@ std::vector<Variant> damaged_corpus(const SyntheticOptions& base) {
     const std::vector<Field> ids = {
         {prim + "/visibility", &object},
         {"/materials/0" + e + "/lobes/0", &object},
+        {"/materials/0" + e + "/weightTexture", &object},
         {e + "/visibility/0/coverage", &object},
         {e + "/visibility/0/coefficients", &object},
         {e + "/lobes/0/slices", &object},
@@ -487,6 +488,66 @@ std::vector<Variant> damaged_corpus(const SyntheticOptions& base) {
     // 1.1 GiB decoded from a file of about 100 KiB.
     v.push_back({"one 16 MiB weight view shared by 70 weight textures",
                  shared_view_bomb(object, 70), "TRL_LIMIT_DECODED_BYTES"});
+    // The same view shared by every other kind of reference: each counts once per reference.
+    const json prim = oj["meshes"][0]["primitives"][0];
+    const json texture = oj["extensions"][kExt]["visibility"][0];
+    const json set = oj["extensions"][kExt]["coefficientSets"][0];
+    auto as_coverage = [&](json& j, size_t view, int) {
+      json t = texture;
+      t["coverage"] = view;
+      j["extensions"][kExt]["visibility"].push_back(t);
+    };
+    auto as_geometry = [&](json& j, size_t view, int) {
+      json q = prim;
+      q["extensions"]["KHR_draco_mesh_compression"]["bufferView"] = view;
+      j["meshes"][0]["primitives"].push_back(q);
+    };
+    // An unused coefficient set whose roots, scales and band views are all the bomb.
+    auto as_set_views = [&](json& j, size_t view, int) {
+      json c = set;
+      for (const char* key : {"roots", "rootScales", "scales"}) {
+        if (c.contains(key)) c[key] = view;
+      }
+      for (json& b : c["bands"]) b["offsets"] = b["nodes"] = b["codes"] = view;
+      j["extensions"][kExt]["coefficientSets"].push_back(c);
+    };
+    v.push_back({"one 16 MiB view as the coverage of 70 visibility textures",
+                 shared_view_bomb(object, 70, as_coverage), "TRL_LIMIT_DECODED_BYTES"});
+    v.push_back({"one 16 MiB view as the Draco payload of 70 primitives",
+                 shared_view_bomb(object, 70, as_geometry), "TRL_LIMIT_DECODED_BYTES"});
+    v.push_back({"one 16 MiB view as every view of 8 unused coefficient sets",
+                 shared_view_bomb(object, 8, as_set_views), "TRL_LIMIT_DECODED_BYTES"});
+    v.push_back(
+        {"one 16 MiB view shared by references of every kind",
+         shared_view_bomb(
+             object, 24,
+             [&](json& j, size_t view, int k) {
+               if (k % 4 == 0) {
+                 j["extensions"][kExt]["weightTextures"].push_back(
+                     {{"width", 1024}, {"height", 1024}, {"lobeCount", 2}, {"bufferView", view}});
+               }
+               if (k % 4 == 1) as_coverage(j, view, k);
+               if (k % 4 == 2) as_geometry(j, view, k);
+               if (k % 4 == 3) as_set_views(j, view, k);
+             }),
+         "TRL_LIMIT_DECODED_BYTES"});
+    // A light archive: the prefiltered map and the sets' views.
+    const json light_set = lj["extensions"][kExt]["coefficientSets"][0];
+    v.push_back({"one 16 MiB view as a light's prefiltered map and every view of 8 sets",
+                 shared_view_bomb(light, 8,
+                                  [&](json& j, size_t view, int) {
+                                    j["extensions"][kExt]["lighting"]["prefiltered"]["bufferView"] =
+                                        view;
+                                    json c = light_set;
+                                    for (const char* key : {"roots", "rootScales", "scales"}) {
+                                      if (c.contains(key)) c[key] = view;
+                                    }
+                                    for (json& b : c["bands"]) {
+                                      b["offsets"] = b["nodes"] = b["codes"] = view;
+                                    }
+                                    j["extensions"][kExt]["coefficientSets"].push_back(c);
+                                  }),
+                 "TRL_LIMIT_DECODED_BYTES"});
   }
   {
     // Budgets lowered below what the valid object needs.
@@ -543,6 +604,41 @@ std::vector<Variant> damaged_corpus(const SyntheticOptions& base) {
          const float nan = NAN;
          std::memcpy(p + 8, &nan, 4);
        });
+  {
+    // Bad data where a streaming player reads late: the last band of a visibility set.
+    const size_t set = rj["extensions"][kExt]["visibility"][0]["coefficients"].get<size_t>();
+    const size_t last = rj["extensions"][kExt]["coefficientSets"][set]["bands"].size() - 1;
+    data("node id beyond the level in the last band of a visibility set", "TRL_DATA_NODE_RANGE",
+         band_view(rj, set, last, "nodes"), [](uint8_t* p, size_t n) {
+           const uint32_t beyond = 0x00ffffffu;
+           std::memcpy(p + n - 4, &beyond, 4);  // the last entry: ids ascend, so it stays sorted
+         });
+  }
+  {
+    // Bad data in a set nothing uses: a copy of set 0 whose roots are a new view holding an Inf.
+    json j = rj;
+    json c = j["extensions"][kExt]["coefficientSets"][0];
+    const size_t roots = c["roots"].get<size_t>();
+    const size_t at = view_file_offset(raw, roots);
+    std::vector<uint8_t> bytes(
+        raw.begin() + at, raw.begin() + at + rj["bufferViews"][roots]["byteLength"].get<size_t>());
+    const uint16_t inf = 0x7c00;
+    std::memcpy(bytes.data(), &inf, 2);
+    size_t view = 0;
+    json ext = rj["bufferViews"][roots]["extensions"][kExt];
+    ext.erase("checksum");
+    const std::vector<uint8_t> b = with_appended_view(raw, j, bytes, ext, &view);
+    c["roots"] = view;
+    j["extensions"][kExt]["coefficientSets"].push_back(c);
+    // Neither the validator nor the runtime reads a set that nothing uses (a warning), so the
+    // file is valid and renders: one definition, and nothing fails later in a session.
+    v.push_back({"infinite root in a set nothing uses", with_json(b, j), "TRL_SET_UNUSED",
+                 Severity::kWarning});
+  }
+  edit("entryCount one less than the band's views hold", "TRL_VIEW_SIZE", [](json& j) {
+    auto& b = j["extensions"][kExt]["coefficientSets"][0]["bands"][1];
+    b["entryCount"] = b["entryCount"].get<uint64_t>() - 1;
+  });
   data("infinite float16 root", "TRL_DATA_NON_FINITE", set_view(rj, 2, "roots"),
        [](uint8_t* p, size_t) {
          const uint16_t inf = 0x7c00;

@@ -236,6 +236,32 @@ TEST(PlayerHeadless, HostileArchivesAndBudgetsExitOneWithTheirCode) {
   EXPECT_EQ(r.status, 0) << r.out;
 }
 
+// Bands stream after the first frame, and each is checked as it arrives: bad data in the last
+// band of a visibility set ends the GL player's session with the validator's code and pointer
+// (exit 1), not with a crash or an image of garbage.
+TEST(PlayerHeadless, ABadLateBandEndsTheStreamingSessionWithItsCode) {
+  const std::string name = "node id beyond the level in the last band of a visibility set";
+  std::vector<uint8_t> bad;
+  for (const trillium::testing::Variant& v : trillium::testing::damaged_corpus()) {
+    if (v.name == name) bad = v.bytes;
+  }
+  ASSERT_FALSE(bad.empty()) << "corpus variant '" << name << "' is missing";
+  const fs::path object = data_dir() / "late-band.glb", light = data_dir() / "late-band-light.glb";
+  auto save = [](const fs::path& p, const std::vector<uint8_t>& b) {
+    std::ofstream(p, std::ios::binary)
+        .write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
+  };
+  save(object, bad);
+  save(light, format::light_archive_bytes(trillium::testing::synthetic_light()));
+  const CommandResult r =
+      run(player() + " " + object.string() + " --light " + light.string() +
+          " --headless --size 16x16 -q --out " + (data_dir() / "late-band.exr").string());
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("[TRL_DATA_NODE_RANGE]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("/bands/"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(data_dir() / "late-band.exr"));
+}
+
 // Memory stays bounded when measured, and the player agrees with the validator: on every corpus
 // file (with its partner archive) under a hard address-space limit of 2 GiB, the headless player
 // renders a 16 x 16 CPU frame of what the validator passes (exit 0) and exits 1 naming one of
