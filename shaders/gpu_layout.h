@@ -78,9 +78,11 @@ using uvec4 = glm::uvec4;
 #define TRILLIUM_LOCATE_INNER 140
 
 // Texture units: the prefiltered environment as stored (octahedral_map.glsl; the background),
-// and its remainder below the cap that the lookup strategy reads (runtime/lighting/light_split.h).
+// its remainder below the cap that the lookup strategy reads (runtime/lighting/light_split.h),
+// and the remainder's irradiance map (runtime/lighting/irradiance_map.h).
 #define TRILLIUM_UNIT_ENVIRONMENT 0
 #define TRILLIUM_UNIT_REMAINDER 1
+#define TRILLIUM_UNIT_IRRADIANCE 2
 
 // Sparse sets: bands per set (depth ranges, coarse to fine), encodings (the values of
 // format::Encoding), and the offsets_base of a dense band.

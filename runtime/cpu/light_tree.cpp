@@ -68,6 +68,17 @@ vec3 fine_remainder(const LightView& l, const glm::mat3& rotation, uint32_t chil
   return sum / area;
 }
 
+vec3 unoccluded_irradiance(const LightView& l, const glm::mat3& rotation) {
+  const vec3 n = rotation[2];
+  vec3 e = l.irradiance->bilinear(0, conventions::octahedral_uv(n));
+  const int count = std::min(int(l.sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
+  for (int i = 0; i < count; ++i) {
+    const float c = glm::dot(n, vec3(l.sources[size_t(1 + 2 * i)]));
+    if (c > 0.0f) e = e + vec3(l.sources[size_t(2 + 2 * i)]) * (c * TRILLIUM_INV_PI);
+  }
+  return e;
+}
+
 void root_light_means(const LightView& l, const glm::mat3& rotation, vec3 out[20]) {
   const gpu::BasisTables& bt = *l.basis;
   vec3 raw(0.0f);

@@ -38,6 +38,7 @@ struct LightView {
   const lighting::OctahedralMipChain* remainder = nullptr;
   std::span<const glm::vec4> sources;  // lighting::SplitEnvironment::packed()
   const gpu::BasisTables* basis = nullptr;
+  const lighting::OctahedralMipChain* irradiance = nullptr;  // R's (lighting/irradiance_map.h)
 };
 
 // R's filtered mean over the triangle (centre, solid angle) of the local frame, at `rotation`
@@ -52,6 +53,10 @@ uint32_t fine_light_span(const gpu::TrilliumBasisInfo& info);
 // fine_light_span): the area-weighted mean of four taps at its own children's centres (its
 // lookup entry). Other children are read with one remainder_lookup at their centre.
 glm::vec3 fine_remainder(const LightView& l, const glm::mat3& rotation, uint32_t child_wavelet);
+
+// What a Lambert lobe (1/pi cos) at local normal `rotation[2]` receives unoccluded: R's
+// irradiance map, bilinear, plus every source's power x max(n . d, 0) / pi, exactly.
+glm::vec3 unoccluded_irradiance(const LightView& l, const glm::mat3& rotation);
 
 // The 20 roots' means of R, normalised to R's integral.
 void root_light_means(const LightView& l, const glm::mat3& rotation, glm::vec3 out[20]);

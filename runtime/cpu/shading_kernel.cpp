@@ -417,6 +417,7 @@ RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s) {
                                   : weight_value(k, mat.z, q, s.atlas_uv);
     if (w == vec3(0.0f)) continue;
     const uvec4 lobe = k.records[f.records_a.w + ml.x];
+    r.lambert = r.lambert && lobe.z == TRILLIUM_LOBE_LAMBERT;
     if (lobe.y == 1u) {
       r.item[r.count] = lobe.x;
       r.weight[r.count++] = w;
@@ -473,6 +474,24 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
     for (int j = 0; j < rb.count; ++j) h = h + rc[j].weight * bits_float(k.words[rc[j].roots + r]);
     return h;
   };
+  // Occlusion form (lookup mode, every stream a Lambert lobe): the sample receives its unoccluded
+  // irradiance minus the triple product of L, O = 1 - V and rho, which is 0 wherever nothing
+  // occludes; `occluded` turns V's means into O's (its coefficients change sign).
+  const bool occlusion = !table && rb.lambert && rb.count > 0;
+  auto occluded = [&](float v) { return occlusion ? 1.0f - v : v; };
+  vec3 unoccluded(0.0f);
+  if (occlusion) {
+    vec3 w(0.0f);
+    for (int j = 0; j < rb.count; ++j) w = w + rc[j].weight;
+    unoccluded = w * unoccluded_irradiance(k.lookup_light, s.rotation);
+    // Without a V coefficient and with every root's mean 1, O is 0 everywhere.
+    bool any = false;
+    for (int i = 0; i < tx.count; ++i) any = any || v_head(vc[i]) != kEnd;
+    for (uint32_t r = 0; r < 20u && !any; ++r) {
+      any = std::abs(1.0f - v_root(r) * bt.roots[r].inv_sqrt_area) > TRILLIUM_OCCLUSION_EPSILON;
+    }
+    if (!any) return unoccluded;
+  }
   TableBlend tb;
   if (table) tb = table_blend(k, s.rotation);
   vec3 root_lm[20];
@@ -490,7 +509,7 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
       sum = sum + table_value(k, tb, 3u * r) * (g * h * inv);
     } else {
       const vec4 ca = bt.roots[r].centre_area;
-      sum = sum + root_lm[r] * (ca.w * (g * inv) * (h * inv));
+      sum = sum + root_lm[r] * (ca.w * occluded(g * inv) * (h * inv));
     }
   }
   // Each source leaf starts from V's and rho's root means (the traversal adds their detail).
@@ -510,9 +529,13 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
     }
     if (id == kEnd) break;
     vec3 G(0.0f);
+    bool v_listed = false;
     for (int i = 0; i < tx.count; ++i) {
       vec3 c;
-      if (v_take(V, vc[i], id, vs[i].y, c)) G = G + c * tx.weight[i];
+      if (v_take(V, vc[i], id, vs[i].y, c)) {
+        G = G + c * tx.weight[i];
+        v_listed = true;
+      }
     }
     vec3 H0(0.0f), H1(0.0f), H2(0.0f);
     for (int j = 0; j < rb.count; ++j) {
@@ -540,6 +563,18 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
     }
     const gpu::TrilliumHaarNode& node = bt.nodes[id];
     const uint32_t span = node.child_span;
+    if (occlusion && !v_listed && std::abs(1.0f - gm) <= TRILLIUM_OCCLUSION_EPSILON) {
+      // No occlusion here unless V has a coefficient below: else the subtree adds nothing.
+      const uint32_t last = id + 4u * span;
+      bool below = false;
+      for (int i = 0; i < tx.count; ++i) below = below || v_head(vc[i]) <= last;
+      if (!below) {
+        for (int j = 0; j < rb.count; ++j) {
+          while (rc[j].pos < rc[j].end && k.words[f.words_a.x + rc[j].pos] <= last) rc[j].pos += 1u;
+        }
+        continue;
+      }
+    }
     vec3 F0, F1, F2, lm(0.0f);
     // L's mean on the node: the root's, or the nearest listed ancestor's child mean, then down
     // through the unlisted nodes between (table: with their coefficients; lookup: each a
@@ -588,7 +623,7 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
         src.h[u] = src.h[u] + H0 * p.x + H1 * p.y + H2 * p.z;
       }
     }
-    sum = sum + node_term(node, F0, F1, F2, lm, G, gm, H0, H1, H2, hm);
+    sum = sum + node_term(node, F0, F1, F2, lm, occlusion ? -G : G, occluded(gm), H0, H1, H2, hm);
     if (top < TRILLIUM_TRAVERSAL_STACK) {
       StackEntry& e = st[top++];
       e.id = id;
@@ -599,8 +634,8 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
       e.f0 = F0, e.f1 = F1, e.f2 = F2, e.lm = lm;
     }
   }
-  for (int u = 0; u < src.count; ++u) sum = sum + src.power[u] * (src.v[u] * src.h[u]);
-  return sum;
+  for (int u = 0; u < src.count; ++u) sum = sum + src.power[u] * (occluded(src.v[u]) * src.h[u]);
+  return occlusion ? unoccluded - sum : sum;
 }
 
 vec3 shade_paper(const KernelData& k, const SurfaceSample& s, const TexelBlend& tx,

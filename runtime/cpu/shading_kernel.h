@@ -68,6 +68,7 @@ struct RhoBlend {
   int count = 0;
   uint32_t item[TRILLIUM_MAX_RHO_STREAMS] = {};
   glm::vec3 weight[TRILLIUM_MAX_RHO_STREAMS] = {};
+  bool lambert = true;  // every stream is a Lambert lobe's (TRILLIUM_LOBE_LAMBERT)
 };
 
 // The unit ray through continuous image point (px, py) (output pixels, y down).

@@ -3,6 +3,8 @@
 # into a bounded remainder and compact sources that the per-pixel lookup integrates exactly.
 trillium_library(trillium_runtime_lighting
   SOURCES
+    irradiance_map.cpp
     light_split.cpp
-  PUBLIC trillium::conventions glm::glm)
+  PUBLIC trillium::conventions glm::glm
+  PRIVATE TBB::tbb)
 add_library(trillium::runtime_lighting ALIAS trillium_runtime_lighting)

@@ -9,6 +9,7 @@
 #include "runtime/cpu/evaluator.h"
 #include "runtime/gl/readback.h"
 #include "runtime/gpu/environment_texture.h"
+#include "runtime/lighting/irradiance_map.h"
 #include "runtime/render/render_shaders.h"
 #include "runtime/scene/render_frame.h"
 #include "runtime/scene/set_layout_plan.h"
@@ -72,6 +73,8 @@ Renderer::Renderer(const runtime::ResidentScene& scene, const RendererOptions& o
           gpu::upload_octahedral_environment(l.base_size, l.mip_count, l.prefiltered));
       remainders_.push_back(
           gpu::upload_octahedral_environment(l.base_size, l.mip_count, l.split.remainder_halves));
+      irradiances_.push_back(
+          gpu::upload_octahedral_environment(lighting::kIrradianceSize, 1, l.irradiance));
       sources_.push_back(upload(l.split_sources, "light sources"));
     } else {
       // The same format, levels and sampler state as a real chain: llvmpipe compiles one shader
@@ -79,6 +82,7 @@ Renderer::Renderer(const runtime::ResidentScene& scene, const RendererOptions& o
       const std::vector<uint16_t> zero(3 * (4 + 1), 0);
       environments_.push_back(gpu::upload_octahedral_environment(2, 2, zero));
       remainders_.push_back(gpu::upload_octahedral_environment(2, 2, zero));
+      irradiances_.push_back(gpu::upload_octahedral_environment(2, 1, {zero.data(), 12}));
       sources_.push_back(upload(std::vector<glm::vec4>(1, glm::vec4(0.0f)), "no light sources"));
     }
   }
@@ -267,6 +271,7 @@ void Renderer::render_frame(const runtime::ShadingOptions& o, const gpu::RenderF
   visibility_[0]->set->bind(TRILLIUM_SET_RHO);
   environments_[size_t(o.light)].bind(TRILLIUM_UNIT_ENVIRONMENT);
   remainders_[size_t(o.light)].bind(TRILLIUM_UNIT_REMAINDER);
+  irradiances_[size_t(o.light)].bind(TRILLIUM_UNIT_IRRADIANCE);
   sources_[size_t(o.light)].bind_storage(TRILLIUM_RENDER_BINDING_SOURCES);
 
   // 1. ids.

@@ -15,6 +15,7 @@
 #include "format/container/half_float.h"
 #include "format/container/limits.h"
 #include "format/conventions/octahedral_map.h"
+#include "runtime/lighting/irradiance_map.h"
 #include "runtime/scene/level_maps.h"
 #include "runtime/scene/scene_build.h"
 #include "runtime/scene/set_layout_plan.h"
@@ -230,6 +231,10 @@ MemoryReport planned_memory(const format::ObjectArchive& object,
     // halves on the GPU.
     m.add_cpu("lighting/prefiltered", values * (2 + 4 + 4));
     m.add_gpu("lighting/prefiltered", values * 2);
+    // The remainder's irradiance map: halves and floats (CPU), halves (GPU).
+    const uint64_t e = 3 * uint64_t(lighting::kIrradianceSize) * lighting::kIrradianceSize;
+    m.add_cpu("lighting/irradiance", e * (2 + 4));
+    m.add_gpu("lighting/irradiance", e * 2);
   }
   return m;
 }
@@ -454,8 +459,11 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
         d.slice_energy.push_back(static_cast<float>(e));
       }
     }
-    lobe_records.push_back(
-        {d.first_item, d.view_resolution, 0u, static_cast<uint32_t>(d.albedo.size())});
+    // A Lambert lobe's constant slice is 1/pi cos: the lookup mode shades it in occlusion form
+    // (render_layout.h, TRILLIUM_LOBE_LAMBERT).
+    const bool lambert = d.kind == "lambert" && d.view_resolution == 1;
+    lobe_records.push_back({d.first_item, d.view_resolution, lambert ? TRILLIUM_LOBE_LAMBERT : 0u,
+                            static_cast<uint32_t>(d.albedo.size())});
     s.lobes.push_back(std::move(d));
   }
 
@@ -626,6 +634,9 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
       d.chain = lighting::OctahedralMipChain::from_half(d.base_size, d.mip_count, d.prefiltered);
       d.split = lighting::split_environment(d.chain, options.light_split);
       d.split_sources = d.split.packed();
+      d.irradiance = lighting::remainder_irradiance(d.split);
+      d.irradiance_chain =
+          lighting::OctahedralMipChain::from_half(lighting::kIrradianceSize, 1, d.irradiance);
     }
     if (la.table) {
       const format::RotationTable& rt = *la.table;

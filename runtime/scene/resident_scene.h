@@ -120,6 +120,10 @@ struct LightData {
   // (lighting/light_split.h), and the sources as the GPU array.
   lighting::SplitEnvironment split;
   std::vector<glm::vec4> split_sources;
+  // The remainder's irradiance map (lighting/irradiance_map.h): float16 as the GPU reads it, and
+  // the same values as a one-level chain for the CPU evaluator.
+  std::vector<uint16_t> irradiance;
+  lighting::OctahedralMipChain irradiance_chain;
   // Rotation table: items 3 per sample, dense, at table_level.
   bool has_table = false;
   int table_level = 0;

@@ -15,8 +15,10 @@
 //                   flags: bit 0 has uv0, bit 1 has tangents
 //   material m      (first material-lobe record, lobe count, weight texture or NONE, 0)
 //   material lobe   (lobe index, r, g, b): the constant weight (used without a weight texture)
-//   lobe k          (first rho item, view grid resolution (1: constant), energy word base,
-//                    albedo sample count m (0: blend uncorrected)); the lobe's slices are rho
+//   lobe k          (first rho item, view grid resolution (1: constant), energy word base or
+//                    TRILLIUM_LOBE_LAMBERT, albedo sample count m (0: blend uncorrected));
+//                    TRILLIUM_LOBE_LAMBERT marks a Lambert lobe (one constant slice, 1/pi cos),
+//                    which the lookup mode shades in occlusion form; the lobe's slices are rho
 //                    items first .. first + res^2 - 1 (slice j * res + i,
 //                    format/conventions/view_grid.h); at the energy word base res^2 slice
 //                    energies then m albedo samples, float bits (view_grid.h energy correction)
@@ -64,6 +66,15 @@ using uint = uint32_t;
 using vec4 = glm::vec4;
 using uvec4 = glm::uvec4;
 #endif
+
+// The energy-word field of a Lambert lobe's record (a constant lobe has no energy words).
+#define TRILLIUM_LOBE_LAMBERT 0xffffffffu
+// Occlusion form (docs/all-frequency-lighting.md): a sample whose rho streams are all Lambert
+// lobes is shaded as its unoccluded irradiance minus the triple product of L, O = 1 - V and
+// rho. A subtree where V has no coefficient and V's mean is within this of 1 (the float16
+// precision V's root means are stored with) holds no occlusion and is skipped.
+#define TRILLIUM_OCCLUSION_EPSILON 1e-3f
+#define TRILLIUM_INV_PI 0.318309886183790671538f
 
 #define TRILLIUM_RENDER_BINDING_VERTICES 5
 #define TRILLIUM_RENDER_BINDING_TRIANGLES 6

@@ -6,6 +6,7 @@
 #define TRILLIUM_RENDER_LIGHT_GLSL
 
 layout(binding = TRILLIUM_UNIT_REMAINDER) uniform sampler2D u_remainder;
+layout(binding = TRILLIUM_UNIT_IRRADIANCE) uniform sampler2D u_irradiance;
 layout(std430, binding = TRILLIUM_RENDER_BINDING_SOURCES) readonly restrict buffer TrilliumSources {
   vec4 light_sources[];
 };
@@ -48,6 +49,19 @@ float trillium_scaled(float value, float scale, float even) {
 vec3 trillium_scaled(vec3 value, vec3 scale, vec3 even) {
   return vec3(trillium_scaled(value.x, scale.x, even.x), trillium_scaled(value.y, scale.y, even.y),
               trillium_scaled(value.z, scale.z, even.z));
+}
+
+// What a Lambert lobe (1/pi cos) at the local normal receives unoccluded: R's irradiance map,
+// bilinear, plus every source's power x max(n . d, 0) / pi, exactly.
+vec3 trillium_unoccluded_irradiance(mat3 rotation) {
+  vec3 n = rotation[2];
+  vec3 e = trillium_octa_bilinear(u_irradiance, 0, trillium_octa_uv(n));
+  int count = min(int(light_sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
+  for (int i = 0; i < count; ++i) {
+    float c = dot(n, light_sources[1 + 2 * i].xyz);
+    if (c > 0.0) e = e + light_sources[2 + 2 * i].xyz * (c * TRILLIUM_INV_PI);
+  }
+  return e;
 }
 
 void trillium_root_light_means(out vec3 means[20]) {

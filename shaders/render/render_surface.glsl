@@ -24,6 +24,7 @@ struct TrilliumRho {
   int count;
   uint item[TRILLIUM_MAX_RHO_STREAMS];
   vec3 weight[TRILLIUM_MAX_RHO_STREAMS];
+  bool lambert;  // every stream is a Lambert lobe's (TRILLIUM_LOBE_LAMBERT)
 };
 
 vec3 trillium_camera_ray(float px, float py) {
@@ -243,12 +244,14 @@ TrilliumRho trillium_rho_blend(TrilliumSurface s) {
   float position = trillium_albedo_position(s.view);
   TrilliumRho r;
   r.count = 0;
+  r.lambert = true;
   for (uint q = 0u; q < mat.y; ++q) {
     uvec4 ml = records[frame.records_a.z + mat.x + q];
     vec3 w = mat.z == TRILLIUM_RENDER_NONE ? uintBitsToFloat(ml.yzw)
                                            : trillium_weight_value(mat.z, q, s.atlas_uv);
     if (w == vec3(0.0)) continue;
     uvec4 lobe = records[frame.records_a.w + ml.x];
+    r.lambert = r.lambert && lobe.z == TRILLIUM_LOBE_LAMBERT;
     if (lobe.y == 1u) {
       r.item[r.count] = lobe.x;
       r.weight[r.count] = w;

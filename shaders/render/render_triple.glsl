@@ -118,6 +118,9 @@ struct TrilliumFusedEntry {
   vec3 f0, f1, f2, lm;
 };
 
+// V's mean as the sum reads it: V's, or in occlusion form O's = 1 - V's.
+float trillium_occluded(bool occlusion, float v) { return occlusion ? 1.0 - v : v; }
+
 struct TrilliumRhoCursor {
   uint pos, end_, first, coeffs, roots;
   vec3 weight;
@@ -147,10 +150,32 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
   tb.count = 0;
   if (table) tb = trillium_table_blend(s.rotation);
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
+  // Occlusion form (every stream a Lambert lobe): the sample receives its unoccluded irradiance
+  // minus the triple product of L, O = 1 - V and rho, which is 0 wherever nothing occludes.
+  bool occlusion = rb.lambert && rb.count > 0;
+  vec3 unoccluded = vec3(0.0);
+  if (occlusion) {
+    vec3 w = vec3(0.0);
+    for (int j = 0; j < rb.count; ++j) w = w + rc[j].weight;
+    unoccluded = w * trillium_unoccluded_irradiance(s.rotation);
+    // Without a V coefficient and with every root's mean 1, O is 0 everywhere.
+    bool any = false;
+    for (int i = 0; i < tx.count; ++i) any = any || trillium_cursor_head(vc[i]) != TRILLIUM_END_OF_LIST;
+    for (uint r = 0u; r < 20u && !any; ++r) {
+      float g = 0.0;
+      for (int i = 0; i < tx.count; ++i) {
+        g = g + trillium_set_root(TRILLIUM_SET_V, tx.item[i], r, vs[i].x) * tx.weight[i];
+      }
+      any = abs(1.0 - g * trillium_basis_roots[r].inv_sqrt_area) > TRILLIUM_OCCLUSION_EPSILON;
+    }
+    if (!any) return unoccluded;
+  }
   vec3 root_lm[20];
   trillium_root_light_means(root_lm);
   TrilliumSourceLeaves src;
   trillium_locate_sources(s.rotation, src);
+#else
+  const bool occlusion = false;
 #endif
   vec3 sum = vec3(0.0);
   for (uint r = 0u; r < 20u; ++r) {
@@ -166,7 +191,7 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
     } else {
       vec4 ca = trillium_basis_roots[r].centre_area;
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
-      sum = sum + root_lm[r] * (ca.w * (g * inv) * (h * inv));
+      sum = sum + root_lm[r] * (ca.w * trillium_occluded(occlusion, g * inv) * (h * inv));
 #endif
     }
   }
@@ -197,9 +222,13 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
     }
     if (id == TRILLIUM_END_OF_LIST) break;
     vec3 G = vec3(0.0);
+    bool v_listed = false;
     for (int i = 0; i < tx.count; ++i) {
       vec3 c;
-      if (trillium_cursor_take(TRILLIUM_SET_V, vc[i], id, vs[i].y, c)) G = G + c * tx.weight[i];
+      if (trillium_cursor_take(TRILLIUM_SET_V, vc[i], id, vs[i].y, c)) {
+        G = G + c * tx.weight[i];
+        v_listed = true;
+      }
     }
     vec3 H0 = vec3(0.0), H1 = vec3(0.0), H2 = vec3(0.0);
     for (int j = 0; j < rb.count; ++j) {
@@ -232,6 +261,18 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
       hm = st[a].hm + st[a].h0 * p.x + st[a].h1 * p.y + st[a].h2 * p.z;
     }
     uint span = trillium_haar_nodes[id].child_span;
+    if (occlusion && !v_listed && abs(1.0 - gm) <= TRILLIUM_OCCLUSION_EPSILON) {
+      // No occlusion here unless V has a coefficient below: else the subtree adds nothing.
+      uint last = id + 4u * span;
+      bool below = false;
+      for (int i = 0; i < tx.count; ++i) below = below || trillium_cursor_head(vc[i]) <= last;
+      if (!below) {
+        for (int j = 0; j < rb.count; ++j) {
+          while (rc[j].pos < rc[j].end_ && words[rho_nodes + rc[j].pos] <= last) rc[j].pos += 1u;
+        }
+        continue;
+      }
+    }
     vec3 F0, F1, F2, lm = vec3(0.0);
     // L's mean on the node: the root's, or the nearest listed ancestor's child mean, then down
     // through the unlisted nodes between (table: with their coefficients; lookup: each a
@@ -287,7 +328,8 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
       }
 #endif
     }
-    sum = sum + trillium_node_term_rgb(id, F0, F1, F2, lm, G, gm, H0, H1, H2, hm);
+    sum = sum + trillium_node_term_rgb(id, F0, F1, F2, lm, occlusion ? -G : G,
+                                       trillium_occluded(occlusion, gm), H0, H1, H2, hm);
     if (top < TRILLIUM_TRAVERSAL_STACK) {
       st[top].id = id;
       st[top].span = span;
@@ -305,9 +347,13 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
     }
   }
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
-  for (int u = 0; u < src.count; ++u) sum = sum + src.power[u] * (src.v[u] * src.h[u]);
-#endif
+  for (int u = 0; u < src.count; ++u) {
+    sum = sum + src.power[u] * (trillium_occluded(occlusion, src.v[u]) * src.h[u]);
+  }
+  return occlusion ? unoccluded - sum : sum;
+#else
   return sum;
+#endif
 }
 #endif
 

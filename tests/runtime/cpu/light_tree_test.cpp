@@ -42,6 +42,7 @@
 #include "pipeline/lighting/prefilter.h"
 #include "runtime/cpu/light_tree.h"
 #include "runtime/gpu/basis_tables.h"
+#include "runtime/lighting/irradiance_map.h"
 #include "runtime/lighting/light_split.h"
 
 namespace trillium::cpu {
@@ -249,6 +250,55 @@ TEST_P(ProjectionTest, ExactAtEveryNodeForRandomRotations) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Levels, ProjectionTest, ::testing::Range(0, 7));
+
+// The occlusion form's unoccluded term: what a Lambert lobe (1/pi cos) receives with nothing in
+// the way, the remainder's irradiance map (bilinear) plus the sources' exact cosines, against
+// brute force over every base texel of the stored map (at its centre direction, in double), for
+// normals of random rotations. Error relative to the largest irradiance of the environment
+// (printed): suns about 1.4e-4 (their power is exact; the sky is constant), the sky gradient
+// 2.2e-3 and forest.exr 3.3e-3 (bound 4e-3). What is left is the map's: bilinear reading across
+// the octahedral map's fold lines is first-order accurate (the error halves with each doubling of
+// kIrradianceSize: 1.2e-2 at 64, 5.5e-3 at 128, 2.2e-3 at 256 on the gradient), and R is read at
+// 64 texels a side.
+TEST(UnoccludedIrradiance, MatchesBruteForceOverTheStoredMap) {
+  const gpu::BasisTables bt = gpu::build_basis_tables(basis::HaarBasis::at_level(1));
+  std::mt19937_64 rng(99);
+  for (const Environment& e : environments()) {
+    const lighting::SplitEnvironment split = lighting::split_environment(e.chain);
+    const std::vector<glm::vec4> packed = split.packed();
+    const lighting::OctahedralMipChain irradiance = lighting::OctahedralMipChain::from_half(
+        lighting::kIrradianceSize, 1, lighting::remainder_irradiance(split));
+    const LightView view{&split.remainder, packed, &bt, &irradiance};
+    const int n = e.chain.base_size();
+    const double omega = conventions::octahedral_texel_solid_angle(n);
+    auto brute = [&](const glm::dvec3& normal) {
+      glm::dvec3 sum(0.0);
+      for (int j = 0; j < n; ++j) {
+        for (int i = 0; i < n; ++i) {
+          const glm::dvec3 d =
+              conventions::octahedral_direction(glm::dvec2((i + 0.5) / n, (j + 0.5) / n));
+          const double c = glm::dot(normal, d);
+          if (c > 0) sum += glm::dvec3(e.chain.level(0)[size_t(j) * size_t(n) + size_t(i)]) * c;
+        }
+      }
+      return sum * omega / 3.14159265358979323846;
+    };
+    std::vector<glm::mat3> rotations;
+    for (int k = 0; k < 48; ++k) rotations.push_back(random_rotation(rng));
+    std::vector<glm::dvec3> expected(rotations.size());
+    tbb::parallel_for(size_t(0), rotations.size(),
+                      [&](size_t k) { expected[k] = brute(glm::dvec3(rotations[k][2])); });
+    double peak = 0, worst = 0;
+    for (const glm::dvec3& x : expected) peak = std::max(peak, max_abs(x));
+    for (size_t k = 0; k < rotations.size(); ++k) {
+      const glm::dvec3 got(unoccluded_irradiance(view, rotations[k]));
+      worst = std::max(worst, max_abs(got - expected[k]) / peak);
+    }
+    std::printf("[irradiance] %-22s worst error %.2e of the peak irradiance %.4g\n", e.name.c_str(),
+                worst, peak);
+    EXPECT_LT(worst, 4e-3) << e.name;
+  }
+}
 
 }  // namespace
 }  // namespace trillium::cpu

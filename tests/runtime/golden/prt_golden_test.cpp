@@ -5,17 +5,20 @@
 // (masks.exr G), P the README's peak, and the mean ratio over the same pixels.
 //
 // Thresholds are a little under the values measured (printed):
-//   sphere-sun    lookup 38.25 dB, mean ratio 0.9934; the level-4 rotation table 37.85 dB, so
+//   sphere-sun    lookup 38.80 dB, mean ratio 0.9990; the level-4 rotation table 37.85 dB, so
 //                 the lookup is at least as good as the exact table at its level
-//   bunny-forest  lookup 45.81 dB, mean ratio 0.9949; the level-4 table 46.16 dB, 0.9968 (with
-//                 one tap per child at every depth the lookup was 40.67 dB, 0.985: the coarse
-//                 taps blurred the forest's sky towards the horizon; the roots' and depth 0-1
-//                 nodes' children now read four taps each, docs/all-frequency-lighting.md)
+//   bunny-forest  lookup 47.62 dB, mean ratio 0.9988; the level-4 table 46.16 dB, 0.9968
+// Both are Lambert scenes, which the lookup mode shades in occlusion form (the unoccluded
+// irradiance, exact, minus what O = 1 - V takes away; docs/all-frequency-lighting.md). Before it,
+// lookup scored 38.25 dB, 0.9934 and 45.81 dB, 0.9949; with one tap per child at every depth,
+// bunny-forest was 40.67 dB, 0.985.
 //
 // Convergence (64 kept nodes, lookup): the error against Cycles falls with the level.
-//   sphere-sun    25.1 / 31.3 / 38.2 dB at levels 2 / 3 / 4 (39.6 at 5): each level gains 3 dB
-//   bunny-forest  35.9 / 43.4 / 46.2 dB at levels 1 / 2 / 3 (45.8 at 4, 46.1 at 5): +3 dB
-//                 from 1 to 2, +2 dB from 2 to 3, and level 3 at least 45.5 dB
+//   sphere-sun    27.9 / 31.5 / 38.8 dB at levels 2 / 3 / 4: each level gains 3 dB
+//   bunny-forest  39.7 / 46.0 / 47.7 dB at levels 1 / 2 / 3 (47.6 at 4): each level closes at
+//                 least half of what separates it from an exact render's score against Cycles
+//                 (its noise-limited ceiling, the 45.9 dB seed floor + 3 dB = 48.9 dB), and
+//                 level 3 is within 1.7 dB of it
 #include <unistd.h>
 
 #include <algorithm>
@@ -161,21 +164,22 @@ TEST(GoldenPrtConvergence, LookupGainsWithEveryLevelOnTheSunScene) {
   }
 }
 
-// Under the forest map the error falls to level 3 and is then level (docs/all-frequency-
-// lighting.md: the leaves' share of a real map's remainder, not V, limits levels 4-5). Level 3
-// is 2.7 dB from what a noise-free exact render scores against Cycles (the 45.9 dB seed floor
-// + 3 dB).
+// Under the forest map the error falls until the golden's own noise limits what can be seen:
+// an exact render scores the 45.9 dB seed floor + 3 dB against Cycles, so each level must close
+// at least half of the gap that is left to that ceiling.
 TEST(GoldenPrtConvergence, LookupGainsWithEveryLevelOnTheMapScene) {
+  const double ceiling = 45.9 + 3.0;
   const std::vector<double> psnr = convergence("bunny-forest", "forest.exr", 1.0665, {1, 2, 3});
   ASSERT_EQ(psnr.size(), 3u);
-  EXPECT_GE(psnr[1], psnr[0] + 3.0) << "level 2";
-  EXPECT_GE(psnr[2], psnr[1] + 2.0) << "level 3";
-  EXPECT_GE(psnr[2], 45.5) << "level 3";
+  for (size_t i = 1; i < psnr.size(); ++i) {
+    EXPECT_GE(psnr[i], psnr[i - 1] + 0.5 * (ceiling - psnr[i - 1])) << "level " << i + 1;
+  }
+  EXPECT_GE(psnr[2], 47.2) << "level 3";
 }
 
 INSTANTIATE_TEST_SUITE_P(Golden, GoldenPrt,
-                         ::testing::Values(Golden{"sphere-sun", 0.8295, 37.7, 0.01, true},
-                                           Golden{"bunny-forest", 1.0665, 45.3, 0.01, true}),
+                         ::testing::Values(Golden{"sphere-sun", 0.8295, 38.4, 0.005, true},
+                                           Golden{"bunny-forest", 1.0665, 47.1, 0.005, true}),
                          [](const ::testing::TestParamInfo<Golden>& i) {
                            std::string n = i.param.name;
                            std::replace(n.begin(), n.end(), '-', '_');
