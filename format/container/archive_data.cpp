@@ -143,6 +143,20 @@ bool check_halves(const ParsedArchive& p, const std::vector<uint16_t>& h, int64_
   return bad.flush();
 }
 
+// A weight texel's R, G and B are lobe weights, which are not negative (as a material's
+// constant lobeWeights, which the schema bounds at 0); -0 is 0. A is unused.
+bool check_weight_signs(const ParsedArchive& p, const std::vector<uint16_t>& h, int64_t view,
+                        const std::string& pointer, Diagnostics& diag) {
+  Violations bad(diag, "TRL_DATA_NEGATIVE_WEIGHT", pointer);
+  for (size_t i = 0; i < h.size(); ++i) {
+    if (i % 4 == 3 || (h[i] & 0x8000u) == 0 || (h[i] & 0x7fffu) == 0) continue;
+    bad.add("weight value " + std::to_string(i) + " (texel " + std::to_string(i / 4) +
+                ", channel " + std::to_string(i % 4) + ") is negative",
+            element_offset(p, view, i, 2));
+  }
+  return bad.flush();
+}
+
 }  // namespace
 
 std::optional<std::vector<uint8_t>> ArchiveParser::view_bytes(int64_t view,
@@ -329,7 +343,8 @@ bool ArchiveParser::load_weights(size_t index, WeightTexture* out, Diagnostics& 
   out->height = w.height;
   out->lobe_count = w.lobe_count;
   out->texels = from_bytes<uint16_t>(*bytes);
-  return check_halves(p_, out->texels, w.view, w.pointer + "/bufferView", diag);
+  const bool finite = check_halves(p_, out->texels, w.view, w.pointer + "/bufferView", diag);
+  return check_weight_signs(p_, out->texels, w.view, w.pointer + "/bufferView", diag) && finite;
 }
 
 bool ArchiveParser::load_prefiltered(PrefilteredEnvironment* out, Diagnostics& diag) const {

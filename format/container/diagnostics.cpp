@@ -40,6 +40,8 @@ constexpr std::array kCodes = {
              "coverage bits beyond width x height are set"},
     CodeInfo{"TRL_DATA_LOBE_ALBEDO", S::kError,
              "a lobe's albedo is on a constant lobe or not finite float32 values >= 0"},
+    CodeInfo{"TRL_DATA_NEGATIVE_WEIGHT", S::kError,
+             "a weight texture holds a negative lobe weight"},
     CodeInfo{"TRL_DATA_NODE_DEPTH", S::kError, "a wavelet node lies outside its band's depths"},
     CodeInfo{"TRL_DATA_NODE_ORDER", S::kError,
              "wavelet nodes of an item are not strictly increasing"},

@@ -704,6 +704,12 @@ std::vector<Variant> damaged_corpus(const SyntheticOptions& base) {
            }
          }
        });
+  data("negative weight", "TRL_DATA_NEGATIVE_WEIGHT",
+       rj["extensions"][kExt]["weightTextures"][0]["bufferView"].get<size_t>(),
+       [](uint8_t* p, size_t) {
+         const uint16_t minus_half = 0xb800;  // -0.5 in a texel's G
+         std::memcpy(p + 2, &minus_half, 2);
+       });
   data("NaN weight", "TRL_DATA_NON_FINITE",
        rj["extensions"][kExt]["weightTextures"][0]["bufferView"].get<size_t>(),
        [](uint8_t* p, size_t) {
