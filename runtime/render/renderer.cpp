@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <span>
 
 #include <fmt/core.h>
 
@@ -82,7 +83,8 @@ Renderer::Renderer(const runtime::ResidentScene& scene, const RendererOptions& o
       const std::vector<uint16_t> zero(3 * (4 + 1), 0);
       environments_.push_back(gpu::upload_octahedral_environment(2, 2, zero));
       remainders_.push_back(gpu::upload_octahedral_environment(2, 2, zero));
-      irradiances_.push_back(gpu::upload_octahedral_environment(2, 1, {zero.data(), 12}));
+      irradiances_.push_back(  // one 2 x 2 level, as a real map's one level
+          gpu::upload_octahedral_environment(2, 1, std::span(zero).first(3 * 2 * 2)));
       sources_.push_back(upload(std::vector<glm::vec4>(1, glm::vec4(0.0f)), "no light sources"));
     }
   }

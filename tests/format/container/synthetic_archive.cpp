@@ -377,12 +377,14 @@ std::vector<uint8_t> shared_view_bomb(const std::vector<uint8_t>& glb, int refer
   return with_json(out, j);
 }
 
+void bomb_as_weights(nlohmann::json& j, size_t view, int) {
+  // 1024 x 1024 texels x 2 lobes x 8 bytes: the bomb's decoded size exactly.
+  j["extensions"][format::kExtensionName]["weightTextures"].push_back(
+      {{"width", 1024}, {"height", 1024}, {"lobeCount", 2}, {"bufferView", view}});
+}
+
 std::vector<uint8_t> shared_view_bomb(const std::vector<uint8_t>& glb, int references) {
-  return shared_view_bomb(glb, references, [](nlohmann::json& j, size_t view, int) {
-    // 1024 x 1024 texels x 2 lobes x 8 bytes: the bomb's decoded size exactly.
-    j["extensions"][format::kExtensionName]["weightTextures"].push_back(
-        {{"width", 1024}, {"height", 1024}, {"lobeCount", 2}, {"bufferView", view}});
-  });
+  return shared_view_bomb(glb, references, bomb_as_weights);
 }
 
 }  // namespace trillium::testing

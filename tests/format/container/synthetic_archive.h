@@ -69,6 +69,8 @@ inline constexpr size_t kBombDecodedBytes = size_t{1024} * 1024 * 2 * 8;
 using BombReference = std::function<void(nlohmann::json& j, size_t view, int k)>;
 std::vector<uint8_t> shared_view_bomb(const std::vector<uint8_t>& glb, int references,
                                       const BombReference& refer);
+// The default reference: a new 1024 x 1024 x 2-lobe weight texture on the bomb's view.
+void bomb_as_weights(nlohmann::json& j, size_t view, int k);
 std::vector<uint8_t> shared_view_bomb(const std::vector<uint8_t>& glb, int references);
 
 }  // namespace trillium::testing

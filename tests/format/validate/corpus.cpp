@@ -502,14 +502,17 @@ std::vector<Variant> damaged_corpus(const SyntheticOptions& base) {
       q["extensions"]["KHR_draco_mesh_compression"]["bufferView"] = view;
       j["meshes"][0]["primitives"].push_back(q);
     };
-    // An unused coefficient set whose roots, scales and band views are all the bomb.
-    auto as_set_views = [&](json& j, size_t view, int) {
-      json c = set;
+    // An unused copy of coefficient set `c` whose roots, scales and band views are all
+    // the bomb.
+    auto unused_set_on = [](json c, size_t view) {
       for (const char* key : {"roots", "rootScales", "scales"}) {
         if (c.contains(key)) c[key] = view;
       }
       for (json& b : c["bands"]) b["offsets"] = b["nodes"] = b["codes"] = view;
-      j["extensions"][kExt]["coefficientSets"].push_back(c);
+      return c;
+    };
+    auto as_set_views = [&](json& j, size_t view, int) {
+      j["extensions"][kExt]["coefficientSets"].push_back(unused_set_on(set, view));
     };
     v.push_back({"one 16 MiB view as the coverage of 70 visibility textures",
                  shared_view_bomb(object, 70, as_coverage), "TRL_LIMIT_DECODED_BYTES"});
@@ -517,20 +520,15 @@ std::vector<Variant> damaged_corpus(const SyntheticOptions& base) {
                  shared_view_bomb(object, 70, as_geometry), "TRL_LIMIT_DECODED_BYTES"});
     v.push_back({"one 16 MiB view as every view of 8 unused coefficient sets",
                  shared_view_bomb(object, 8, as_set_views), "TRL_LIMIT_DECODED_BYTES"});
-    v.push_back(
-        {"one 16 MiB view shared by references of every kind",
-         shared_view_bomb(
-             object, 24,
-             [&](json& j, size_t view, int k) {
-               if (k % 4 == 0) {
-                 j["extensions"][kExt]["weightTextures"].push_back(
-                     {{"width", 1024}, {"height", 1024}, {"lobeCount", 2}, {"bufferView", view}});
-               }
-               if (k % 4 == 1) as_coverage(j, view, k);
-               if (k % 4 == 2) as_geometry(j, view, k);
-               if (k % 4 == 3) as_set_views(j, view, k);
-             }),
-         "TRL_LIMIT_DECODED_BYTES"});
+    v.push_back({"one 16 MiB view shared by references of every kind",
+                 shared_view_bomb(object, 24,
+                                  [&](json& j, size_t view, int k) {
+                                    if (k % 4 == 0) bomb_as_weights(j, view, k);
+                                    if (k % 4 == 1) as_coverage(j, view, k);
+                                    if (k % 4 == 2) as_geometry(j, view, k);
+                                    if (k % 4 == 3) as_set_views(j, view, k);
+                                  }),
+                 "TRL_LIMIT_DECODED_BYTES"});
     // A light archive: the prefiltered map and the sets' views.
     const json light_set = lj["extensions"][kExt]["coefficientSets"][0];
     v.push_back({"one 16 MiB view as a light's prefiltered map and every view of 8 sets",
@@ -538,14 +536,8 @@ std::vector<Variant> damaged_corpus(const SyntheticOptions& base) {
                                   [&](json& j, size_t view, int) {
                                     j["extensions"][kExt]["lighting"]["prefiltered"]["bufferView"] =
                                         view;
-                                    json c = light_set;
-                                    for (const char* key : {"roots", "rootScales", "scales"}) {
-                                      if (c.contains(key)) c[key] = view;
-                                    }
-                                    for (json& b : c["bands"]) {
-                                      b["offsets"] = b["nodes"] = b["codes"] = view;
-                                    }
-                                    j["extensions"][kExt]["coefficientSets"].push_back(c);
+                                    j["extensions"][kExt]["coefficientSets"].push_back(
+                                        unused_set_on(light_set, view));
                                   }),
                  "TRL_LIMIT_DECODED_BYTES"});
   }
