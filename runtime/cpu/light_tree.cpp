@@ -73,7 +73,7 @@ vec3 unoccluded_irradiance(const LightView& l, const glm::mat3& rotation) {
   vec3 e = l.irradiance->bilinear(0, conventions::octahedral_uv(n));
   const int count = std::min(int(l.sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
   for (int i = 0; i < count; ++i) {
-    const float c = glm::dot(n, vec3(l.sources[size_t(1 + 2 * i)]));
+    const float c = glm::dot(rotation[2], vec3(l.sources[size_t(1 + 2 * i)]));
     if (c > 0.0f) e = e + vec3(l.sources[size_t(2 + 2 * i)]) * (c * TRILLIUM_INV_PI);
   }
   return e;
@@ -190,9 +190,12 @@ SourceLeaves locate_sources(const LightView& l, const glm::mat3& rotation) {
       s.node[at] = node;
       s.child[at] = child;
       s.power[at] = vec3(0.0f);
+      s.lambert[at] = vec3(0.0f);
       s.count += 1;
     }
     s.power[at] = s.power[at] + power;
+    const float c = glm::dot(rotation[2], d);
+    if (c > 0.0f) s.lambert[at] = s.lambert[at] + power * (c * TRILLIUM_INV_PI);
   }
   return s;
 }

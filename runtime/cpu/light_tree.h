@@ -72,14 +72,17 @@ NodeLight node_light(const LightView& l, const glm::mat3& rotation, uint32_t w,
 
 // The sources in a sample's local frame, merged by the leaf that holds them. At level L >= 1 a
 // leaf is (node: its parent's wavelet id, child: its digit); at level 0 node is END and the
-// root alone places it. v and h accumulate V's and rho's values on the leaf during the
-// traversal (shading_kernel.cpp).
+// root alone places it. `lambert` is what a Lambert lobe of unit weight receives from the
+// leaf's sources, exactly: the sum of power x max(n . d, 0) / pi, as unoccluded_irradiance()
+// adds it (the occlusion form takes the same sum away where O is 1). v and h accumulate
+// V's and rho's values on the leaf during the traversal (shading_kernel.cpp).
 struct SourceLeaves {
   int count = 0;
   uint32_t root[TRILLIUM_MAX_LIGHT_SOURCES] = {};
   uint32_t node[TRILLIUM_MAX_LIGHT_SOURCES] = {};
   uint32_t child[TRILLIUM_MAX_LIGHT_SOURCES] = {};
   glm::vec3 power[TRILLIUM_MAX_LIGHT_SOURCES] = {};
+  glm::vec3 lambert[TRILLIUM_MAX_LIGHT_SOURCES] = {};
   float v[TRILLIUM_MAX_LIGHT_SOURCES] = {};
   glm::vec3 h[TRILLIUM_MAX_LIGHT_SOURCES] = {};
 };

@@ -474,16 +474,17 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
     for (int j = 0; j < rb.count; ++j) h = h + rc[j].weight * bits_float(k.words[rc[j].roots + r]);
     return h;
   };
-  // Occlusion form (lookup mode, every stream a Lambert lobe): the sample receives its unoccluded
-  // irradiance minus the triple product of L, O = 1 - V and rho, which is 0 wherever nothing
-  // occludes; `occluded` turns V's means into O's (its coefficients change sign).
-  const bool occlusion = !table && rb.lambert && rb.count > 0;
+  // Occlusion form (every stream a Lambert lobe, and a prefiltered map to take the exact
+  // unoccluded irradiance from): the sample receives its unoccluded irradiance minus the triple
+  // product of L, O = 1 - V and rho, which is 0 wherever nothing occludes; `occluded` turns V's
+  // means into O's (its coefficients change sign). Both wavelet modes use it: they differ only
+  // in where L's coefficients come from.
+  const bool occlusion = f.light.z > 0.0f && rb.lambert && rb.count > 0;
   auto occluded = [&](float v) { return occlusion ? 1.0f - v : v; };
-  vec3 unoccluded(0.0f);
+  vec3 unoccluded(0.0f), lambert_weight(0.0f);
   if (occlusion) {
-    vec3 w(0.0f);
-    for (int j = 0; j < rb.count; ++j) w = w + rc[j].weight;
-    unoccluded = w * unoccluded_irradiance(k.lookup_light, s.rotation);
+    for (int j = 0; j < rb.count; ++j) lambert_weight = lambert_weight + rc[j].weight;
+    unoccluded = lambert_weight * (unoccluded_irradiance(k.lookup_light, s.rotation) * f.light.z);
     // Without a V coefficient and with every root's mean 1, O is 0 everywhere.
     bool any = false;
     for (int i = 0; i < tx.count; ++i) any = any || v_head(vc[i]) != kEnd;
@@ -506,7 +507,7 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
     const vec3 h = rho_root(r);
     const float inv = bt.roots[r].inv_sqrt_area;
     if (table) {
-      sum = sum + table_value(k, tb, 3u * r) * (g * h * inv);
+      sum = sum + table_value(k, tb, 3u * r) * (occluded(g * inv) * h);
     } else {
       const vec4 ca = bt.roots[r].centre_area;
       sum = sum + root_lm[r] * (ca.w * occluded(g * inv) * (h * inv));
@@ -634,7 +635,12 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
       e.f0 = F0, e.f1 = F1, e.f2 = F2, e.lm = lm;
     }
   }
-  for (int u = 0; u < src.count; ++u) sum = sum + src.power[u] * (occluded(src.v[u]) * src.h[u]);
+  // A source is a point: rho is exact there in occlusion form (the Lambert cosine that E(n) used),
+  // else rho's leaf mean.
+  for (int u = 0; u < src.count; ++u) {
+    const vec3 received = occlusion ? lambert_weight * src.lambert[u] : src.power[u] * src.h[u];
+    sum = sum + received * occluded(src.v[u]);
+  }
   return occlusion ? unoccluded - sum : sum;
 }
 

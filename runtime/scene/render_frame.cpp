@@ -101,7 +101,11 @@ gpu::RenderFrame make_render_frame(const ResidentScene& scene, const ShadingOpti
   // the background, which read it, multiply the scale back with the intensity.
   const double map_factor = light.has_prefiltered ? light.prefiltered_scale : 1.0;
   const double surface = o.mode == ShadingMode::kWaveletLookup ? map_factor : 1.0;
-  f.light = glm::vec4(float(o.intensity * surface), float(o.intensity * map_factor), 0.0f, 0.0f);
+  // The occlusion form's unoccluded irradiance comes from the prefiltered map's split (stored
+  // units): its factor relative to the surface factor, 0 without a prefiltered map.
+  const double irradiance = light.has_prefiltered ? map_factor / surface : 0.0;
+  f.light = glm::vec4(float(o.intensity * surface), float(o.intensity * map_factor),
+                      float(irradiance), 0.0f);
   const bool env_background = o.background == Background::kEnvironment && light.has_prefiltered;
   f.mode = glm::uvec4(uint32_t(o.mode), o.table_lookup == TableLookup::kInterpolate ? 1u : 0u,
                       o.texel_filter == TexelFilter::kBilinear ? 1u : 0u, env_background ? 1u : 0u);

@@ -142,8 +142,10 @@ struct RenderFrame {
   vec4 env_rotation0;    // columns of R_y(phi) (xyz)
   vec4 env_rotation1;
   vec4 env_rotation2;
-  // (surface factor, background factor, 0, 0): the intensity, times the prefiltered map's scale
-  // where the prefiltered map is what is read (format PrefilteredEnvironment::scale).
+  // (surface factor, background factor, irradiance factor, 0): the intensity, times the
+  // prefiltered map's scale where the prefiltered map is what is read (format
+  // PrefilteredEnvironment::scale); the irradiance factor takes the occlusion form's unoccluded
+  // irradiance (from the prefiltered map) to the surface factor's units, 0 without a map.
   vec4 light;
   uvec4 target;  // (ssaa N, sample width N W, sample height N H, 0)
   uvec4 mode;    // (mode, table interpolate (0/1), texel bilinear (0/1), background env (0/1))

@@ -5,11 +5,9 @@
 #ifndef TRILLIUM_RENDER_LIGHT_GLSL
 #define TRILLIUM_RENDER_LIGHT_GLSL
 
+#include "render_irradiance.glsl"
+
 layout(binding = TRILLIUM_UNIT_REMAINDER) uniform sampler2D u_remainder;
-layout(binding = TRILLIUM_UNIT_IRRADIANCE) uniform sampler2D u_irradiance;
-layout(std430, binding = TRILLIUM_RENDER_BINDING_SOURCES) readonly restrict buffer TrilliumSources {
-  vec4 light_sources[];
-};
 layout(std430, binding = TRILLIUM_BINDING_LOCATE) readonly restrict buffer TrilliumLocate {
   vec4 trillium_locate[];
 };
@@ -49,19 +47,6 @@ float trillium_scaled(float value, float scale, float even) {
 vec3 trillium_scaled(vec3 value, vec3 scale, vec3 even) {
   return vec3(trillium_scaled(value.x, scale.x, even.x), trillium_scaled(value.y, scale.y, even.y),
               trillium_scaled(value.z, scale.z, even.z));
-}
-
-// What a Lambert lobe (1/pi cos) at the local normal receives unoccluded: R's irradiance map,
-// bilinear, plus every source's power x max(n . d, 0) / pi, exactly.
-vec3 trillium_unoccluded_irradiance(mat3 rotation) {
-  vec3 n = rotation[2];
-  vec3 e = trillium_octa_bilinear(u_irradiance, 0, trillium_octa_uv(n));
-  int count = min(int(light_sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
-  for (int i = 0; i < count; ++i) {
-    float c = dot(n, light_sources[1 + 2 * i].xyz);
-    if (c > 0.0) e = e + light_sources[2 + 2 * i].xyz * (c * TRILLIUM_INV_PI);
-  }
-  return e;
 }
 
 void trillium_root_light_means(out vec3 means[20]) {
@@ -148,6 +133,7 @@ struct TrilliumSourceLeaves {
   uint node[TRILLIUM_MAX_LIGHT_SOURCES];
   uint child[TRILLIUM_MAX_LIGHT_SOURCES];
   vec3 power[TRILLIUM_MAX_LIGHT_SOURCES];
+  vec3 lambert[TRILLIUM_MAX_LIGHT_SOURCES];
   float v[TRILLIUM_MAX_LIGHT_SOURCES];
   vec3 h[TRILLIUM_MAX_LIGHT_SOURCES];
 };
@@ -181,9 +167,12 @@ void trillium_locate_sources(mat3 rotation, out TrilliumSourceLeaves s) {
       s.node[at] = node;
       s.child[at] = child;
       s.power[at] = vec3(0.0);
+      s.lambert[at] = vec3(0.0);
       s.count += 1;
     }
     s.power[at] = s.power[at] + power;
+    float c = dot(rotation[2], d);
+    if (c > 0.0) s.lambert[at] = s.lambert[at] + power * (c * TRILLIUM_INV_PI);
   }
 }
 

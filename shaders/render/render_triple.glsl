@@ -37,6 +37,9 @@ vec3 trillium_light_mean(uint tree_node, vec4 centre_area) {
 }
 #endif
 #include "triple_product.glsl"
+// The occlusion form's unoccluded irradiance (both wavelet modes; included unconditionally, as
+// the shader library includes a file once, where it first appears).
+#include "render_irradiance.glsl"
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
 #include "render_light.glsl"
 #endif
@@ -149,15 +152,15 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
   TrilliumTableBlend tb;
   tb.count = 0;
   if (table) tb = trillium_table_blend(s.rotation);
-#if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
-  // Occlusion form (every stream a Lambert lobe): the sample receives its unoccluded irradiance
-  // minus the triple product of L, O = 1 - V and rho, which is 0 wherever nothing occludes.
-  bool occlusion = rb.lambert && rb.count > 0;
-  vec3 unoccluded = vec3(0.0);
+  // Occlusion form (every stream a Lambert lobe, and a prefiltered map to take the exact
+  // unoccluded irradiance from): the sample receives its unoccluded irradiance minus the triple
+  // product of L, O = 1 - V and rho, which is 0 wherever nothing occludes. Both wavelet modes use
+  // it: they differ only in where L's coefficients come from.
+  bool occlusion = frame.light.z > 0.0 && rb.lambert && rb.count > 0;
+  vec3 unoccluded = vec3(0.0), lambert_weight = vec3(0.0);
   if (occlusion) {
-    vec3 w = vec3(0.0);
-    for (int j = 0; j < rb.count; ++j) w = w + rc[j].weight;
-    unoccluded = w * trillium_unoccluded_irradiance(s.rotation);
+    for (int j = 0; j < rb.count; ++j) lambert_weight = lambert_weight + rc[j].weight;
+    unoccluded = lambert_weight * (trillium_unoccluded_irradiance(s.rotation) * frame.light.z);
     // Without a V coefficient and with every root's mean 1, O is 0 everywhere.
     bool any = false;
     for (int i = 0; i < tx.count; ++i) any = any || trillium_cursor_head(vc[i]) != TRILLIUM_END_OF_LIST;
@@ -170,12 +173,11 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
     }
     if (!any) return unoccluded;
   }
+#if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
   vec3 root_lm[20];
   trillium_root_light_means(root_lm);
   TrilliumSourceLeaves src;
   trillium_locate_sources(s.rotation, src);
-#else
-  const bool occlusion = false;
 #endif
   vec3 sum = vec3(0.0);
   for (uint r = 0u; r < 20u; ++r) {
@@ -187,7 +189,7 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
     for (int j = 0; j < rb.count; ++j) h = h + rc[j].weight * trillium_word_float(rc[j].roots + r);
     float inv = trillium_basis_roots[r].inv_sqrt_area;
     if (table) {
-      sum = sum + trillium_table_value(tb, 3u * r) * (g * h * inv);
+      sum = sum + trillium_table_value(tb, 3u * r) * (trillium_occluded(occlusion, g * inv) * h);
     } else {
       vec4 ca = trillium_basis_roots[r].centre_area;
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
@@ -347,13 +349,14 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
     }
   }
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
+  // A source is a point: rho is exact there in occlusion form (the Lambert cosine that E(n) used),
+  // else rho's leaf mean.
   for (int u = 0; u < src.count; ++u) {
-    sum = sum + src.power[u] * (trillium_occluded(occlusion, src.v[u]) * src.h[u]);
+    vec3 received = occlusion ? lambert_weight * src.lambert[u] : src.power[u] * src.h[u];
+    sum = sum + received * trillium_occluded(occlusion, src.v[u]);
   }
-  return occlusion ? unoccluded - sum : sum;
-#else
-  return sum;
 #endif
+  return occlusion ? unoccluded - sum : sum;
 }
 #endif
 

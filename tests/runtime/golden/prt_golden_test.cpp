@@ -5,13 +5,14 @@
 // (masks.exr G), P the README's peak, and the mean ratio over the same pixels.
 //
 // Thresholds are a little under the values measured (printed):
-//   sphere-sun    lookup 38.80 dB, mean ratio 0.9990; the level-4 rotation table 37.85 dB, so
-//                 the lookup is at least as good as the exact table at its level
-//   bunny-forest  lookup 47.62 dB, mean ratio 0.9988; the level-4 table 46.16 dB, 0.9968
-// Both are Lambert scenes, which the lookup mode shades in occlusion form (the unoccluded
-// irradiance, exact, minus what O = 1 - V takes away; docs/all-frequency-lighting.md). Before it,
-// lookup scored 38.25 dB, 0.9934 and 45.81 dB, 0.9949; with one tap per child at every depth,
-// bunny-forest was 40.67 dB, 0.985.
+//   sphere-sun    lookup 38.80 dB, mean ratio 0.9989; the level-4 rotation table 38.81 dB,
+//                 0.9989
+//   bunny-forest  lookup 47.62 dB, mean ratio 0.9988; the level-4 table 47.52 dB, 0.9984
+// and the two modes at the same level within 0.5 dB of each other. Both are Lambert scenes,
+// which both wavelet modes shade in occlusion form (the unoccluded irradiance, exact, minus what
+// O = 1 - V takes away; docs/all-frequency-lighting.md). Before it, lookup scored 38.25 dB,
+// 0.9934 and 45.81 dB, 0.9949; with one tap per child at every depth, bunny-forest was 40.67 dB,
+// 0.985. Before the table had it, the table scored 37.85 dB and 46.16 dB, 0.9968.
 //
 // Convergence (64 kept nodes, lookup): the error against Cycles falls with the level.
 //   sphere-sun    27.9 / 31.5 / 38.8 dB at levels 2 / 3 / 4: each level gains 3 dB
@@ -119,7 +120,8 @@ TEST_P(GoldenPrt, AllFrequencyPresetMatchesTheIndependentRenderer) {
     const Score table = render("wavelet-table");
     std::printf("[golden] %s all-frequency, wavelet-table (level 4): %.2f dB, mean ratio %.4f\n",
                 g.name, table.psnr, table.ratio);
-    EXPECT_GE(lookup.psnr, table.psnr - 0.5) << "lookup and table at the same level";
+    EXPECT_NEAR(lookup.psnr, table.psnr, 0.5) << "lookup and table at the same level";
+    EXPECT_NEAR(table.ratio, 1.0, g.max_ratio_error);
   }
   fs::remove_all(dir);
 }

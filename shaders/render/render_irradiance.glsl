@@ -1,0 +1,26 @@
+// What a Lambert lobe receives unoccluded, for the occlusion form of both wavelet modes,
+// mirrored by unoccluded_irradiance() in runtime/cpu/light_tree.cpp: the remainder's irradiance
+// map (runtime/lighting/irradiance_map.h) and the compact sources of the prefiltered map's split
+// (RenderFrame.light.z takes it to the surface factor's units; 0 without a prefiltered map).
+#ifndef TRILLIUM_RENDER_IRRADIANCE_GLSL
+#define TRILLIUM_RENDER_IRRADIANCE_GLSL
+
+layout(binding = TRILLIUM_UNIT_IRRADIANCE) uniform sampler2D u_irradiance;
+layout(std430, binding = TRILLIUM_RENDER_BINDING_SOURCES) readonly restrict buffer TrilliumSources {
+  vec4 light_sources[];
+};
+
+// R's irradiance map at the local normal, bilinear, plus every source's power x max(n . d, 0) /
+// pi, exactly.
+vec3 trillium_unoccluded_irradiance(mat3 rotation) {
+  vec3 n = rotation[2];
+  vec3 e = trillium_octa_bilinear(u_irradiance, 0, trillium_octa_uv(n));
+  int count = min(int(light_sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
+  for (int i = 0; i < count; ++i) {
+    float c = dot(rotation[2], light_sources[1 + 2 * i].xyz);
+    if (c > 0.0) e = e + light_sources[2 + 2 * i].xyz * (c * TRILLIUM_INV_PI);
+  }
+  return e;
+}
+
+#endif
