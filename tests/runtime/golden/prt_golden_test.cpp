@@ -5,7 +5,7 @@
 // (masks.exr G), P the README's peak, and the mean ratio over the same pixels.
 //
 // Thresholds are a little under the values measured (printed):
-//   sphere-sun    lookup 38.80 dB, mean ratio 0.9989; the level-4 rotation table 38.81 dB,
+//   sphere-sun    lookup 38.83 dB, mean ratio 0.9985; the level-4 rotation table 38.81 dB,
 //                 0.9989
 //   bunny-forest  lookup 47.62 dB, mean ratio 0.9988; the level-4 table 47.52 dB, 0.9984
 // and the two modes at the same level within 0.5 dB of each other. Both are Lambert scenes,
