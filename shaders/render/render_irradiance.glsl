@@ -5,10 +5,11 @@
 #ifndef TRILLIUM_RENDER_IRRADIANCE_GLSL
 #define TRILLIUM_RENDER_IRRADIANCE_GLSL
 
-layout(binding = TRILLIUM_UNIT_IRRADIANCE) uniform sampler2D u_irradiance;
+// The sources as lighting::SplitEnvironment::packed() lays them out, and R's irradiance map.
 layout(std430, binding = TRILLIUM_RENDER_BINDING_SOURCES) readonly restrict buffer TrilliumSources {
   vec4 light_sources[];
 };
+layout(binding = TRILLIUM_UNIT_IRRADIANCE) uniform sampler2D u_irradiance;
 
 // R's irradiance map at the local normal, bilinear, plus every source's power x max(n . d, 0) /
 // pi, exactly.

@@ -1,11 +1,10 @@
 // The lookup mode's lighting in a sample's local frame, mirrored line by line by
 // runtime/cpu/light_tree.cpp (see light_tree.h for what it guarantees): the capped remainder's
 // lookups refined mass-conservingly down the tree, and the compact sources located in the basis.
-// Needs triple_product.glsl's basis buffers (TRILLIUM_TRIPLE_LOOKUP) and g_trillium_rotation.
+// Needs triple_product.glsl's basis buffers (TRILLIUM_TRIPLE_LOOKUP), g_trillium_rotation and
+// render_irradiance.glsl's light_sources (render_triple.glsl includes them first).
 #ifndef TRILLIUM_RENDER_LIGHT_GLSL
 #define TRILLIUM_RENDER_LIGHT_GLSL
-
-#include "render_irradiance.glsl"
 
 layout(binding = TRILLIUM_UNIT_REMAINDER) uniform sampler2D u_remainder;
 layout(std430, binding = TRILLIUM_BINDING_LOCATE) readonly restrict buffer TrilliumLocate {
