@@ -288,6 +288,15 @@ vec3 node_term(const gpu::TrilliumHaarNode& n, const vec3& f0, const vec3& f1, c
   return s;
 }
 
+// One more than the largest child span of the wavelet nodes whose V-constant subtrees the
+// occlusion form takes as the product of their means (0: none): depth >= max(
+// TRILLIUM_MEAN_PRODUCT_DEPTH, L - 2), where a node at depth d has span (4^(L-1-d) - 1) / 3.
+uint32_t mean_product_spans(uint32_t level) {
+  const uint32_t d = std::max(TRILLIUM_MEAN_PRODUCT_DEPTH, level >= 2u ? level - 2u : 0u);
+  if (d + 1u > level) return 0u;
+  return ((1u << (2u * (level - 1u - d))) - 1u) / 3u + 1u;
+}
+
 struct StackEntry {
   uint32_t id = 0, span = 0;
   vec3 g{0.0f};
@@ -522,6 +531,10 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
   StackEntry st[TRILLIUM_TRAVERSAL_STACK];
   int top = 0;
   const uint32_t root_span = bt.info.wavelet_root_span;
+  // Lookup mode only: its L there is the split's remainder, whose contrast the split caps (the
+  // sources, evaluated at their leaves, hold the rest). A table's L keeps a sun's peak, whose
+  // covariance with the cosine inside a triangle is not small (sphere-sun: -1.8 dB).
+  const uint32_t mean_spans = table ? 0u : mean_product_spans(bt.info.level);
   for (;;) {
     uint32_t id = kEnd;
     for (int i = 0; i < tx.count; ++i) id = std::min(id, v_head(vc[i]));
@@ -564,8 +577,10 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
     }
     const gpu::TrilliumHaarNode& node = bt.nodes[id];
     const uint32_t span = node.child_span;
-    if (occlusion && !v_listed && std::abs(1.0f - gm) <= TRILLIUM_OCCLUSION_EPSILON) {
-      // No occlusion here unless V has a coefficient below: else the subtree adds nothing.
+    if (occlusion && !v_listed &&
+        (std::abs(1.0f - gm) <= TRILLIUM_OCCLUSION_EPSILON || span < mean_spans)) {
+      // Unless V has a coefficient below, O is gm over the subtree: with gm 0 it adds nothing,
+      // and deep enough (TRILLIUM_MEAN_PRODUCT_DEPTH) it adds O L rho from the means alone.
       const uint32_t last = id + 4u * span;
       bool below = false;
       for (int i = 0; i < tx.count; ++i) below = below || v_head(vc[i]) <= last;

@@ -74,6 +74,12 @@ using uvec4 = glm::uvec4;
 // rho. A subtree where V has no coefficient and V's mean is within this of 1 (the float16
 // precision V's root means are stored with) holds no occlusion and is skipped.
 #define TRILLIUM_OCCLUSION_EPSILON 1e-3f
+// Lookup mode: a subtree where V has no coefficient, rooted at depth >= max(this, L - 2), is
+// taken in occlusion form as the product of O's, L's and rho's means over it (which its
+// ancestors' terms already hold). What is dropped is the covariance of the split's remainder
+// (contrast capped; the sources are exact at their leaves) and the cosine inside a triangle of
+// at most 1/320 of the sphere, which shrinks with the level (docs/all-frequency-lighting.md).
+#define TRILLIUM_MEAN_PRODUCT_DEPTH 2u
 #define TRILLIUM_INV_PI 0.318309886183790671538f
 
 #define TRILLIUM_RENDER_BINDING_VERTICES 5

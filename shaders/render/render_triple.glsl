@@ -113,6 +113,14 @@ vec3 trillium_node_term_rgb(uint node, vec3 f0, vec3 f1, vec3 f2, vec3 fm, vec3 
   return s;
 }
 
+// One more than the largest child span whose V-constant subtrees the occlusion form takes as the
+// product of their means (0: none); runtime/cpu/shading_kernel.cpp's mean_product_spans().
+uint trillium_mean_product_spans(uint level) {
+  uint d = max(TRILLIUM_MEAN_PRODUCT_DEPTH, level >= 2u ? level - 2u : 0u);
+  if (d + 1u > level) return 0u;
+  return ((1u << (2u * (level - 1u - d))) - 1u) / 3u + 1u;
+}
+
 struct TrilliumFusedEntry {
   uint id, span;
   vec3 g;
@@ -215,6 +223,9 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
   TrilliumFusedEntry st[TRILLIUM_TRAVERSAL_STACK];
   int top = 0;
   uint root_span = trillium_basis_info.wavelet_root_span;
+  // Lookup mode only: its L there is the split's remainder, whose contrast the split caps (the
+  // sources, evaluated at their leaves, hold the rest). A table's L keeps a sun's peak.
+  uint mean_spans = table ? 0u : trillium_mean_product_spans(trillium_basis_info.level);
   uint rho_nodes = frame.words_a.x;
   for (;;) {
     uint id = TRILLIUM_END_OF_LIST;
@@ -263,8 +274,10 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
       hm = st[a].hm + st[a].h0 * p.x + st[a].h1 * p.y + st[a].h2 * p.z;
     }
     uint span = trillium_haar_nodes[id].child_span;
-    if (occlusion && !v_listed && abs(1.0 - gm) <= TRILLIUM_OCCLUSION_EPSILON) {
-      // No occlusion here unless V has a coefficient below: else the subtree adds nothing.
+    if (occlusion && !v_listed &&
+        (abs(1.0 - gm) <= TRILLIUM_OCCLUSION_EPSILON || span < mean_spans)) {
+      // Unless V has a coefficient below, O is gm over the subtree: with gm 0 it adds nothing,
+      // and deep enough (TRILLIUM_MEAN_PRODUCT_DEPTH) it adds O L rho from the means alone.
       uint last = id + 4u * span;
       bool below = false;
       for (int i = 0; i < tx.count; ++i) below = below || trillium_cursor_head(vc[i]) <= last;

@@ -7,7 +7,7 @@
 // Thresholds are a little under the values measured (printed):
 //   sphere-sun    lookup 38.83 dB, mean ratio 0.9985; the level-4 rotation table 38.81 dB,
 //                 0.9989
-//   bunny-forest  lookup 47.62 dB, mean ratio 0.9988; the level-4 table 47.52 dB, 0.9984
+//   bunny-forest  lookup 47.61 dB, mean ratio 0.9990; the level-4 table 47.52 dB, 0.9984
 // and the two modes at the same level within 0.5 dB of each other. Both are Lambert scenes,
 // which both wavelet modes shade in occlusion form (the unoccluded irradiance, exact, minus what
 // O = 1 - V takes away; docs/all-frequency-lighting.md). Before it, lookup scored 38.25 dB,
@@ -15,8 +15,8 @@
 // 0.985. Before the table had it, the table scored 37.85 dB and 46.16 dB, 0.9968.
 //
 // Convergence (64 kept nodes, lookup): the error against Cycles falls with the level.
-//   sphere-sun    27.9 / 31.5 / 38.8 dB at levels 2 / 3 / 4: each level gains 3 dB
-//   bunny-forest  39.7 / 46.0 / 47.7 dB at levels 1 / 2 / 3 (47.6 at 4): each level closes at
+//   sphere-sun    27.6 / 31.5 / 38.8 dB at levels 2 / 3 / 4: each level gains 3 dB
+//   bunny-forest  39.6 / 45.9 / 47.7 dB at levels 1 / 2 / 3 (47.6 at 4): each level closes at
 //                 least half of what separates it from an exact render's score against Cycles
 //                 (its noise-limited ceiling, the 45.9 dB seed floor + 3 dB = 48.9 dB), and
 //                 level 3 is within 1.7 dB of it
