@@ -44,6 +44,12 @@ void check_shading_options(const ResidentScene& scene, const ShadingOptions& o) 
 ShadingMode default_shading_mode(const ResidentScene& scene, int light) {
   const LightData& l = scene.lights.at(size_t(light));
   if ((scene.level == 1 || scene.level == 2) && l.has_table) return ShadingMode::kPaper;
+  // A table at the object's level beside a prefiltered map (for the occlusion form): as accurate
+  // as the lookup and faster (bunny-forest, level 4: 47.52 against 47.61 dB; 139 against 769 ms
+  // per 128^2 frame on the CPU, 1424 against 1750 ms on llvmpipe).
+  if (l.has_table && l.has_prefiltered && l.table_level >= scene.level) {
+    return ShadingMode::kWaveletTable;
+  }
   if (l.has_prefiltered) return ShadingMode::kWaveletLookup;
   return ShadingMode::kWaveletTable;
 }

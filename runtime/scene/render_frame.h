@@ -24,8 +24,10 @@ gpu::RenderFrame make_render_frame(const ResidentScene& scene, const ShadingOpti
 void check_shading_options(const ResidentScene& scene, const ShadingOptions& options);
 
 // The mode that fits the archives: paper for a level-1 or 2 object whose light has a rotation
-// table (what the paper preset and `trillium light` write), else wavelet-lookup where the light
-// has a prefiltered map (the all-frequency preset), else wavelet-table.
+// table (what the paper preset and `trillium light` write), else wavelet-table where the light
+// has a table at the object's level and a prefiltered map (`trillium light --table-level L`: as
+// accurate as the lookup, and faster), else wavelet-lookup where the light has a prefiltered
+// map (the all-frequency preset), else wavelet-table.
 ShadingMode default_shading_mode(const ResidentScene& scene, int light);
 
 // The light floats the mode reads: the wavelet table, the paper table, or none (lookup).

@@ -30,8 +30,9 @@ void add_flags(CLI::App& app, PlayerArgs& a) {
   app.add_option("--mode", a.mode,
                  "auto, paper, wavelet-lookup or wavelet-table; auto: paper for a level-1 or 2 "
                  "object with a rotation table in the light (the paper preset), else "
-                 "wavelet-lookup with a prefiltered map (the all-frequency preset), else "
-                 "wavelet-table")
+                 "wavelet-table for a table at the object's level beside a prefiltered map (as "
+                 "accurate as the lookup, faster), else wavelet-lookup with a prefiltered map "
+                 "(the all-frequency preset), else wavelet-table")
       ->capture_default_str();
   app.add_option("--paper-level", a.paper_level, "Paper mode's level (1: 80, 2: 320 coefficients)")
       ->capture_default_str();
