@@ -36,6 +36,14 @@ float scaled(float value, float scale, float even) {
   return scale >= 0.0f ? value * scale : even;
 }
 
+// What a Lambert lobe of unit weight at the local normal rotation[2] receives from a source of
+// `power` in (map-frame) direction d: power x max(n . d, 0) / pi. unoccluded_irradiance() and
+// locate_sources() add the same terms, so that a fully occluded source cancels.
+vec3 lambert_from_source(const glm::mat3& rotation, const vec3& d, const vec3& power) {
+  const float c = glm::dot(rotation[2], d);
+  return c > 0.0f ? power * (c * TRILLIUM_INV_PI) : vec3(0.0f);
+}
+
 vec3 scaled(const vec3& value, const vec3& scale, const vec3& even) {
   return {scaled(value.x, scale.x, even.x), scaled(value.y, scale.y, even.y),
           scaled(value.z, scale.z, even.z)};
@@ -73,8 +81,8 @@ vec3 unoccluded_irradiance(const LightView& l, const glm::mat3& rotation) {
   vec3 e = l.irradiance->bilinear(0, conventions::octahedral_uv(n));
   const int count = std::min(int(l.sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
   for (int i = 0; i < count; ++i) {
-    const float c = glm::dot(rotation[2], vec3(l.sources[size_t(1 + 2 * i)]));
-    if (c > 0.0f) e = e + vec3(l.sources[size_t(2 + 2 * i)]) * (c * TRILLIUM_INV_PI);
+    e = e + lambert_from_source(rotation, vec3(l.sources[size_t(1 + 2 * i)]),
+                                vec3(l.sources[size_t(2 + 2 * i)]));
   }
   return e;
 }
@@ -194,8 +202,7 @@ SourceLeaves locate_sources(const LightView& l, const glm::mat3& rotation) {
       s.count += 1;
     }
     s.power[at] = s.power[at] + power;
-    const float c = glm::dot(rotation[2], d);
-    if (c > 0.0f) s.lambert[at] = s.lambert[at] + power * (c * TRILLIUM_INV_PI);
+    s.lambert[at] = s.lambert[at] + lambert_from_source(rotation, d, power);
   }
   return s;
 }

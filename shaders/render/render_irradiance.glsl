@@ -11,6 +11,14 @@ layout(std430, binding = TRILLIUM_RENDER_BINDING_SOURCES) readonly restrict buff
 };
 layout(binding = TRILLIUM_UNIT_IRRADIANCE) uniform sampler2D u_irradiance;
 
+// What a Lambert lobe of unit weight at the local normal rotation[2] receives from a source of
+// `power` in direction d: power x max(n . d, 0) / pi (render_light.glsl's located sources add the
+// same terms, so that a fully occluded source cancels).
+vec3 trillium_lambert_from_source(mat3 rotation, vec3 d, vec3 power) {
+  float c = dot(rotation[2], d);
+  return c > 0.0 ? power * (c * TRILLIUM_INV_PI) : vec3(0.0);
+}
+
 // R's irradiance map at the local normal, bilinear, plus every source's power x max(n . d, 0) /
 // pi, exactly.
 vec3 trillium_unoccluded_irradiance(mat3 rotation) {
@@ -18,8 +26,8 @@ vec3 trillium_unoccluded_irradiance(mat3 rotation) {
   vec3 e = trillium_octa_bilinear(u_irradiance, 0, trillium_octa_uv(n));
   int count = min(int(light_sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
   for (int i = 0; i < count; ++i) {
-    float c = dot(rotation[2], light_sources[1 + 2 * i].xyz);
-    if (c > 0.0) e = e + light_sources[2 + 2 * i].xyz * (c * TRILLIUM_INV_PI);
+    e = e + trillium_lambert_from_source(rotation, light_sources[1 + 2 * i].xyz,
+                                         light_sources[2 + 2 * i].xyz);
   }
   return e;
 }

@@ -170,8 +170,7 @@ void trillium_locate_sources(mat3 rotation, out TrilliumSourceLeaves s) {
       s.count += 1;
     }
     s.power[at] = s.power[at] + power;
-    float c = dot(rotation[2], d);
-    if (c > 0.0) s.lambert[at] = s.lambert[at] + power * (c * TRILLIUM_INV_PI);
+    s.lambert[at] = s.lambert[at] + trillium_lambert_from_source(rotation, d, power);
   }
 }
 
