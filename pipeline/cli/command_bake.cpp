@@ -23,7 +23,7 @@ namespace {
 struct BakeArgs {
   std::string scene, output, shard, encoding = "snorm16", bands, preset, horizon = "one", depfile;
   bool level_given = false, budget_given = false;
-  int level = 5, rays_per_side = 2, atlas_res = 256, subdiv = -1, threads = 0, views = 8;
+  int level = 5, rays_per_side = 2, atlas_res = 256, subdiv = -1, threads = 0, views = 0;
   int dense = -1;
   size_t coeffs = 128;
   double error = -1, atlas_density = 0, ground_extent = 4.0, brdf_error = 0.01;
@@ -84,12 +84,17 @@ void run_bake(const BakeArgs& a) {
   //   paper          level 1, dense (the paper's 80 coefficients): on the default sample's
   //                  speed/accuracy front (trillium sweep), the most accurate per ms and per MB
   //   all-frequency  level 4, 64 kept wavelet nodes per texel: sharp shadows of small lights
-  int preset_level = 1, preset_dense = 1;
+  // The all-frequency preset slices glossy lobes over 16 x 16 views: where V occludes, the
+  // runtime's occlusion form still blends slices, and 8 x 8 (25 degrees apart) smears a
+  // roughness-0.3 lobe across the ground's horizon (bunny-metal-forest's mesh: 29.8 dB at 8,
+  // 32.2 at 16, 32.4 at 32; docs/glossy.md).
+  int preset_level = 1, preset_dense = 1, preset_views = 8;
   size_t preset_coeffs = 0;
   if (preset == pipeline::Preset::kAllFrequency) {
     preset_level = 4;
     preset_dense = -1;
     preset_coeffs = 64;
+    preset_views = 16;
   }
   s.level = a.level_given ? a.level : preset_level;
   s.rays_per_side = a.rays_per_side;
@@ -110,7 +115,8 @@ void run_bake(const BakeArgs& a) {
     s.visibility = {pipeline::Budget::Kind::kKeep, a.coeffs, 0, 1};
   }
   s.brdf_error = a.brdf_error;
-  s.view_resolution = static_cast<uint32_t>(a.views);
+  if (a.views == 1) throw std::invalid_argument("--views: 1 is not 0 (the preset's) or 2..32");
+  s.view_resolution = static_cast<uint32_t>(a.views == 0 ? preset_views : a.views);
   if (!format::parse_encoding(a.encoding, &s.encoding)) {
     throw std::invalid_argument("--encoding: '" + a.encoding +
                                 "' is not snorm16, snorm8, float16 or float32");
@@ -251,8 +257,9 @@ void register_bake(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--views", a->views,
                   "View slices per side for view-dependent lobes (n x n over the hemisphere; "
-                  "an odd n has one at the normal, n = 2 horizon ones only)")
-      ->check(CLI::Range(2, 32))
+                  "an odd n has one at the normal, n = 2 horizon ones only; 0: the preset's, "
+                  "8 for paper and 16 for all-frequency)")
+      ->check(CLI::Range(0, 32))
       ->capture_default_str();
   cmd->add_flag("--no-lossless", a->no_lossless, "Skip the zstd stage");
   cmd->add_option("--threads", a->threads, "Worker threads (0: all cores)")->capture_default_str();

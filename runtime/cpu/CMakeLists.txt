@@ -3,6 +3,7 @@
 trillium_library(trillium_runtime_cpu
   SOURCES
     evaluator.cpp
+    glossy.cpp
     light_tree.cpp
     rasterizer.cpp
     shading_kernel.cpp

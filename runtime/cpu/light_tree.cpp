@@ -201,6 +201,7 @@ SourceLeaves locate_sources(const LightView& l, const glm::mat3& rotation) {
       s.lambert[at] = vec3(0.0f);
       s.count += 1;
     }
+    s.leaf[i] = at;
     s.power[at] = s.power[at] + power;
     s.lambert[at] = s.lambert[at] + lambert_from_source(rotation, d, power);
   }

@@ -85,6 +85,7 @@ struct SourceLeaves {
   glm::vec3 lambert[TRILLIUM_MAX_LIGHT_SOURCES] = {};
   float v[TRILLIUM_MAX_LIGHT_SOURCES] = {};
   glm::vec3 h[TRILLIUM_MAX_LIGHT_SOURCES] = {};
+  int leaf[TRILLIUM_MAX_LIGHT_SOURCES] = {};  // by source (packed order): the leaf holding it
 };
 SourceLeaves locate_sources(const LightView& l, const glm::mat3& rotation);
 

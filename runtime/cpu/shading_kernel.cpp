@@ -11,6 +11,7 @@
 
 #include "format/container/coefficient_set.h"
 #include "format/conventions/octahedral_map.h"
+#include "runtime/cpu/glossy.h"
 
 namespace trillium::cpu {
 namespace {
@@ -426,7 +427,13 @@ RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s) {
                                   : weight_value(k, mat.z, q, s.atlas_uv);
     if (w == vec3(0.0f)) continue;
     const uvec4 lobe = k.records[f.records_a.w + ml.x];
-    r.lambert = r.lambert && lobe.z == TRILLIUM_LOBE_LAMBERT;
+    if (lobe.z == TRILLIUM_LOBE_LAMBERT) {
+      r.lambert_weight = r.lambert_weight + w;
+    } else {
+      r.analytic = r.analytic && f.words_a.w != 0u && k.records[f.words_a.z + 2u * ml.x].x != 0u;
+      r.glossy_lobe[r.glossy] = ml.x;
+      r.glossy_weight[r.glossy++] = w;
+    }
     if (lobe.y == 1u) {
       r.item[r.count] = lobe.x;
       r.weight[r.count++] = w;
@@ -483,17 +490,23 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
     for (int j = 0; j < rb.count; ++j) h = h + rc[j].weight * bits_float(k.words[rc[j].roots + r]);
     return h;
   };
-  // Occlusion form (every stream a Lambert lobe, and a prefiltered map to take the exact
-  // unoccluded irradiance from): the sample receives its unoccluded irradiance minus the triple
-  // product of L, O = 1 - V and rho, which is 0 wherever nothing occludes; `occluded` turns V's
-  // means into O's (its coefficients change sign). Both wavelet modes use it: they differ only
-  // in where L's coefficients come from.
-  const bool occlusion = f.light.z > 0.0f && rb.lambert && rb.count > 0;
+  // Occlusion form (every lobe Lambert or analytic, and a prefiltered map to take the exact
+  // unoccluded light from): the sample receives what its lobes receive unoccluded (Lambert: the
+  // irradiance; the others: glossy.h) minus the triple product of L, O = 1 - V and rho, which is
+  // 0 wherever nothing occludes; `occluded` turns V's means into O's (its coefficients change
+  // sign). Both wavelet modes use it: they differ only in where L's coefficients come from.
+  const bool occlusion = f.light.z > 0.0f && rb.analytic && rb.count > 0;
   auto occluded = [&](float v) { return occlusion ? 1.0f - v : v; };
-  vec3 unoccluded(0.0f), lambert_weight(0.0f);
+  vec3 unoccluded(0.0f);
+  const vec3 wo = lobe_view(s.view);
   if (occlusion) {
-    for (int j = 0; j < rb.count; ++j) lambert_weight = lambert_weight + rc[j].weight;
-    unoccluded = lambert_weight * (unoccluded_irradiance(k.lookup_light, s.rotation) * f.light.z);
+    unoccluded =
+        rb.lambert_weight * (unoccluded_irradiance(k.lookup_light, s.rotation) * f.light.z);
+    for (int g = 0; g < rb.glossy; ++g) {
+      const LobeShape p = lobe_shape(k.records, f.words_a.z, rb.glossy_lobe[g]);
+      const vec3 u = lobe_unoccluded(k.lookup_light, s.rotation, p, wo);
+      unoccluded = unoccluded + rb.glossy_weight[g] * (u * f.light.z);
+    }
     // Without a V coefficient and with every root's mean 1, O is 0 everywhere.
     bool any = false;
     for (int i = 0; i < tx.count; ++i) any = any || v_head(vc[i]) != kEnd;
@@ -650,10 +663,24 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
       e.f0 = F0, e.f1 = F1, e.f2 = F2, e.lm = lm;
     }
   }
-  // A source is a point: rho is exact there in occlusion form (the Lambert cosine that E(n) used),
-  // else rho's leaf mean.
+  // A source is a point: rho is exact there in occlusion form (the Lambert cosine that E(n) used,
+  // and each other lobe at its own direction, as U used them), else rho's leaf mean.
+  vec3 exact[TRILLIUM_MAX_LIGHT_SOURCES];
+  for (int u = 0; u < src.count; ++u) exact[u] = rb.lambert_weight * src.lambert[u];
+  if (occlusion && !table && rb.glossy > 0) {
+    const int count = std::min(int(k.lookup_light.sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
+    for (int i = 0; i < count; ++i) {
+      const vec3 d = vec3(k.lookup_light.sources[size_t(1 + 2 * i)]);
+      const vec3 power = vec3(k.lookup_light.sources[size_t(2 + 2 * i)]);
+      for (int g = 0; g < rb.glossy; ++g) {
+        const LobeShape p = lobe_shape(k.records, f.words_a.z, rb.glossy_lobe[g]);
+        exact[src.leaf[i]] = exact[src.leaf[i]] +
+                             rb.glossy_weight[g] * lobe_from_source(p, s.rotation, wo, d, power);
+      }
+    }
+  }
   for (int u = 0; u < src.count; ++u) {
-    const vec3 received = occlusion ? lambert_weight * src.lambert[u] : src.power[u] * src.h[u];
+    const vec3 received = occlusion ? exact[u] : src.power[u] * src.h[u];
     sum = sum + received * occluded(src.v[u]);
   }
   return occlusion ? unoccluded - sum : sum;

@@ -68,7 +68,14 @@ struct RhoBlend {
   int count = 0;
   uint32_t item[TRILLIUM_MAX_RHO_STREAMS] = {};
   glm::vec3 weight[TRILLIUM_MAX_RHO_STREAMS] = {};
-  bool lambert = true;  // every stream is a Lambert lobe's (TRILLIUM_LOBE_LAMBERT)
+  // The occlusion form's exact side (glossy.h): the blend's Lambert lobes' summed weight, and
+  // its other lobes with their weights; `analytic` when every lobe is Lambert or has an
+  // analytic form (render_layout.h lobe model records).
+  bool analytic = true;
+  glm::vec3 lambert_weight{0.0f};
+  int glossy = 0;
+  uint32_t glossy_lobe[TRILLIUM_MAX_RHO_STREAMS] = {};
+  glm::vec3 glossy_weight[TRILLIUM_MAX_RHO_STREAMS] = {};
 };
 
 // The unit ray through continuous image point (px, py) (output pixels, y down).

@@ -4,6 +4,7 @@
 trillium_library(trillium_runtime_scene
   SOURCES
     level_maps.cpp
+    lobe_models.cpp
     memory_report.cpp
     render_frame.cpp
     resident_scene.cpp

@@ -132,6 +132,7 @@ gpu::RenderFrame make_render_frame(const ResidentScene& scene, const ShadingOpti
   f.words_a = scene.words_a;
   // Normal maps can be switched off without repacking: flags in target.w.
   f.target.w = o.normal_maps ? 1u : 0u;
+  f.words_a.w = o.exact_lobes ? 1u : 0u;
   return f;
 }
 

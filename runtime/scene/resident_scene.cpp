@@ -17,6 +17,7 @@
 #include "format/conventions/octahedral_map.h"
 #include "runtime/lighting/irradiance_map.h"
 #include "runtime/scene/level_maps.h"
+#include "runtime/scene/lobe_models.h"
 #include "runtime/scene/scene_build.h"
 #include "runtime/scene/set_layout_plan.h"
 
@@ -186,6 +187,29 @@ void check_table_budget(const std::string& light, const char* kind, uint64_t byt
                                  "--max-host-bytes",
                                  light, kind, bytes_text(bytes), bytes_text(budget.host_bytes)));
   }
+}
+
+// The lobe-model records of every lobe (render_layout.h). A uniform metallic-roughness lobe
+// takes its metallic factor from the materials that use it; materials that disagree leave it
+// without an analytic form (the plain triple product shades it).
+std::vector<glm::uvec4> lobe_model_table(const format::ObjectArchive& object) {
+  std::vector<std::optional<double>> metallic(object.lobes.size());
+  std::vector<bool> conflicting(object.lobes.size(), false);
+  for (const format::Material& mat : object.materials) {
+    for (int k : mat.lobes) {
+      std::optional<double>& m = metallic[size_t(k)];
+      if (m && *m != double(mat.metallic)) conflicting[size_t(k)] = true;
+      m = double(mat.metallic);
+    }
+  }
+  std::vector<glm::uvec4> table;
+  for (size_t k = 0; k < object.lobes.size(); ++k) {
+    const format::BrdfLobe& lobe = object.lobes[k];
+    const AnalyticLobe a =
+        analytic_lobe(lobe.kind, lobe.roughness, conflicting[k] ? std::nullopt : metallic[k]);
+    for (const glm::uvec4& r : lobe_model_records(a)) table.push_back(r);
+  }
+  return table;
 }
 
 }  // namespace
@@ -601,6 +625,7 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
   s.records_b.y = append(weight_records);
   s.records_b.z = append(normal_records);
   s.records_b.w = append(rho_records);
+  s.words_a.z = append(lobe_model_table(object));
   s.rho_functions = std::move(rho);
 
   // Lights.

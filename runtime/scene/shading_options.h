@@ -63,6 +63,10 @@ struct ShadingOptions {
   int band_limit = 8;  // V bands read (at most TRILLIUM_MAX_BANDS)
   int node_cap = 0;    // 0: every node
   bool normal_maps = true;
+  // Glossy lobes with an analytic form take the occlusion form: the exact lobe against the
+  // unoccluded light, the slices only where V occludes (runtime/cpu/glossy.h). Off: the slices'
+  // blend alone (the paper's form, for comparison).
+  bool exact_lobes = true;
   // Display (PNG / window only; linear outputs are not tone-mapped).
   double exposure_stops = 0.0;
   image::ToneMapper tone_mapper = image::ToneMapper::kPbrNeutral;

@@ -67,6 +67,9 @@ void add_flags(CLI::App& app, PlayerArgs& a) {
   app.add_option("--normal-map", a.normal_maps,
                  "MATERIAL=FILE[:SCALE]: a tangent-space normal map");
   app.add_flag("--no-normal-maps", a.no_normal_maps, "Ignore normal maps");
+  app.add_flag("--sliced-lobes", a.sliced_lobes,
+               "Shade glossy lobes by their view slices' blend alone, not in the occlusion form "
+               "(the exact lobe against the unoccluded light; for comparison)");
   app.add_option("--frames", a.frames, "Headless: frames to render (timed)")->capture_default_str();
   app.add_option("--out", a.out,
                  "Headless: output image (.png tone-mapped sRGB, .exr linear RGBA, "
@@ -197,6 +200,7 @@ ResolvedSettings resolve_settings(const PlayerArgs& a) {
   o.band_limit = a.bands;
   o.node_cap = a.cap;
   o.normal_maps = !a.no_normal_maps;
+  o.exact_lobes = !a.sliced_lobes;
   if (a.light_index < 0 || size_t(a.light_index) >= a.lights.size()) {
     throw std::invalid_argument(
         fmt::format("--light-index {}: {} light archives given", a.light_index, a.lights.size()));

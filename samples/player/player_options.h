@@ -29,7 +29,7 @@ struct PlayerArgs {
   double exposure = 0.0;
   int ssaa = 1, frames = 1, paper_level = 1, light_index = 0, bands = 8, cap = 0,
       resident_bands = 1;
-  bool no_normal_maps = false, no_stream = false, json = false, quiet = false;
+  bool no_normal_maps = false, sliced_lobes = false, no_stream = false, json = false, quiet = false;
   bool cpu = false;  // headless on the CPU evaluator (runtime/cpu), timed by wall clock
   format::ResourceBudget budget;  // --max-* (format/container/limits.h)
   std::string out;

@@ -5,11 +5,13 @@
 #ifndef TRILLIUM_RENDER_IRRADIANCE_GLSL
 #define TRILLIUM_RENDER_IRRADIANCE_GLSL
 
-// The sources as lighting::SplitEnvironment::packed() lays them out, and R's irradiance map.
+// The sources as lighting::SplitEnvironment::packed() lays them out, R's irradiance map, and R
+// itself (the lookup mode's light and the glossy occlusion form read it).
 layout(std430, binding = TRILLIUM_RENDER_BINDING_SOURCES) readonly restrict buffer TrilliumSources {
   vec4 light_sources[];
 };
 layout(binding = TRILLIUM_UNIT_IRRADIANCE) uniform sampler2D u_irradiance;
+layout(binding = TRILLIUM_UNIT_REMAINDER) uniform sampler2D u_remainder;
 
 // What a Lambert lobe of unit weight at the local normal rotation[2] receives from a source of
 // `power` in direction d: power x max(n . d, 0) / pi (render_light.glsl's located sources add the

@@ -22,6 +22,13 @@
 //                    items first .. first + res^2 - 1 (slice j * res + i,
 //                    format/conventions/view_grid.h); at the energy word base res^2 slice
 //                    energies then m albedo samples, float bits (view_grid.h energy correction)
+//   lobe model k    2 records per lobe at RenderFrame.words_a.z + 2 k, the lobe's analytic form
+//                   (runtime/scene/lobe_models.h), which the occlusion form integrates exactly
+//                   against the unoccluded light:
+//                   (known (0/1), alpha, lambert, diffuse) and (c0, c1, cosine fraction, 0),
+//                   floats as bits: P(wi; wo) = cos(theta_i) [lambert / pi
+//                   + diffuse (1 - F_d) / pi + D Vis (c0 + c1 F_s)], F_s = (1 - |wo.h|)^5,
+//                   F_d = 0.04 + 0.96 F_s, D Vis the height-correlated GGX term at alpha
 //   atlas t         (width, height, item-map word base, paper V word base)
 //   weight texture  (width, height, lobe count, word base): per texel and lobe 2 words of packed
 //                   half floats (r | g << 16, b | a << 16), lobe-major as format's WeightTexture
@@ -69,10 +76,10 @@ using uvec4 = glm::uvec4;
 
 // The energy-word field of a Lambert lobe's record (a constant lobe has no energy words).
 #define TRILLIUM_LOBE_LAMBERT 0xffffffffu
-// Occlusion form (docs/all-frequency-lighting.md): a sample whose rho streams are all Lambert
-// lobes is shaded as its unoccluded irradiance minus the triple product of L, O = 1 - V and
-// rho. A subtree where V has no coefficient and V's mean is within this of 1 (the float16
-// precision V's root means are stored with) holds no occlusion and is skipped.
+// Occlusion form (docs/all-frequency-lighting.md, docs/glossy.md): a sample whose lobes are all
+// Lambert or analytic is shaded as what they receive unoccluded minus the triple product of L,
+// O = 1 - V and rho. A subtree where V has no coefficient and V's mean is within this of 1 (the
+// float16 precision V's root means are stored with) holds no occlusion and is skipped.
 #define TRILLIUM_OCCLUSION_EPSILON 1e-3f
 // Lookup mode: a subtree where V has no coefficient, rooted at depth >= max(this, L - 2), is
 // taken in occlusion form as the product of O's, L's and rho's means over it (which its
@@ -81,6 +88,15 @@ using uvec4 = glm::uvec4;
 // at most 1/320 of the sphere, which shrinks with the level (docs/all-frequency-lighting.md).
 #define TRILLIUM_MEAN_PRODUCT_DEPTH 2u
 #define TRILLIUM_INV_PI 0.318309886183790671538f
+// Glossy occlusion form (runtime/cpu/glossy.h): the unoccluded light a lobe with an analytic
+// form receives is the compact sources' power times the exact lobe at each, plus the
+// remainder R integrated by this many lobe-distributed samples, each reading R's chain at the
+// mip whose texels have the sample's share of the sphere, 1 / (N pdf), plus this bias.
+#define TRILLIUM_GLOSSY_SAMPLES 64
+#define TRILLIUM_GLOSSY_LOD_BIAS (-0.5f)
+// The view a lobe is evaluated at is lifted to at most 89.9 degrees from the normal, like the
+// bake's horizon slices (format/conventions/view_grid.h): cos(89.9 degrees).
+#define TRILLIUM_MIN_VIEW_COS 0.00174532837f
 
 #define TRILLIUM_RENDER_BINDING_VERTICES 5
 #define TRILLIUM_RENDER_BINDING_TRIANGLES 6
@@ -162,7 +178,8 @@ struct RenderFrame {
                        //  vertex frames); rotations start at light record 0
   uvec4 records_a;     // record offsets: (primitives, materials, material lobes, lobes)
   uvec4 records_b;     // record offsets: (atlases, weight textures, normal maps, rho items)
-  uvec4 words_a;       // (word offset of the rho node ids, atlas count, 0, 0)
+  uvec4 words_a;       // (word offset of the rho node ids, atlas count, lobe-model
+                       //  records, exact lobes (0/1): ShadingOptions::exact_lobes)
 };
 
 #ifdef __cplusplus

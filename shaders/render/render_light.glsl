@@ -2,11 +2,10 @@
 // runtime/cpu/light_tree.cpp (see light_tree.h for what it guarantees): the capped remainder's
 // lookups refined mass-conservingly down the tree, and the compact sources located in the basis.
 // Needs triple_product.glsl's basis buffers (TRILLIUM_TRIPLE_LOOKUP), g_trillium_rotation and
-// render_irradiance.glsl's light_sources (render_triple.glsl includes them first).
+// render_irradiance.glsl's light_sources and u_remainder (render_triple.glsl includes them first).
 #ifndef TRILLIUM_RENDER_LIGHT_GLSL
 #define TRILLIUM_RENDER_LIGHT_GLSL
 
-layout(binding = TRILLIUM_UNIT_REMAINDER) uniform sampler2D u_remainder;
 layout(std430, binding = TRILLIUM_BINDING_LOCATE) readonly restrict buffer TrilliumLocate {
   vec4 trillium_locate[];
 };
@@ -135,6 +134,7 @@ struct TrilliumSourceLeaves {
   vec3 lambert[TRILLIUM_MAX_LIGHT_SOURCES];
   float v[TRILLIUM_MAX_LIGHT_SOURCES];
   vec3 h[TRILLIUM_MAX_LIGHT_SOURCES];
+  int leaf[TRILLIUM_MAX_LIGHT_SOURCES];  // by source (packed order): the leaf holding it
 };
 
 void trillium_locate_sources(mat3 rotation, out TrilliumSourceLeaves s) {
@@ -169,6 +169,7 @@ void trillium_locate_sources(mat3 rotation, out TrilliumSourceLeaves s) {
       s.lambert[at] = vec3(0.0);
       s.count += 1;
     }
+    s.leaf[i] = at;
     s.power[at] = s.power[at] + power;
     s.lambert[at] = s.lambert[at] + trillium_lambert_from_source(rotation, d, power);
   }

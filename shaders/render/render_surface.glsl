@@ -24,7 +24,14 @@ struct TrilliumRho {
   int count;
   uint item[TRILLIUM_MAX_RHO_STREAMS];
   vec3 weight[TRILLIUM_MAX_RHO_STREAMS];
-  bool lambert;  // every stream is a Lambert lobe's (TRILLIUM_LOBE_LAMBERT)
+  // The occlusion form's exact side (render_glossy.glsl): the Lambert lobes' summed weight, and
+  // the other lobes with their weights; `analytic` when every lobe is Lambert or has an
+  // analytic form (render_layout.h lobe model records).
+  bool analytic;
+  vec3 lambert_weight;
+  int glossy;
+  uint glossy_lobe[TRILLIUM_MAX_RHO_STREAMS];
+  vec3 glossy_weight[TRILLIUM_MAX_RHO_STREAMS];
 };
 
 vec3 trillium_camera_ray(float px, float py) {
@@ -244,14 +251,23 @@ TrilliumRho trillium_rho_blend(TrilliumSurface s) {
   float position = trillium_albedo_position(s.view);
   TrilliumRho r;
   r.count = 0;
-  r.lambert = true;
+  r.analytic = true;
+  r.lambert_weight = vec3(0.0);
+  r.glossy = 0;
   for (uint q = 0u; q < mat.y; ++q) {
     uvec4 ml = records[frame.records_a.z + mat.x + q];
     vec3 w = mat.z == TRILLIUM_RENDER_NONE ? uintBitsToFloat(ml.yzw)
                                            : trillium_weight_value(mat.z, q, s.atlas_uv);
     if (w == vec3(0.0)) continue;
     uvec4 lobe = records[frame.records_a.w + ml.x];
-    r.lambert = r.lambert && lobe.z == TRILLIUM_LOBE_LAMBERT;
+    if (lobe.z == TRILLIUM_LOBE_LAMBERT) {
+      r.lambert_weight = r.lambert_weight + w;
+    } else {
+      r.analytic = r.analytic && frame.words_a.w != 0u && records[frame.words_a.z + 2u * ml.x].x != 0u;
+      r.glossy_lobe[r.glossy] = ml.x;
+      r.glossy_weight[r.glossy] = w;
+      r.glossy += 1;
+    }
     if (lobe.y == 1u) {
       r.item[r.count] = lobe.x;
       r.weight[r.count] = w;

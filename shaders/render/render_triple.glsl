@@ -40,6 +40,7 @@ vec3 trillium_light_mean(uint tree_node, vec4 centre_area) {
 // The occlusion form's unoccluded irradiance (both wavelet modes; included unconditionally, as
 // the shader library includes a file once, where it first appears).
 #include "render_irradiance.glsl"
+#include "render_glossy.glsl"
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
 #include "render_light.glsl"
 #endif
@@ -160,15 +161,20 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
   TrilliumTableBlend tb;
   tb.count = 0;
   if (table) tb = trillium_table_blend(s.rotation);
-  // Occlusion form (every stream a Lambert lobe, and a prefiltered map to take the exact
-  // unoccluded irradiance from): the sample receives its unoccluded irradiance minus the triple
-  // product of L, O = 1 - V and rho, which is 0 wherever nothing occludes. Both wavelet modes use
-  // it: they differ only in where L's coefficients come from.
-  bool occlusion = frame.light.z > 0.0 && rb.lambert && rb.count > 0;
-  vec3 unoccluded = vec3(0.0), lambert_weight = vec3(0.0);
+  // Occlusion form (every lobe Lambert or analytic, and a prefiltered map to take the exact
+  // unoccluded light from): the sample receives what its lobes receive unoccluded (Lambert: the
+  // irradiance; the others: render_glossy.glsl) minus the triple product of L, O = 1 - V and
+  // rho, which is 0 wherever nothing occludes. Both wavelet modes use it: they differ only in
+  // where L's coefficients come from.
+  bool occlusion = frame.light.z > 0.0 && rb.analytic && rb.count > 0;
+  vec3 unoccluded = vec3(0.0);
+  vec3 wo = trillium_lobe_view(s.view);
   if (occlusion) {
-    for (int j = 0; j < rb.count; ++j) lambert_weight = lambert_weight + rc[j].weight;
-    unoccluded = lambert_weight * (trillium_unoccluded_irradiance(s.rotation) * frame.light.z);
+    unoccluded = rb.lambert_weight * (trillium_unoccluded_irradiance(s.rotation) * frame.light.z);
+    for (int g = 0; g < rb.glossy; ++g) {
+      vec3 u = trillium_lobe_unoccluded(s.rotation, trillium_lobe_shape(rb.glossy_lobe[g]), wo);
+      unoccluded = unoccluded + rb.glossy_weight[g] * (u * frame.light.z);
+    }
     // Without a V coefficient and with every root's mean 1, O is 0 everywhere.
     bool any = false;
     for (int i = 0; i < tx.count; ++i) any = any || trillium_cursor_head(vc[i]) != TRILLIUM_END_OF_LIST;
@@ -362,10 +368,24 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
     }
   }
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
-  // A source is a point: rho is exact there in occlusion form (the Lambert cosine that E(n) used),
-  // else rho's leaf mean.
+  // A source is a point: rho is exact there in occlusion form (the Lambert cosine that E(n) used,
+  // and each other lobe at its own direction, as U used them), else rho's leaf mean.
+  vec3 exact[TRILLIUM_MAX_LIGHT_SOURCES];
+  for (int u = 0; u < src.count; ++u) exact[u] = rb.lambert_weight * src.lambert[u];
+  if (occlusion && rb.glossy > 0) {
+    int count = min(int(light_sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
+    for (int i = 0; i < count; ++i) {
+      vec3 d = light_sources[1 + 2 * i].xyz;
+      vec3 power = light_sources[2 + 2 * i].xyz;
+      for (int g = 0; g < rb.glossy; ++g) {
+        TrilliumLobeShape p = trillium_lobe_shape(rb.glossy_lobe[g]);
+        exact[src.leaf[i]] = exact[src.leaf[i]] +
+                             rb.glossy_weight[g] * trillium_lobe_from_source(p, s.rotation, wo, d, power);
+      }
+    }
+  }
   for (int u = 0; u < src.count; ++u) {
-    vec3 received = occlusion ? lambert_weight * src.lambert[u] : src.power[u] * src.h[u];
+    vec3 received = occlusion ? exact[u] : src.power[u] * src.h[u];
     sum = sum + received * trillium_occluded(occlusion, src.v[u]);
   }
 #endif

@@ -6,3 +6,7 @@ trillium_test(runtime_light_tree_tests
   SOURCES light_tree_test.cpp
   LINKS trillium::runtime_cpu trillium::lighting TBB::tbb
   LABELS runtime cpu)
+trillium_test(runtime_glossy_tests
+  SOURCES glossy_test.cpp
+  LINKS trillium::runtime_cpu trillium::lighting trillium::slices TBB::tbb
+  LABELS runtime cpu)

@@ -42,25 +42,32 @@ namespace fs = std::filesystem;
 
 struct Score {
   double psnr = 0, ratio = 0;
+  double channel_ratio[3] = {0, 0, 0};
 };
 
-Score score(const fs::path& golden, const image::Image& img, double peak) {
+// Over the interior mask, or with `mesh_only` over its mesh pixels (masks.exr B = 1).
+Score score(const fs::path& golden, const image::Image& img, double peak, bool mesh_only = false) {
   const image::Image ref = image::read_image(golden / "cycles.exr", false);
   const image::Image masks = image::read_image(golden / "masks.exr", false);
-  double se = 0, sum = 0, sum_ref = 0;
+  double se = 0, sum[3] = {0, 0, 0}, sum_ref[3] = {0, 0, 0};
   size_t n = 0;
   for (int y = 0; y < ref.height; ++y) {
     for (int x = 0; x < ref.width; ++x) {
       if (masks.at(x, y, 1) < 0.5f) continue;
+      if (mesh_only && std::fabs(masks.at(x, y, 2) - 1.0f) > 0.5f) continue;
       for (int c = 0; c < 3; ++c, ++n) {
         const double v = img.at(x, y, c), r = ref.at(x, y, c);
         se += (v - r) * (v - r);
-        sum += v;
-        sum_ref += r;
+        sum[c] += v;
+        sum_ref[c] += r;
       }
     }
   }
-  return {20.0 * std::log10(peak / std::sqrt(se / double(n))), sum / sum_ref};
+  Score s;
+  s.psnr = 20.0 * std::log10(peak / std::sqrt(se / double(n)));
+  s.ratio = (sum[0] + sum[1] + sum[2]) / (sum_ref[0] + sum_ref[1] + sum_ref[2]);
+  for (int c = 0; c < 3; ++c) s.channel_ratio[c] = sum[c] / sum_ref[c];
+  return s;
 }
 
 struct Golden {
@@ -177,6 +184,40 @@ TEST(GoldenPrtConvergence, LookupGainsWithEveryLevelOnTheMapScene) {
     EXPECT_GE(psnr[i], psnr[i - 1] + 0.5 * (ceiling - psnr[i - 1])) << "level " << i + 1;
   }
   EXPECT_GE(psnr[2], 47.2) << "level 3";
+}
+
+// The rough metal bunny (issue 16): glossy lobes in occlusion form, the exact lobe against the
+// unoccluded light and the preset's 16 x 16 view slices where V occludes. The mesh pixels
+// against the golden's mesh noise floor of 34.9 dB (two Cycles seeds): the lookup mode measured
+// 32.15 dB, mean ratios 0.985 / 0.985 / 0.986 (R, G, B); the slices alone (--sliced-lobes)
+// 25.9 dB at 16 views and 15.7 dB at 8, where the blend of four slices 25 degrees apart turns a
+// roughness-0.3 lobe into four. Targets: within 3 dB of the floor, every channel within 2 %.
+TEST(GoldenGlossy, MetalBunnyIsWithinThreeDecibelsOfTheNoiseFloor) {
+  const fs::path golden =
+      fs::path(TRILLIUM_SOURCE_DIR) / "tests" / "data" / "golden" / "bunny-metal-forest";
+  const fs::path dir =
+      fs::temp_directory_path() / fmt::format("trillium-golden-glossy-{}", ::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path scene = golden / "scene.json", object = dir / "object.glb",
+                 light = dir / "light.glb", out = dir / "lookup.exr";
+  ASSERT_NO_FATAL_FAILURE(run_ok(fmt::format("{} bake {} --preset all-frequency -o {} -q",
+                                             tool("trillium"), scene.string(), object.string())));
+  ASSERT_NO_FATAL_FAILURE(
+      run_ok(fmt::format("{} light {} -o {} -q --strategy lookup", tool("trillium"),
+                         (golden / "../bunny-forest/forest.exr").string(), light.string())));
+  ASSERT_NO_FATAL_FAILURE(run_ok(fmt::format(
+      "{} {} --light {} --scene {} --headless --cpu --ssaa 2 --mode wavelet-lookup --out {} "
+      "--no-stream -q",
+      tool("trillium-player"), object.string(), light.string(), scene.string(), out.string())));
+  const double mesh_floor = 34.9, peak = 2.998;
+  const Score s = score(golden, image::read_image(out, false), peak, true);
+  std::printf(
+      "[golden] bunny-metal-forest mesh, wavelet-lookup: %.2f dB, mean ratio %.4f %.4f %.4f\n",
+      s.psnr, s.channel_ratio[0], s.channel_ratio[1], s.channel_ratio[2]);
+  EXPECT_GE(s.psnr, mesh_floor - 3.0);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(s.channel_ratio[c], 1.0, 0.02) << "channel " << c;
+  fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Golden, GoldenPrt,

@@ -160,6 +160,46 @@ TEST_F(Parity, EveryModeMatchesTheCpuEvaluator) {
   expect_parity(r, o, spec(), "paper level 2 (euler, interpolate)");
 }
 
+// The view-sliced lobe named as a GGX metal lobe: both wavelet modes shade it in the glossy
+// occlusion form (render_glossy.glsl against runtime/cpu/glossy.cpp), lookup with the sources'
+// exact lobe at their leaves.
+TEST_F(Parity, GlossyOcclusionFormMatchesToo) {
+  testing::AnalyticSceneOptions ao;
+  ao.glossy_kind = "mr-metal-base";
+  const runtime::ResidentScene gl = testing::analytic_resident_scene(ao, 1);
+  runtime::ResidentScene cpu = testing::analytic_resident_scene(ao);
+  cpu::CpuEvaluator ev(cpu);
+  Renderer r(gl);
+  r.finish_uploads();
+  ASSERT_TRUE(r.streaming_done());
+  ShadingOptions o;
+  o.env_rotation_deg = 35;
+  o.intensity = 1.3;
+  for (ShadingMode mode : {ShadingMode::kWaveletLookup, ShadingMode::kWaveletTable}) {
+    o.mode = mode;
+    r.render(o, spec());
+    const image::Image gl_image = r.read_linear();
+    const cpu::IdBuffer gl_ids = r.read_ids();
+    cpu::IdBuffer cpu_ids;
+    const image::Image cpu_image = ev.render(o, spec(), &cpu_ids);
+    const Agreement a = compare(gl_image, gl_ids, cpu_image, cpu_ids, 1);
+    const char* what = mode == ShadingMode::kWaveletLookup ? "glossy form, wavelet-lookup"
+                                                           : "glossy form, wavelet-table";
+    std::printf("[parity] %-44s worst relative %.2e, %5.1f%% of pixels compared\n", what, a.worst,
+                100.0 * a.compared);
+    EXPECT_TRUE(a.ok) << what << ": " << a.failures
+                      << " values outside 1e-3 (first: " << a.first_failure << ")";
+    // The form is in use: the same frame with the slices alone differs.
+    ShadingOptions sliced = o;
+    sliced.exact_lobes = false;
+    const image::Image s = ev.render(sliced, spec());
+    double diff = 0;
+    for (int y = 0; y < s.height; ++y)
+      for (int x = 0; x < s.width; ++x) diff += std::fabs(s.at(x, y, 0) - cpu_image.at(x, y, 0));
+    EXPECT_GT(diff / (s.width * s.height), 1e-4) << what;
+  }
+}
+
 TEST_F(Parity, BudgetsFiltersAndSupersampling) {
   Renderer r(gl_scene());
   r.finish_uploads();

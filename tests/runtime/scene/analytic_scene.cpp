@@ -243,7 +243,7 @@ AnalyticScene build(const AnalyticSceneOptions& o) {
     lambert.slices = format::encode_set(o.level, l, format::Encoding::kFloat32, edges, false);
     obj.lobes.push_back(std::move(lambert));
     format::BrdfLobe phong;
-    phong.kind = "phong-test";
+    phong.kind = o.glossy_kind;
     phong.roughness = 0.3;
     phong.views = {"octahedral-hemisphere", 3};
     std::vector<basis::SparseWaveletsF> slices;
@@ -355,12 +355,12 @@ glm::dvec3 analytic_sky(const glm::dvec3& d) {
 
 const AnalyticScene& analytic_scene(const AnalyticSceneOptions& o) {
   static std::mutex mutex;
-  static std::map<std::tuple<int, int, size_t, int, int, int, bool, int>,
+  static std::map<std::tuple<int, int, size_t, int, int, int, bool, int, std::string>,
                   std::unique_ptr<AnalyticScene>>
       cache;
   const std::lock_guard<std::mutex> lock(mutex);
   const auto key = std::make_tuple(o.level, o.table_level, o.k, o.sphere_segments, o.sphere_atlas,
-                                   o.ground_atlas, o.furnace, int(o.v_encoding));
+                                   o.ground_atlas, o.furnace, int(o.v_encoding), o.glossy_kind);
   auto& slot = cache[key];
   if (!slot) slot = std::make_unique<AnalyticScene>(build(o));
   return *slot;

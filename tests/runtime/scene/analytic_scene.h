@@ -45,6 +45,10 @@ struct AnalyticSceneOptions {
   bool furnace = false;
   // The visibility sets' encoding (the BRDF slices stay as described above).
   format::Encoding v_encoding = format::Encoding::kSnorm16;
+  // The view-sliced lobe's kind. Its slices are the Phong lobe either way; a kind with an
+  // analytic form (runtime/scene/lobe_models.h, e.g. "mr-metal-base") makes the wavelet modes
+  // shade it in the glossy occlusion form, whose exact side evaluates that form.
+  std::string glossy_kind = "phong-test";
 };
 
 struct AnalyticScene {

@@ -1,0 +1,50 @@
+// The glossy occlusion form's exact side, mirrored line by line by
+// shaders/render/render_glossy.glsl: a lobe with an analytic form (render_layout.h lobe model
+// records, runtime/scene/lobe_models.h) evaluated at the sample's own view, and what it receives
+// from the unoccluded light.
+//
+// A sliced BRDF blends the lobes of the four nearest sampled views, which smears a lobe narrower
+// than the spacing of the view grid (a roughness-0.3 metal's lobe is about 10 degrees wide, the
+// 8 x 8 grid's views 25 degrees apart). The occlusion form B = U - integral L O rho keeps the
+// slices only where something occludes: U, what the lobe receives from the whole light, is
+//   U = sum_s P_s P(d_s; wo) + integral R(wi) P(wi; wo) dwi,
+// the sources exactly and the remainder R (contrast capped by the split) by N lobe-distributed
+// samples: a fixed Fibonacci lattice drawn from the GGX visible normals and, for lobes with a
+// diffuse part, the cosine, combined as one mixture density (every sample weighted by
+// P / the mixture's pdf), each reading R's chain at the mip whose texels have the sample's share
+// of the sphere, 1 / (N pdf) (filtered importance sampling, Krivanek and Colbert 2008). The
+// lattice is the same at every sample, so there is no noise; what remains is the prefiltering's
+// blur, below a lobe's width (docs/all-frequency-lighting.md, glossy).
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "runtime/cpu/light_tree.h"
+#include "runtime/scene/lobe_models.h"
+
+namespace trillium::cpu {
+
+// A lobe model record pair, decoded: the form runtime/scene/lobe_models.h packed.
+using LobeShape = runtime::AnalyticLobe;
+LobeShape lobe_shape(std::span<const glm::uvec4> records, uint32_t models, uint32_t lobe);
+
+// The view a lobe is evaluated at: unit, lifted to at most 89.9 degrees from the normal.
+glm::vec3 lobe_view(const glm::vec3& view);
+
+// P(wi; wo) = f cos(theta_i) in the local frame (unit vectors, wo from lobe_view).
+float lobe_value(const LobeShape& p, const glm::vec3& wo, const glm::vec3& wi);
+
+// What the lobe receives from a source of `power` in map-frame direction d.
+glm::vec3 lobe_from_source(const LobeShape& p, const glm::mat3& rotation, const glm::vec3& wo,
+                           const glm::vec3& d, const glm::vec3& power);
+
+// U above: every source and the remainder's quadrature (the light's stored units).
+glm::vec3 lobe_unoccluded(const LightView& l, const glm::mat3& rotation, const LobeShape& p,
+                          const glm::vec3& wo);
+
+}  // namespace trillium::cpu

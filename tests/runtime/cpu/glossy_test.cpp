@@ -1,0 +1,213 @@
+// The glossy occlusion form's exact side (runtime/cpu/glossy.h, mirrored by
+// shaders/render/render_glossy.glsl):
+//
+//   lobe       every lobe kind with an analytic form, through the lobe-model records the scene
+//              packs (runtime/scene/lobe_models.h), evaluates to the bake's own lobe
+//              (pipeline/slices/lobe_model.h, double precision) times the cosine, to float
+//              rounding (1e-3 relative), at views up to 89.9 degrees and roughnesses 0.1 to 1
+//   unoccluded what a lobe receives from the whole light (sources exactly, the remainder by the
+//              64-sample filtered quadrature) against brute force over the stored map (every base
+//              texel, 4 x 4 sub-points), for a metal of base colour 1 at roughness 0.1, 0.3 and
+//              0.6, views of 0, 45 and 80 degrees and three rotations, under a 0.5-degree sun over
+//              a sky and under forest.exr. The figure is the worst error per channel in units of
+//              what the lobe receives from a constant light of the map's mean radiance (a dark
+//              view of a bright map is judged by the light, not by its own small value). The
+//              bounds are the worst measured (printed) rounded up by about a quarter: under the
+//              sun 0.07 % / 0.42 % / 0.45 %, under forest.exr 3.7 % / 5.0 % / 2.2 %, where the
+//              map's texel-scale contrast (sky through leaves, up to the split's cap of 8 x the
+//              mean) meets a fixed lattice; 256 samples would give 1.2 % / 3.1 % / 1.5 %
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+#include <glm/gtc/quaternion.hpp>
+
+#include "format/conventions/octahedral_map.h"
+#include "pipeline/lighting/environment_source.h"
+#include "pipeline/lighting/prefilter.h"
+#include "pipeline/slices/lobe_model.h"
+#include "runtime/cpu/glossy.h"
+#include "runtime/lighting/light_split.h"
+#include "runtime/scene/lobe_models.h"
+
+namespace trillium::cpu {
+namespace {
+
+constexpr double kFourPi = 12.566370614359172953850573533118;
+constexpr double kPi = 3.14159265358979323846;
+
+LobeShape packed_shape(const std::string& kind, double roughness, double metallic) {
+  const runtime::AnalyticLobe a = runtime::analytic_lobe(kind, roughness, metallic);
+  const std::array<glm::uvec4, 2> r = runtime::lobe_model_records(a);
+  return lobe_shape(r, 0u, 0u);
+}
+
+pipeline::LobeModel bake_lobe(const std::string& kind, double roughness, double metallic) {
+  if (kind == "mr-uniform-colored")
+    return pipeline::LobeModel::mr_uniform(true, metallic, roughness);
+  if (kind == "mr-uniform-white")
+    return pipeline::LobeModel::mr_uniform(false, metallic, roughness);
+  if (kind == "lambert") return pipeline::LobeModel::lambert();
+  return pipeline::LobeModel::mr_term(*brdf::parse_mr_lobe(kind), roughness);
+}
+
+glm::dvec3 direction(double theta_deg, double phi_deg) {
+  const double t = theta_deg * kPi / 180, p = phi_deg * kPi / 180;
+  return {std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)};
+}
+
+TEST(GlossyLobe, AnalyticFormIsTheBakesLobe) {
+  const std::vector<std::string> kinds = {
+      "lambert",       "mr-diffuse",         "mr-dielectric-specular", "mr-metal-schlick",
+      "mr-metal-base", "mr-uniform-colored", "mr-uniform-white"};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const std::string& kind : kinds) {
+    for (double roughness : {0.1, 0.3, 0.6, 1.0}) {
+      const pipeline::LobeModel bake = bake_lobe(kind, roughness, 0.3);
+      const LobeShape p = packed_shape(kind, roughness, 0.3);
+      ASSERT_TRUE(p.known) << kind;
+      double worst = 0;
+      for (int k = 0; k < 2000; ++k) {
+        const glm::dvec3 wo = direction(89.9 * std::sqrt(u(rng)), 360 * u(rng));
+        // Half the light directions near the mirror direction, where the lobe is.
+        glm::dvec3 wi = direction(90 * u(rng), 360 * u(rng));
+        if (k % 2 == 0) {
+          const glm::dvec3 r(-wo.x, -wo.y, wo.z);
+          wi = glm::normalize(r + 0.3 * roughness * roughness *
+                                      glm::dvec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5));
+          if (wi.z <= 0.01) continue;
+        }
+        const double want = bake.eval(wo, wi) * wi.z;
+        const double got = lobe_value(p, lobe_view(glm::vec3(wo)), glm::vec3(wi));
+        worst = std::max(worst, std::fabs(got - want) / std::max(want, 1e-3));
+      }
+      EXPECT_LT(worst, 1e-3) << kind << " at roughness " << roughness;
+    }
+  }
+  EXPECT_FALSE(packed_shape("phong-specular", 0.5, 0.0).known);
+  EXPECT_FALSE(runtime::analytic_lobe("mr-uniform-white", 0.3, std::nullopt).known)
+      << "a uniform lobe needs its metallic factor";
+}
+
+lighting::OctahedralMipChain stored_chain(const pipeline::EnvironmentSource& env, int base) {
+  pipeline::PrefilterOptions po;
+  po.base_size = base;
+  const format::PrefilteredEnvironment pe = pipeline::build_prefiltered(env, po);
+  return lighting::OctahedralMipChain::from_half(int(pe.base_size), int(pe.mip_count), pe.texels);
+}
+
+// integral of L P over the sphere in the local frame of `rot`: every base texel of the stored
+// map, 4 x 4 equal-area sub-points each.
+glm::dvec3 brute_force(const lighting::OctahedralMipChain& chain, const LobeShape& p,
+                       const glm::mat3& rot, const glm::vec3& wo) {
+  const int n = chain.base_size(), s = 4;
+  const double w = kFourPi / (double(n) * n * s * s);
+  return tbb::parallel_reduce(
+      tbb::blocked_range<int>(0, n), glm::dvec3(0.0),
+      [&](const tbb::blocked_range<int>& rows, glm::dvec3 sum) {
+        for (int j = rows.begin(); j != rows.end(); ++j) {
+          for (int i = 0; i < n; ++i) {
+            const glm::dvec3 value(chain.level(0)[size_t(j) * size_t(n) + size_t(i)]);
+            for (int b = 0; b < s; ++b) {
+              for (int a = 0; a < s; ++a) {
+                const glm::dvec2 uv((i + (a + 0.5) / s) / n, (j + (b + 0.5) / s) / n);
+                const glm::vec3 d(conventions::octahedral_direction(uv));
+                const glm::vec3 l(glm::dot(rot[0], d), glm::dot(rot[1], d), glm::dot(rot[2], d));
+                sum += value * (w * double(lobe_value(p, wo, l)));
+              }
+            }
+          }
+        }
+        return sum;
+      },
+      [](const glm::dvec3& a, const glm::dvec3& b) { return a + b; });
+}
+
+// The lobe's directional albedo, integral of P over the sphere: the quadrature of brute_force()
+// on a constant map.
+double albedo(const LobeShape& p, const glm::vec3& wo) {
+  const int n = 512;
+  double sum = 0;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const glm::vec3 d(
+          conventions::octahedral_direction(glm::dvec2((i + 0.5) / n, (j + 0.5) / n)));
+      sum += double(lobe_value(p, wo, d));
+    }
+  }
+  return sum * kFourPi / (double(n) * n);
+}
+
+struct Case {
+  std::string name;
+  lighting::OctahedralMipChain chain;
+};
+
+std::vector<Case> environments() {
+  std::vector<Case> v;
+  pipeline::EnvironmentSource sun;
+  sun.constant = glm::dvec3(0.3, 0.35, 0.4);
+  pipeline::EnvironmentSource::Disk d;
+  d.direction = glm::normalize(glm::dvec3(0.3, 0.8, 0.2));
+  d.angular_radius = 0.5 * kPi / 180.0;
+  d.radiance = glm::dvec3(3.0 / d.solid_angle());
+  sun.sun = d;
+  v.push_back({"sun 0.5 deg over a sky", stored_chain(sun, 256)});
+  std::vector<std::string> warnings;
+  pipeline::EnvironmentLoadOptions lo;
+  lo.warnings = &warnings;
+  const pipeline::EnvironmentSource forest = pipeline::load_environment_file(
+      std::string(TRILLIUM_SOURCE_DIR) + "/tests/data/golden/bunny-forest/forest.exr", lo);
+  v.push_back({"forest.exr", stored_chain(forest, 256)});
+  return v;
+}
+
+TEST(GlossyLobe, UnoccludedLightMatchesBruteForce) {
+  const std::vector<Case> envs = environments();
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> g;
+  // Worst error by roughness 0.1, 0.3, 0.6 (see the header).
+  const std::vector<double> roughnesses = {0.1, 0.3, 0.6};
+  const std::vector<std::vector<double>> bounds = {{0.002, 0.006, 0.006}, {0.05, 0.065, 0.03}};
+  for (size_t k = 0; k < envs.size(); ++k) {
+    const Case& e = envs[k];
+    const lighting::SplitEnvironment split = lighting::split_environment(e.chain);
+    const std::vector<glm::vec4> packed = split.packed();
+    const LightView view{&split.remainder, packed, nullptr, nullptr};
+    const glm::dvec3 mean = lighting::base_integral(e.chain) / kFourPi;
+    for (size_t q = 0; q < roughnesses.size(); ++q) {
+      const double roughness = roughnesses[q], bound = bounds[k][q];
+      // A metal of base colour 1 (F = 1): its two uniform lobes, P4 + P3 = D Vis.
+      const LobeShape colored = packed_shape("mr-uniform-colored", roughness, 1.0);
+      const LobeShape white = packed_shape("mr-uniform-white", roughness, 1.0);
+      double worst = 0;
+      for (int r = 0; r < 3; ++r) {
+        const glm::mat3 rot(
+            glm::mat3_cast(glm::normalize(glm::dquat(g(rng), g(rng), g(rng), g(rng)))));
+        for (double theta : {0.0, 45.0, 80.0}) {
+          const glm::vec3 wo = lobe_view(glm::vec3(direction(theta, 30.0 * r)));
+          const glm::vec3 got =
+              lobe_unoccluded(view, rot, colored, wo) + lobe_unoccluded(view, rot, white, wo);
+          const glm::dvec3 want =
+              brute_force(e.chain, colored, rot, wo) + brute_force(e.chain, white, rot, wo);
+          // In units of what the lobe receives from a constant light of the map's mean radiance.
+          const glm::dvec3 scale = mean * (albedo(colored, wo) + albedo(white, wo));
+          for (int c = 0; c < 3; ++c)
+            worst = std::max(worst, std::fabs(got[c] - want[c]) / scale[c]);
+        }
+      }
+      std::printf("[glossy] %s, roughness %.1f: worst error %.4f (bound %.3f)\n", e.name.c_str(),
+                  roughness, worst, bound);
+      EXPECT_LT(worst, bound) << e.name << " at roughness " << roughness;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace trillium::cpu
