@@ -110,7 +110,7 @@ vec3 lobe_view(const vec3& view) {
   return w;
 }
 
-float lobe_value(const LobeShape& p, const vec3& wo, const vec3& wi) {
+float lobe_value(const LobeShape& p, const vec3& wo, const vec3& wi, float spread) {
   if (wi.z <= 0.0f) return 0.0f;
   const vec3 h = half_vector(wo, wi);
   const float c = 1.0f - std::min(1.0f, std::fabs(glm::dot(wo, h)));
@@ -118,14 +118,17 @@ float lobe_value(const LobeShape& p, const vec3& wo, const vec3& wi) {
   const float fs = c2 * c2 * c;
   const float a2 = p.alpha * p.alpha;
   float f = p.lambert * TRILLIUM_INV_PI + p.diffuse * (0.96f - 0.96f * fs) * TRILLIUM_INV_PI;
-  if (p.c0 != 0.0f || p.c1 != 0.0f) f += ggx_d(a2, h) * ggx_vis(a2, wo, wi) * (p.c0 + p.c1 * fs);
+  if (p.c0 != 0.0f || p.c1 != 0.0f) {
+    f += ggx_d(a2 + spread, h) * ggx_vis(a2, wo, wi) * (p.c0 + p.c1 * fs);
+  }
   return f * wi.z;
 }
 
-vec3 lobe_from_source(const LobeShape& p, const glm::mat3& rotation, const vec3& wo, const vec3& d,
-                      const vec3& power) {
-  const vec3 wi(glm::dot(rotation[0], d), glm::dot(rotation[1], d), glm::dot(rotation[2], d));
-  return power * lobe_value(p, wo, wi);
+vec3 lobe_from_source(const LobeShape& p, const glm::mat3& rotation, const vec3& wo,
+                      const glm::vec4& d, const vec3& power) {
+  const vec3 wi(glm::dot(rotation[0], vec3(d)), glm::dot(rotation[1], vec3(d)),
+                glm::dot(rotation[2], vec3(d)));
+  return power * lobe_value(p, wo, wi, d.w);
 }
 
 vec3 lobe_unoccluded(const LightView& l, const glm::mat3& rotation, const LobeShape& p,
@@ -133,7 +136,7 @@ vec3 lobe_unoccluded(const LightView& l, const glm::mat3& rotation, const LobeSh
   vec3 u(0.0f);
   const int count = std::min(int(l.sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
   for (int i = 0; i < count; ++i) {
-    u = u + lobe_from_source(p, rotation, wo, vec3(l.sources[size_t(1 + 2 * i)]),
+    u = u + lobe_from_source(p, rotation, wo, l.sources[size_t(1 + 2 * i)],
                              vec3(l.sources[size_t(2 + 2 * i)]));
   }
   const int n = TRILLIUM_GLOSSY_SAMPLES;

@@ -36,12 +36,16 @@ LobeShape lobe_shape(std::span<const glm::uvec4> records, uint32_t models, uint3
 // The view a lobe is evaluated at: unit, lifted to at most 89.9 degrees from the normal.
 glm::vec3 lobe_view(const glm::vec3& view);
 
-// P(wi; wo) = f cos(theta_i) in the local frame (unit vectors, wo from lobe_view).
-float lobe_value(const LobeShape& p, const glm::vec3& wo, const glm::vec3& wi);
+// P(wi; wo) = f cos(theta_i) in the local frame (unit vectors, wo from lobe_view). `spread` widens
+// the GGX distribution, alpha^2 -> alpha^2 + spread, to what a light of that extent sees.
+float lobe_value(const LobeShape& p, const glm::vec3& wo, const glm::vec3& wi, float spread = 0.0f);
 
-// What the lobe receives from a source of `power` in map-frame direction d.
+// What the lobe receives from a source of `power` in map-frame direction d.xyz whose excess
+// spreads by d.w (lighting::LightSource::spread): the lobe widened by it at d. A point would
+// read a lobe narrower than the patch it stands for at one direction, a spike or nothing (a
+// roughness-0.1 lobe is 3 degrees wide, a forest.exr source a 5-degree patch).
 glm::vec3 lobe_from_source(const LobeShape& p, const glm::mat3& rotation, const glm::vec3& wo,
-                           const glm::vec3& d, const glm::vec3& power);
+                           const glm::vec4& d, const glm::vec3& power);
 
 // U above: every source and the remainder's quadrature (the light's stored units).
 glm::vec3 lobe_unoccluded(const LightView& l, const glm::mat3& rotation, const LobeShape& p,

@@ -670,7 +670,7 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
   if (occlusion && !table && rb.glossy > 0) {
     const int count = std::min(int(k.lookup_light.sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
     for (int i = 0; i < count; ++i) {
-      const vec3 d = vec3(k.lookup_light.sources[size_t(1 + 2 * i)]);
+      const vec4 d = k.lookup_light.sources[size_t(1 + 2 * i)];
       const vec3 power = vec3(k.lookup_light.sources[size_t(2 + 2 * i)]);
       for (int g = 0; g < rb.glossy; ++g) {
         const LobeShape p = lobe_shape(k.records, f.words_a.z, rb.glossy_lobe[g]);

@@ -29,6 +29,7 @@ struct Gathered {
   size_t texel = 0;  // index within its level
   glm::dvec3 power{0.0};
   glm::dvec3 moment{0.0};  // sum of excess luminance x base texel direction
+  double weight = 0.0;     // sum of excess luminance
 };
 
 // The excess of `level` m's texels: each sums the base texels it covers (2^m x 2^m).
@@ -51,6 +52,7 @@ std::vector<Gathered> gather(const std::vector<glm::vec3>& excess, int base, int
           any = true;
           g.power += glm::dvec3(e) * omega;
           g.moment += directions[b] * (double(e.x) + double(e.y) + double(e.z));
+          g.weight += double(e.x) + double(e.y) + double(e.z);
         }
       }
       if (any) out.push_back(g);
@@ -100,7 +102,7 @@ std::vector<glm::vec4> SplitEnvironment::packed() const {
   out.reserve(1 + 2 * sources.size());
   out.emplace_back(remainder_total, float(sources.size()));
   for (const LightSource& s : sources) {
-    out.emplace_back(s.direction, 0.0f);
+    out.emplace_back(s.direction, s.spread);
     out.emplace_back(s.power, 0.0f);
   }
   return out;
@@ -164,9 +166,16 @@ SplitEnvironment split_environment(const OctahedralMipChain& chain,
           m == 0 ? std::clamp(int(std::sqrt(double(max_sources) / double(points.size()))), 1, 4)
                  : 1;
       s.source_subdivision = k;
+      // A base texel's own extent as a spread: a patch of solid angle w is about a disk of radius
+      // sqrt(w / pi), whose (r / 2)^2 is w / (4 pi).
+      const double texel_spread = 1.0 / (double(base) * double(base) * double(k * k));
       for (const Gathered& g : points) {
         if (k == 1) {
-          s.sources.push_back({glm::vec3(glm::normalize(g.moment)), glm::vec3(g.power)});
+          // Directions spread about their mean with 1 - |mean| = E[theta^2] / 2, and a disk of
+          // radius r has E[theta^2] = r^2 / 2: so (r / 2)^2 = 1 - |mean|.
+          const double resultant = glm::length(g.moment) / g.weight;
+          const float spread = float(std::max(0.0, 1.0 - resultant) + texel_spread);
+          s.sources.push_back({glm::vec3(glm::normalize(g.moment)), glm::vec3(g.power), spread});
           s.source_total += glm::dvec3(s.sources.back().power);
           continue;
         }
@@ -176,7 +185,8 @@ SplitEnvironment split_environment(const OctahedralMipChain& chain,
           for (int a = 0; a < k; ++a) {
             const glm::dvec2 uv((i + (a + 0.5) / k) / double(base),
                                 (j + (b + 0.5) / k) / double(base));
-            s.sources.push_back({glm::vec3(conventions::octahedral_direction(uv)), power});
+            s.sources.push_back(
+                {glm::vec3(conventions::octahedral_direction(uv)), power, float(texel_spread)});
             s.source_total += glm::dvec3(power);
           }
         }

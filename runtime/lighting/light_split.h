@@ -20,7 +20,7 @@
 // stored map. Units are the archive's stored units (radiance / prefiltered scale).
 //
 // GPU layout (shaders/render/render_sources.glsl): vec4[0] = (remainder_total.rgb, count), then
-// per source (direction.xyz, 0), (power.rgb, 0).
+// per source (direction.xyz, spread), (power.rgb, 0).
 #pragma once
 
 #include <cstdint>
@@ -50,6 +50,10 @@ struct LightSplitOptions {
 struct LightSource {
   glm::vec3 direction{0.0f, 1.0f, 0.0f};  // unit, map frame
   glm::vec3 power{0.0f};                  // integral of the excess radiance it stands for (sr)
+  // How far the excess it stands for spreads about `direction`, as (r / 2)^2 of a disk of that
+  // extent (radius r, radians): the square of the GGX width a lobe must widen by to see the
+  // source's extent rather than a point (runtime/cpu/glossy.h).
+  float spread = 0.0f;
 };
 
 struct SplitEnvironment {

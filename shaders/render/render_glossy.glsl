@@ -97,7 +97,7 @@ vec3 trillium_lobe_view(vec3 view) {
   return w;
 }
 
-float trillium_lobe_value(TrilliumLobeShape p, vec3 wo, vec3 wi) {
+float trillium_lobe_value(TrilliumLobeShape p, vec3 wo, vec3 wi, float spread) {
   if (wi.z <= 0.0) return 0.0;
   vec3 h = trillium_half_vector(wo, wi);
   float c = 1.0 - min(1.0, abs(dot(wo, h)));
@@ -106,21 +106,21 @@ float trillium_lobe_value(TrilliumLobeShape p, vec3 wo, vec3 wi) {
   float a2 = p.alpha * p.alpha;
   float f = p.lambert * TRILLIUM_INV_PI + p.diffuse * (0.96 - 0.96 * fs) * TRILLIUM_INV_PI;
   if (p.c0 != 0.0 || p.c1 != 0.0) {
-    f += trillium_ggx_d(a2, h) * trillium_ggx_vis(a2, wo, wi) * (p.c0 + p.c1 * fs);
+    f += trillium_ggx_d(a2 + spread, h) * trillium_ggx_vis(a2, wo, wi) * (p.c0 + p.c1 * fs);
   }
   return f * wi.z;
 }
 
-vec3 trillium_lobe_from_source(TrilliumLobeShape p, mat3 rotation, vec3 wo, vec3 d, vec3 power) {
-  vec3 wi = vec3(dot(rotation[0], d), dot(rotation[1], d), dot(rotation[2], d));
-  return power * trillium_lobe_value(p, wo, wi);
+vec3 trillium_lobe_from_source(TrilliumLobeShape p, mat3 rotation, vec3 wo, vec4 d, vec3 power) {
+  vec3 wi = vec3(dot(rotation[0], d.xyz), dot(rotation[1], d.xyz), dot(rotation[2], d.xyz));
+  return power * trillium_lobe_value(p, wo, wi, d.w);
 }
 
 vec3 trillium_lobe_unoccluded(mat3 rotation, TrilliumLobeShape p, vec3 wo) {
   vec3 u = vec3(0.0);
   int count = min(int(light_sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
   for (int i = 0; i < count; ++i) {
-    u = u + trillium_lobe_from_source(p, rotation, wo, light_sources[1 + 2 * i].xyz,
+    u = u + trillium_lobe_from_source(p, rotation, wo, light_sources[1 + 2 * i],
                                       light_sources[2 + 2 * i].xyz);
   }
   int n = TRILLIUM_GLOSSY_SAMPLES;
@@ -136,7 +136,7 @@ vec3 trillium_lobe_unoccluded(mat3 rotation, TrilliumLobeShape p, vec3 wo) {
     vec3 m = rotation[0] * wi.x + rotation[1] * wi.y + rotation[2] * wi.z;
     float lod = trillium_octa_lod(u_remainder, 1.0 / (float(n) * pdf)) + TRILLIUM_GLOSSY_LOD_BIAS;
     r = r + trillium_octa_trilinear(u_remainder, trillium_octa_uv(m), lod) *
-                (trillium_lobe_value(p, wo, wi) / pdf);
+                (trillium_lobe_value(p, wo, wi, 0.0) / pdf);
   }
   return u + r / float(n);
 }

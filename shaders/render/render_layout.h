@@ -106,7 +106,7 @@ using uvec4 = glm::uvec4;
 #define TRILLIUM_RENDER_BINDING_LIGHT_RECORDS 10
 #define TRILLIUM_RENDER_BINDING_PAPER 11
 // vec4[]: the active light's compact sources for the lookup mode (runtime/lighting/light_split.h
-// packed(): (remainder integral RGB, count), then per source (direction, 0), (power RGB, 0)).
+// packed(): (remainder integral RGB, count), then per source (direction, spread), (power RGB, 0)).
 #define TRILLIUM_RENDER_BINDING_SOURCES 13
 #define TRILLIUM_RENDER_UBO_FRAME 0
 // Image units of the shading pass: the id buffer (r32ui) and the shaded samples (rgba32f).

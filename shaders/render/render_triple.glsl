@@ -375,7 +375,7 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
   if (occlusion && rb.glossy > 0) {
     int count = min(int(light_sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
     for (int i = 0; i < count; ++i) {
-      vec3 d = light_sources[1 + 2 * i].xyz;
+      vec4 d = light_sources[1 + 2 * i];
       vec3 power = light_sources[2 + 2 * i].xyz;
       for (int g = 0; g < rb.glossy; ++g) {
         TrilliumLobeShape p = trillium_lobe_shape(rb.glossy_lobe[g]);

@@ -13,9 +13,9 @@
 //              what the lobe receives from a constant light of the map's mean radiance (a dark
 //              view of a bright map is judged by the light, not by its own small value). The
 //              bounds are the worst measured (printed) rounded up by about a quarter: under the
-//              sun 0.07 % / 0.42 % / 0.45 %, under forest.exr 3.7 % / 5.0 % / 2.2 %, where the
+//              sun 0.07 % / 0.42 % / 0.45 %, under forest.exr 3.7 % / 3.6 % / 2.2 %, where the
 //              map's texel-scale contrast (sky through leaves, up to the split's cap of 8 x the
-//              mean) meets a fixed lattice; 256 samples would give 1.2 % / 3.1 % / 1.5 %
+//              mean) meets a fixed lattice
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -174,7 +174,7 @@ TEST(GlossyLobe, UnoccludedLightMatchesBruteForce) {
   std::normal_distribution<double> g;
   // Worst error by roughness 0.1, 0.3, 0.6 (see the header).
   const std::vector<double> roughnesses = {0.1, 0.3, 0.6};
-  const std::vector<std::vector<double>> bounds = {{0.002, 0.006, 0.006}, {0.05, 0.065, 0.03}};
+  const std::vector<std::vector<double>> bounds = {{0.002, 0.006, 0.006}, {0.05, 0.045, 0.03}};
   for (size_t k = 0; k < envs.size(); ++k) {
     const Case& e = envs[k];
     const lighting::SplitEnvironment split = lighting::split_environment(e.chain);

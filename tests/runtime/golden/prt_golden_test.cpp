@@ -26,11 +26,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "format/image/image.h"
 #include "tests/support/run_command.h"
@@ -45,10 +47,10 @@ struct Score {
   double channel_ratio[3] = {0, 0, 0};
 };
 
-// Over the interior mask, or with `mesh_only` over its mesh pixels (masks.exr B = 1).
-Score score(const fs::path& golden, const image::Image& img, double peak, bool mesh_only = false) {
-  const image::Image ref = image::read_image(golden / "cycles.exr", false);
-  const image::Image masks = image::read_image(golden / "masks.exr", false);
+// Against `ref` over the interior mask of `masks`, or with `mesh_only` over its mesh pixels
+// (masks.exr B = 1).
+Score score_against(const image::Image& ref, const image::Image& masks, const image::Image& img,
+                    double peak, bool mesh_only) {
   double se = 0, sum[3] = {0, 0, 0}, sum_ref[3] = {0, 0, 0};
   size_t n = 0;
   for (int y = 0; y < ref.height; ++y) {
@@ -68,6 +70,23 @@ Score score(const fs::path& golden, const image::Image& img, double peak, bool m
   s.ratio = (sum[0] + sum[1] + sum[2]) / (sum_ref[0] + sum_ref[1] + sum_ref[2]);
   for (int c = 0; c < 3; ++c) s.channel_ratio[c] = sum[c] / sum_ref[c];
   return s;
+}
+
+// Against the golden's Cycles render.
+Score score(const fs::path& golden, const image::Image& img, double peak, bool mesh_only = false) {
+  return score_against(image::read_image(golden / "cycles.exr", false),
+                       image::read_image(golden / "masks.exr", false), img, peak, mesh_only);
+}
+
+// The 99.5th percentile of an image's R, G, B values over the interior mask (the goldens' peak).
+double peak_of(const image::Image& img, const image::Image& masks) {
+  std::vector<float> v;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x)
+      if (masks.at(x, y, 1) >= 0.5f)
+        for (int c = 0; c < 3; ++c) v.push_back(img.at(x, y, c));
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 1.0 : double(v[size_t(0.995 * double(v.size() - 1))]);
 }
 
 struct Golden {
@@ -189,7 +208,8 @@ TEST(GoldenPrtConvergence, LookupGainsWithEveryLevelOnTheMapScene) {
 // The rough metal bunny (issue 16): glossy lobes in occlusion form, the exact lobe against the
 // unoccluded light and the preset's 16 x 16 view slices where V occludes. The mesh pixels
 // against the golden's mesh noise floor of 34.9 dB (two Cycles seeds): the lookup mode measured
-// 32.15 dB, mean ratios 0.985 / 0.985 / 0.986 (R, G, B); the slices alone (--sliced-lobes)
+// 32.78 dB, mean ratios 0.986 / 0.985 / 0.986 (R, G, B), with each source's lobe widened by its
+// spread (32.15 dB before); the slices alone (--sliced-lobes)
 // 25.9 dB at 16 views and 15.7 dB at 8, where the blend of four slices 25 degrees apart turns a
 // roughness-0.3 lobe into four. Targets: within 3 dB of the floor, every channel within 2 %.
 TEST(GoldenGlossy, MetalBunnyIsWithinThreeDecibelsOfTheNoiseFloor) {
@@ -216,6 +236,56 @@ TEST(GoldenGlossy, MetalBunnyIsWithinThreeDecibelsOfTheNoiseFloor) {
       "[golden] bunny-metal-forest mesh, wavelet-lookup: %.2f dB, mean ratio %.4f %.4f %.4f\n",
       s.psnr, s.channel_ratio[0], s.channel_ratio[1], s.channel_ratio[2]);
   EXPECT_GE(s.psnr, mesh_floor - 3.0);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(s.channel_ratio[c], 1.0, 0.02) << "channel " << c;
+  fs::remove_all(dir);
+}
+
+// The metal bunny at roughness 0.6 (the golden's scene with only the roughness changed) against
+// `trillium reference` at 512 spp: the reference's own noise is seed 1 scored against seed 0
+// (measured 40.69 dB on the mesh), the lookup mode measured 39.31 dB, mean ratios 0.988 / 0.988 /
+// 0.987. Target:
+// within 3 dB of the reference's noise, every channel within 2 %. (Roughness 0.1 is not there:
+// 15.1 dB against 23.5, docs/glossy.md; it stays open in issue 16.)
+TEST(GoldenGlossy, RoughMetalVariantMatchesTheReference) {
+  const fs::path golden = fs::path(TRILLIUM_SOURCE_DIR) / "tests" / "data" / "golden";
+  const fs::path dir =
+      fs::temp_directory_path() / fmt::format("trillium-golden-glossy-r06-{}", ::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // The golden's scene with absolute paths and roughness 0.6.
+  std::ifstream in(golden / "bunny-metal-forest" / "scene.json");
+  nlohmann::json scene_json = nlohmann::json::parse(in);
+  scene_json["meshes"][0]["file"] = (golden / "bunny-forest" / "mesh.ply").string();
+  scene_json["environment"]["file"] = (golden / "bunny-forest" / "forest.exr").string();
+  scene_json["materials"]["m"]["roughness"] = 0.6;
+  const fs::path scene = dir / "scene.json";
+  std::ofstream(scene) << scene_json.dump(1);
+  const fs::path object = dir / "object.glb", light = dir / "light.glb", out = dir / "lookup.exr";
+  ASSERT_NO_FATAL_FAILURE(run_ok(fmt::format("{} bake {} --preset all-frequency -o {} -q",
+                                             tool("trillium"), scene.string(), object.string())));
+  ASSERT_NO_FATAL_FAILURE(
+      run_ok(fmt::format("{} light {} -o {} -q --strategy lookup", tool("trillium"),
+                         (golden / "bunny-forest" / "forest.exr").string(), light.string())));
+  ASSERT_NO_FATAL_FAILURE(run_ok(fmt::format(
+      "{} {} --light {} --scene {} --headless --cpu --ssaa 2 --mode wavelet-lookup --out {} "
+      "--no-stream -q",
+      tool("trillium-player"), object.string(), light.string(), scene.string(), out.string())));
+  for (int seed : {0, 1}) {
+    ASSERT_NO_FATAL_FAILURE(
+        run_ok(fmt::format("{} reference {} -o {} --spp 512 --seed {} -q", tool("trillium"),
+                           scene.string(), (dir / fmt::format("ref{}.exr", seed)).string(), seed)));
+  }
+  const image::Image masks = image::read_image(golden / "bunny-forest" / "masks.exr", false);
+  const image::Image ref0 = image::read_image(dir / "ref0.exr", false);
+  const double peak = peak_of(ref0, masks);
+  const Score noise =
+      score_against(ref0, masks, image::read_image(dir / "ref1.exr", false), peak, true);
+  const Score s = score_against(ref0, masks, image::read_image(out, false), peak, true);
+  std::printf(
+      "[golden] roughness 0.6 mesh: reference noise %.2f dB; wavelet-lookup %.2f dB, mean "
+      "ratio %.4f %.4f %.4f\n",
+      noise.psnr, s.psnr, s.channel_ratio[0], s.channel_ratio[1], s.channel_ratio[2]);
+  EXPECT_GE(s.psnr, noise.psnr - 3.0);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(s.channel_ratio[c], 1.0, 0.02) << "channel " << c;
   fs::remove_all(dir);
 }
