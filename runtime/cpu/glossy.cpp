@@ -131,14 +131,8 @@ vec3 lobe_from_source(const LobeShape& p, const glm::mat3& rotation, const vec3&
   return power * lobe_value(p, wo, wi, d.w);
 }
 
-vec3 lobe_unoccluded(const LightView& l, const glm::mat3& rotation, const LobeShape& p,
-                     const vec3& wo) {
-  vec3 u(0.0f);
-  const int count = std::min(int(l.sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
-  for (int i = 0; i < count; ++i) {
-    u = u + lobe_from_source(p, rotation, wo, l.sources[size_t(1 + 2 * i)],
-                             vec3(l.sources[size_t(2 + 2 * i)]));
-  }
+vec3 lobe_remainder(const LightView& l, const glm::mat3& rotation, const LobeShape& p,
+                    const vec3& wo) {
   const int n = TRILLIUM_GLOSSY_SAMPLES;
   const int cosine = int(std::round(p.cosine_fraction * float(n)));
   const float q = float(cosine) / float(n);
@@ -154,7 +148,7 @@ vec3 lobe_unoccluded(const LightView& l, const glm::mat3& rotation, const LobeSh
     r = r +
         l.remainder->trilinear(conventions::octahedral_uv(m), lod) * (lobe_value(p, wo, wi) / pdf);
   }
-  return u + r / float(n);
+  return r / float(n);
 }
 
 }  // namespace trillium::cpu

@@ -47,8 +47,10 @@ float lobe_value(const LobeShape& p, const glm::vec3& wo, const glm::vec3& wi, f
 glm::vec3 lobe_from_source(const LobeShape& p, const glm::mat3& rotation, const glm::vec3& wo,
                            const glm::vec4& d, const glm::vec3& power);
 
-// U above: every source and the remainder's quadrature (the light's stored units).
-glm::vec3 lobe_unoccluded(const LightView& l, const glm::mat3& rotation, const LobeShape& p,
-                          const glm::vec3& wo);
+// U's remainder part, the lobe-distributed quadrature of R (the light's stored units); U is this
+// plus lobe_from_source() over every source, which the kernel computes once per source and shares
+// with the sources' leaves.
+glm::vec3 lobe_remainder(const LightView& l, const glm::mat3& rotation, const LobeShape& p,
+                         const glm::vec3& wo);
 
 }  // namespace trillium::cpu

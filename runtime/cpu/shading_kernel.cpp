@@ -498,15 +498,30 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
   const bool occlusion = f.light.z > 0.0f && rb.analytic && rb.count > 0;
   auto occluded = [&](float v) { return occlusion ? 1.0f - v : v; };
   vec3 unoccluded(0.0f);
-  const vec3 wo = lobe_view(s.view);
+  // What the glossy lobes receive from each source, once: U adds them all, and in lookup mode
+  // each source's leaf takes its own back where O occludes it.
+  vec3 glossy_source[TRILLIUM_MAX_LIGHT_SOURCES];
+  const int sources = occlusion && rb.glossy > 0
+                          ? std::min(int(k.lookup_light.sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES)
+                          : 0;
   if (occlusion) {
     unoccluded =
         rb.lambert_weight * (unoccluded_irradiance(k.lookup_light, s.rotation) * f.light.z);
+    const vec3 wo = lobe_view(s.view);
+    for (int i = 0; i < sources; ++i) glossy_source[i] = vec3(0.0f);
     for (int g = 0; g < rb.glossy; ++g) {
       const LobeShape p = lobe_shape(k.records, f.words_a.z, rb.glossy_lobe[g]);
-      const vec3 u = lobe_unoccluded(k.lookup_light, s.rotation, p, wo);
+      const vec3 u = lobe_remainder(k.lookup_light, s.rotation, p, wo);
       unoccluded = unoccluded + rb.glossy_weight[g] * (u * f.light.z);
+      for (int i = 0; i < sources; ++i) {
+        glossy_source[i] =
+            glossy_source[i] +
+            rb.glossy_weight[g] * lobe_from_source(p, s.rotation, wo,
+                                                   k.lookup_light.sources[size_t(1 + 2 * i)],
+                                                   vec3(k.lookup_light.sources[size_t(2 + 2 * i)]));
+      }
     }
+    for (int i = 0; i < sources; ++i) unoccluded = unoccluded + glossy_source[i] * f.light.z;
     // Without a V coefficient and with every root's mean 1, O is 0 everywhere.
     bool any = false;
     for (int i = 0; i < tx.count; ++i) any = any || v_head(vc[i]) != kEnd;
@@ -667,17 +682,8 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
   // and each other lobe at its own direction, as U used them), else rho's leaf mean.
   vec3 exact[TRILLIUM_MAX_LIGHT_SOURCES];
   for (int u = 0; u < src.count; ++u) exact[u] = rb.lambert_weight * src.lambert[u];
-  if (occlusion && !table && rb.glossy > 0) {
-    const int count = std::min(int(k.lookup_light.sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
-    for (int i = 0; i < count; ++i) {
-      const vec4 d = k.lookup_light.sources[size_t(1 + 2 * i)];
-      const vec3 power = vec3(k.lookup_light.sources[size_t(2 + 2 * i)]);
-      for (int g = 0; g < rb.glossy; ++g) {
-        const LobeShape p = lobe_shape(k.records, f.words_a.z, rb.glossy_lobe[g]);
-        exact[src.leaf[i]] = exact[src.leaf[i]] +
-                             rb.glossy_weight[g] * lobe_from_source(p, s.rotation, wo, d, power);
-      }
-    }
+  if (!table) {
+    for (int i = 0; i < sources; ++i) exact[src.leaf[i]] = exact[src.leaf[i]] + glossy_source[i];
   }
   for (int u = 0; u < src.count; ++u) {
     const vec3 received = occlusion ? exact[u] : src.power[u] * src.h[u];

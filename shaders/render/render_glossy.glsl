@@ -116,13 +116,8 @@ vec3 trillium_lobe_from_source(TrilliumLobeShape p, mat3 rotation, vec3 wo, vec4
   return power * trillium_lobe_value(p, wo, wi, d.w);
 }
 
-vec3 trillium_lobe_unoccluded(mat3 rotation, TrilliumLobeShape p, vec3 wo) {
-  vec3 u = vec3(0.0);
-  int count = min(int(light_sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
-  for (int i = 0; i < count; ++i) {
-    u = u + trillium_lobe_from_source(p, rotation, wo, light_sources[1 + 2 * i],
-                                      light_sources[2 + 2 * i].xyz);
-  }
+// U's remainder part (the sources' terms the caller computes once per source).
+vec3 trillium_lobe_remainder(mat3 rotation, TrilliumLobeShape p, vec3 wo) {
   int n = TRILLIUM_GLOSSY_SAMPLES;
   int cosine = int(round(p.cosine_fraction * float(n)));
   float q = float(cosine) / float(n);
@@ -138,7 +133,7 @@ vec3 trillium_lobe_unoccluded(mat3 rotation, TrilliumLobeShape p, vec3 wo) {
     r = r + trillium_octa_trilinear(u_remainder, trillium_octa_uv(m), lod) *
                 (trillium_lobe_value(p, wo, wi, 0.0) / pdf);
   }
-  return u + r / float(n);
+  return r / float(n);
 }
 
 #endif  // TRILLIUM_RENDER_GLOSSY_GLSL

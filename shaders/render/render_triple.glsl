@@ -168,13 +168,27 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
   // where L's coefficients come from.
   bool occlusion = frame.light.z > 0.0 && rb.analytic && rb.count > 0;
   vec3 unoccluded = vec3(0.0);
-  vec3 wo = trillium_lobe_view(s.view);
+  // What the glossy lobes receive from each source, once: U adds them all, and in lookup mode
+  // each source's leaf takes its own back where O occludes it.
+  vec3 glossy_source[TRILLIUM_MAX_LIGHT_SOURCES];
+  int sources = occlusion && rb.glossy > 0 ? min(int(light_sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES)
+                                           : 0;
   if (occlusion) {
     unoccluded = rb.lambert_weight * (trillium_unoccluded_irradiance(s.rotation) * frame.light.z);
+    vec3 wo = trillium_lobe_view(s.view);
+    for (int i = 0; i < sources; ++i) glossy_source[i] = vec3(0.0);
     for (int g = 0; g < rb.glossy; ++g) {
-      vec3 u = trillium_lobe_unoccluded(s.rotation, trillium_lobe_shape(rb.glossy_lobe[g]), wo);
+      TrilliumLobeShape p = trillium_lobe_shape(rb.glossy_lobe[g]);
+      vec3 u = trillium_lobe_remainder(s.rotation, p, wo);
       unoccluded = unoccluded + rb.glossy_weight[g] * (u * frame.light.z);
+      for (int i = 0; i < sources; ++i) {
+        glossy_source[i] = glossy_source[i] +
+                           rb.glossy_weight[g] * trillium_lobe_from_source(p, s.rotation, wo,
+                                                                           light_sources[1 + 2 * i],
+                                                                           light_sources[2 + 2 * i].xyz);
+      }
     }
+    for (int i = 0; i < sources; ++i) unoccluded = unoccluded + glossy_source[i] * frame.light.z;
     // Without a V coefficient and with every root's mean 1, O is 0 everywhere.
     bool any = false;
     for (int i = 0; i < tx.count; ++i) any = any || trillium_cursor_head(vc[i]) != TRILLIUM_END_OF_LIST;
@@ -372,18 +386,7 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
   // and each other lobe at its own direction, as U used them), else rho's leaf mean.
   vec3 exact[TRILLIUM_MAX_LIGHT_SOURCES];
   for (int u = 0; u < src.count; ++u) exact[u] = rb.lambert_weight * src.lambert[u];
-  if (occlusion && rb.glossy > 0) {
-    int count = min(int(light_sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
-    for (int i = 0; i < count; ++i) {
-      vec4 d = light_sources[1 + 2 * i];
-      vec3 power = light_sources[2 + 2 * i].xyz;
-      for (int g = 0; g < rb.glossy; ++g) {
-        TrilliumLobeShape p = trillium_lobe_shape(rb.glossy_lobe[g]);
-        exact[src.leaf[i]] = exact[src.leaf[i]] +
-                             rb.glossy_weight[g] * trillium_lobe_from_source(p, s.rotation, wo, d, power);
-      }
-    }
-  }
+  for (int i = 0; i < sources; ++i) exact[src.leaf[i]] = exact[src.leaf[i]] + glossy_source[i];
   for (int u = 0; u < src.count; ++u) {
     vec3 received = occlusion ? exact[u] : src.power[u] * src.h[u];
     sum = sum + received * trillium_occluded(occlusion, src.v[u]);

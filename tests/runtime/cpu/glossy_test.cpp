@@ -192,8 +192,13 @@ TEST(GlossyLobe, UnoccludedLightMatchesBruteForce) {
             glm::mat3_cast(glm::normalize(glm::dquat(g(rng), g(rng), g(rng), g(rng)))));
         for (double theta : {0.0, 45.0, 80.0}) {
           const glm::vec3 wo = lobe_view(glm::vec3(direction(theta, 30.0 * r)));
-          const glm::vec3 got =
-              lobe_unoccluded(view, rot, colored, wo) + lobe_unoccluded(view, rot, white, wo);
+          glm::vec3 got =
+              lobe_remainder(view, rot, colored, wo) + lobe_remainder(view, rot, white, wo);
+          for (int i = 0; i < int(packed[0].w); ++i) {
+            for (const LobeShape* p : {&colored, &white})
+              got += lobe_from_source(*p, rot, wo, packed[size_t(1 + 2 * i)],
+                                      glm::vec3(packed[size_t(2 + 2 * i)]));
+          }
           const glm::dvec3 want =
               brute_force(e.chain, colored, rot, wo) + brute_force(e.chain, white, rot, wo);
           // In units of what the lobe receives from a constant light of the map's mean radiance.
