@@ -72,19 +72,29 @@ vec3 visible_normal_direction(float alpha, const vec3& wo, const vec2& u) {
   return 2.0f * glm::dot(wo, h) * h - wo;
 }
 
-// The mixture's density at wi: a share `q` of cosine samples, the rest visible normals.
-float mixture_pdf(const LobeShape& p, float q, const vec3& wo, const vec3& wi) {
+// The mixture's density at wi: a share `q` of cosine samples, the rest visible normals of the
+// GGX of width^2 a2.
+float mixture_pdf(float a2, float q, const vec3& wo, const vec3& wi) {
   if (wi.z <= 0.0f) return 0.0f;
   float pdf = q * wi.z / kPi;
   if (q < 1.0f) {
     const vec3 h = half_vector(wo, wi);
-    const float a2 = p.alpha * p.alpha;
     if (glm::dot(wo, h) > 0.0f) pdf += (1.0f - q) * ggx_g1(a2, wo) * ggx_d(a2, h) / (4.0f * wo.z);
   }
   return pdf;
 }
 
 }  // namespace
+
+float ggx_distribution(float a2, const vec3& c, const vec3& h) {
+  if (h.z <= 0.0f) return 0.0f;
+  const float sxx = a2 + c.x, sxy = c.y, syy = a2 + c.z;
+  const float det = sxx * syy - sxy * sxy;
+  // h.z^2 s^T S^-1 s, with S^-1 = (syy, -sxy; -sxy, sxx) / det.
+  const float q = (syy * h.x * h.x - 2.0f * sxy * h.x * h.y + sxx * h.y * h.y) / det;
+  const float k = q + h.z * h.z;
+  return 1.0f / (kPi * std::sqrt(det) * k * k);
+}
 
 LobeShape lobe_shape(std::span<const glm::uvec4> records, uint32_t models, uint32_t lobe) {
   const glm::uvec4 a = records[models + 2u * lobe], b = records[models + 2u * lobe + 1u];
@@ -110,7 +120,8 @@ vec3 lobe_view(const vec3& view) {
   return w;
 }
 
-float lobe_value(const LobeShape& p, const vec3& wo, const vec3& wi, float spread) {
+float lobe_value(const LobeShape& p, const vec3& wo, const vec3& wi, float spread,
+                 const vec3& footprint) {
   if (wi.z <= 0.0f) return 0.0f;
   const vec3 h = half_vector(wo, wi);
   const float c = 1.0f - std::min(1.0f, std::fabs(glm::dot(wo, h)));
@@ -119,34 +130,35 @@ float lobe_value(const LobeShape& p, const vec3& wo, const vec3& wi, float sprea
   const float a2 = p.alpha * p.alpha;
   float f = p.lambert * TRILLIUM_INV_PI + p.diffuse * (0.96f - 0.96f * fs) * TRILLIUM_INV_PI;
   if (p.c0 != 0.0f || p.c1 != 0.0f) {
-    f += ggx_d(a2 + spread, h) * ggx_vis(a2, wo, wi) * (p.c0 + p.c1 * fs);
+    f += ggx_distribution(a2 + spread, footprint, h) * ggx_vis(a2, wo, wi) * (p.c0 + p.c1 * fs);
   }
   return f * wi.z;
 }
 
 vec3 lobe_from_source(const LobeShape& p, const glm::mat3& rotation, const vec3& wo,
-                      const glm::vec4& d, const vec3& power) {
+                      const glm::vec4& d, const vec3& power, const vec3& footprint) {
   const vec3 wi(glm::dot(rotation[0], vec3(d)), glm::dot(rotation[1], vec3(d)),
                 glm::dot(rotation[2], vec3(d)));
-  return power * lobe_value(p, wo, wi, d.w);
+  return power * lobe_value(p, wo, wi, d.w, footprint);
 }
 
 vec3 lobe_remainder(const LightView& l, const glm::mat3& rotation, const LobeShape& p,
-                    const vec3& wo) {
+                    const vec3& wo, const vec3& footprint) {
   const int n = TRILLIUM_GLOSSY_SAMPLES;
   const int cosine = int(std::round(p.cosine_fraction * float(n)));
   const float q = float(cosine) / float(n);
+  const float a2 = p.alpha * p.alpha + footprint.x + footprint.z;
   vec3 r(0.0f);
   for (int i = 0; i < n; ++i) {
-    const vec3 wi = i < cosine
-                        ? cosine_direction(lattice(i, cosine))
-                        : visible_normal_direction(p.alpha, wo, lattice(i - cosine, n - cosine));
-    const float pdf = mixture_pdf(p, q, wo, wi);
+    const vec3 wi =
+        i < cosine ? cosine_direction(lattice(i, cosine))
+                   : visible_normal_direction(std::sqrt(a2), wo, lattice(i - cosine, n - cosine));
+    const float pdf = mixture_pdf(a2, q, wo, wi);
     if (!(pdf > 0.0f)) continue;
     const vec3 m = rotation[0] * wi.x + rotation[1] * wi.y + rotation[2] * wi.z;
     const float lod = l.remainder->lod(1.0f / (float(n) * pdf)) + TRILLIUM_GLOSSY_LOD_BIAS;
-    r = r +
-        l.remainder->trilinear(conventions::octahedral_uv(m), lod) * (lobe_value(p, wo, wi) / pdf);
+    r = r + l.remainder->trilinear(conventions::octahedral_uv(m), lod) *
+                (lobe_value(p, wo, wi, 0.0f, footprint) / pdf);
   }
   return r / float(n);
 }

@@ -315,18 +315,28 @@ vec3 camera_ray(const gpu::RenderFrame& f, float px, float py) {
   return unit(d);
 }
 
-vec3 hit_barycentrics(const KernelData& k, uint32_t triangle, const vec3& origin, const vec3& dir) {
+// (w1, w2) of the ray's hit on the triangle's plane, unclamped; `ok` false when the ray runs
+// along the plane.
+vec2 plane_barycentrics(const KernelData& k, uint32_t triangle, const vec3& origin, const vec3& dir,
+                        bool& ok) {
   const uvec4 t = k.triangles[triangle];
   const vec3 p0 = vec3(k.vertices[t.x].position), p1 = vec3(k.vertices[t.y].position),
              p2 = vec3(k.vertices[t.z].position);
   const vec3 e1 = p1 - p0, e2 = p2 - p0;
   const vec3 pv = glm::cross(dir, e2);
   const float det = glm::dot(e1, pv);
-  if (det == 0.0f) return vec3(1.0f / 3.0f);
+  ok = det != 0.0f;
+  if (!ok) return vec2(1.0f / 3.0f);
   const vec3 tv = origin - p0;
-  float u = glm::dot(tv, pv) / det;
   const vec3 qv = glm::cross(tv, e1);
-  float v = glm::dot(dir, qv) / det;
+  return vec2(glm::dot(tv, pv) / det, glm::dot(dir, qv) / det);
+}
+
+vec3 hit_barycentrics(const KernelData& k, uint32_t triangle, const vec3& origin, const vec3& dir) {
+  bool ok;
+  const vec2 h = plane_barycentrics(k, triangle, origin, dir, ok);
+  if (!ok) return vec3(1.0f / 3.0f);
+  float u = h.x, v = h.y;
   u = std::clamp(u, 0.0f, 1.0f);
   v = std::clamp(v, 0.0f, 1.0f);
   if (u + v > 1.0f) {
@@ -335,6 +345,32 @@ vec3 hit_barycentrics(const KernelData& k, uint32_t triangle, const vec3& origin
     v = v / s;
   }
   return vec3(1.0f - u - v, u, v);
+}
+
+vec3 footprint_covariance(const KernelData& k, uint32_t triangle, const glm::mat3& tbn,
+                          const vec3& dir, const vec3& dx, const vec3& dy) {
+  const uvec4 t = k.triangles[triangle];
+  const vec3 origin = vec3(k.frame->camera_position);
+  const vec3 na = vec3(k.vertices[t.x].normal), nb = vec3(k.vertices[t.y].normal),
+             nc = vec3(k.vertices[t.z].normal);
+  // A ray along the plane, or normals that cancel: the widest footprint, isotropic.
+  const vec3 widest(0.5f * TRILLIUM_MAX_NORMAL_VARIANCE, 0.0f, 0.5f * TRILLIUM_MAX_NORMAL_VARIANCE);
+  const vec3 rays[3] = {dir, dx, dy};
+  vec3 n[3];
+  for (int i = 0; i < 3; ++i) {
+    bool ok;
+    const vec2 h = plane_barycentrics(k, triangle, origin, rays[i], ok);
+    const vec3 m = na * (1.0f - h.x - h.y) + nb * h.x + nc * h.y;
+    const float len2 = glm::dot(m, m);
+    if (!ok || !(len2 > 0.0f)) return widest;
+    n[i] = m / std::sqrt(len2);
+  }
+  const vec3 ex = n[1] - n[0], ey = n[2] - n[0];
+  const vec2 a(glm::dot(ex, tbn[0]), glm::dot(ex, tbn[1]));
+  const vec2 b(glm::dot(ey, tbn[0]), glm::dot(ey, tbn[1]));
+  const vec3 c = vec3(a.x * a.x + b.x * b.x, a.x * a.y + b.x * b.y, a.y * a.y + b.y * b.y) / 12.0f;
+  const float trace = c.x + c.z;
+  return trace > TRILLIUM_MAX_NORMAL_VARIANCE ? c * (TRILLIUM_MAX_NORMAL_VARIANCE / trace) : c;
 }
 
 SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const vec3& dir) {
@@ -511,14 +547,14 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
     for (int i = 0; i < sources; ++i) glossy_source[i] = vec3(0.0f);
     for (int g = 0; g < rb.glossy; ++g) {
       const LobeShape p = lobe_shape(k.records, f.words_a.z, rb.glossy_lobe[g]);
-      const vec3 u = lobe_remainder(k.lookup_light, s.rotation, p, wo);
+      const vec3 u = lobe_remainder(k.lookup_light, s.rotation, p, wo, s.footprint);
       unoccluded = unoccluded + rb.glossy_weight[g] * (u * f.light.z);
       for (int i = 0; i < sources; ++i) {
         glossy_source[i] =
             glossy_source[i] +
-            rb.glossy_weight[g] * lobe_from_source(p, s.rotation, wo,
-                                                   k.lookup_light.sources[size_t(1 + 2 * i)],
-                                                   vec3(k.lookup_light.sources[size_t(2 + 2 * i)]));
+            rb.glossy_weight[g] *
+                lobe_from_source(p, s.rotation, wo, k.lookup_light.sources[size_t(1 + 2 * i)],
+                                 vec3(k.lookup_light.sources[size_t(2 + 2 * i)]), s.footprint);
       }
     }
     for (int i = 0; i < sources; ++i) unoccluded = unoccluded + glossy_source[i] * f.light.z;
@@ -731,7 +767,10 @@ glm::vec4 shade_sample(const KernelData& k, uint32_t id, uint32_t x, uint32_t y_
     const int j = std::clamp(int(uv.y * float(size)), 0, size - 1);
     return vec4(k.environment->level(0)[size_t(j) * size_t(size) + size_t(i)] * f.light.y, 0.0f);
   }
-  const SurfaceSample s = surface_sample(k, id - 1u, dir);
+  SurfaceSample s = surface_sample(k, id - 1u, dir);
+  const vec3 dx = camera_ray(f, (float(x) + 1.5f) / n, (float(y_down) + 0.5f) / n);
+  const vec3 dy = camera_ray(f, (float(x) + 0.5f) / n, (float(y_down) + 1.5f) / n);
+  s.footprint = footprint_covariance(k, id - 1u, glm::mat3(s.t, s.b, s.n), dir, dx, dy);
   const TexelBlend tx = texel_blend(k, s);
   const RhoBlend rb = rho_blend(k, s);
   const vec3 b =

@@ -56,6 +56,9 @@ struct SurfaceSample {
   glm::vec3 view{0, 0, 1};                       // direction to the camera, local coordinates
   glm::vec2 atlas_uv{0.0f};
   glm::mat3 rotation{1.0f};  // local -> map frame: R_y(phi) (t, b, n)
+  // How the interpolated normal spreads over the sample's footprint, as a covariance of slopes
+  // (xx, xy, yy) in (t, b) (footprint_covariance): what the analytic lobes widen by.
+  glm::vec3 footprint{0.0f};
 };
 
 struct TexelBlend {
@@ -84,6 +87,17 @@ glm::vec3 camera_ray(const gpu::RenderFrame& f, float px, float py);
 glm::vec3 hit_barycentrics(const KernelData& k, uint32_t triangle, const glm::vec3& origin,
                            const glm::vec3& dir);
 SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const glm::vec3& dir);
+// How the interpolated normal spreads over a target sample's footprint. The sample's ray (dir)
+// and the next samples' rays across (dx) and down (dy) meet the triangle's plane, where the
+// vertex normals interpolate (unclamped: a GPU derivative's view) to N, N_x and N_y. Their
+// differences' slopes in tbn's (t, b) span a box filter's footprint, whose covariance is
+// (e_x e_x^T + e_y e_y^T) / 12, returned as (xx, xy, yy), its trace capped at
+// TRILLIUM_MAX_NORMAL_VARIANCE. A GGX lobe whose slope covariance alpha^2 I grows by it stands
+// for its footprint's mean rather than one point of it (specular antialiasing, after Kaplanyan et
+// al. 2016): across one sample of a 256^2 bunny the normal turns further than a roughness-0.1
+// lobe is wide, and 2 x 2 samples otherwise alias its highlights (docs/glossy.md).
+glm::vec3 footprint_covariance(const KernelData& k, uint32_t triangle, const glm::mat3& tbn,
+                               const glm::vec3& dir, const glm::vec3& dx, const glm::vec3& dy);
 TexelBlend texel_blend(const KernelData& k, const SurfaceSample& s);
 RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s);
 

@@ -33,6 +33,16 @@ float trillium_ggx_d(float a2, vec3 h) {
   return a2 / (TRILLIUM_GLOSSY_PI * k * k);
 }
 
+// The GGX of slope covariance a2 I + c, c = (xx, xy, yy) (glossy.h ggx_distribution).
+float trillium_ggx_distribution(float a2, vec3 c, vec3 h) {
+  if (h.z <= 0.0) return 0.0;
+  float sxx = a2 + c.x, sxy = c.y, syy = a2 + c.z;
+  float det = sxx * syy - sxy * sxy;
+  float q = (syy * h.x * h.x - 2.0 * sxy * h.x * h.y + sxx * h.y * h.y) / det;
+  float k = q + h.z * h.z;
+  return 1.0 / (TRILLIUM_GLOSSY_PI * sqrt(det) * k * k);
+}
+
 float trillium_ggx_vis(float a2, vec3 wo, vec3 wi) {
   float go = sqrt(wo.z * wo.z + a2 * (wo.x * wo.x + wo.y * wo.y));
   float gi = sqrt(wi.z * wi.z + a2 * (wi.x * wi.x + wi.y * wi.y));
@@ -74,12 +84,11 @@ vec3 trillium_visible_normal_direction(float alpha, vec3 wo, vec2 u) {
   return 2.0 * dot(wo, h) * h - wo;
 }
 
-float trillium_mixture_pdf(TrilliumLobeShape p, float q, vec3 wo, vec3 wi) {
+float trillium_mixture_pdf(float a2, float q, vec3 wo, vec3 wi) {
   if (wi.z <= 0.0) return 0.0;
   float pdf = q * wi.z / TRILLIUM_GLOSSY_PI;
   if (q < 1.0) {
     vec3 h = trillium_half_vector(wo, wi);
-    float a2 = p.alpha * p.alpha;
     if (dot(wo, h) > 0.0) {
       pdf += (1.0 - q) * trillium_ggx_g1(a2, wo) * trillium_ggx_d(a2, h) / (4.0 * wo.z);
     }
@@ -97,7 +106,7 @@ vec3 trillium_lobe_view(vec3 view) {
   return w;
 }
 
-float trillium_lobe_value(TrilliumLobeShape p, vec3 wo, vec3 wi, float spread) {
+float trillium_lobe_value(TrilliumLobeShape p, vec3 wo, vec3 wi, float spread, vec3 footprint) {
   if (wi.z <= 0.0) return 0.0;
   vec3 h = trillium_half_vector(wo, wi);
   float c = 1.0 - min(1.0, abs(dot(wo, h)));
@@ -106,32 +115,35 @@ float trillium_lobe_value(TrilliumLobeShape p, vec3 wo, vec3 wi, float spread) {
   float a2 = p.alpha * p.alpha;
   float f = p.lambert * TRILLIUM_INV_PI + p.diffuse * (0.96 - 0.96 * fs) * TRILLIUM_INV_PI;
   if (p.c0 != 0.0 || p.c1 != 0.0) {
-    f += trillium_ggx_d(a2 + spread, h) * trillium_ggx_vis(a2, wo, wi) * (p.c0 + p.c1 * fs);
+    f += trillium_ggx_distribution(a2 + spread, footprint, h) * trillium_ggx_vis(a2, wo, wi) *
+         (p.c0 + p.c1 * fs);
   }
   return f * wi.z;
 }
 
-vec3 trillium_lobe_from_source(TrilliumLobeShape p, mat3 rotation, vec3 wo, vec4 d, vec3 power) {
+vec3 trillium_lobe_from_source(TrilliumLobeShape p, mat3 rotation, vec3 wo, vec4 d, vec3 power,
+                               vec3 footprint) {
   vec3 wi = vec3(dot(rotation[0], d.xyz), dot(rotation[1], d.xyz), dot(rotation[2], d.xyz));
-  return power * trillium_lobe_value(p, wo, wi, d.w);
+  return power * trillium_lobe_value(p, wo, wi, d.w, footprint);
 }
 
 // U's remainder part (the sources' terms the caller computes once per source).
-vec3 trillium_lobe_remainder(mat3 rotation, TrilliumLobeShape p, vec3 wo) {
+vec3 trillium_lobe_remainder(mat3 rotation, TrilliumLobeShape p, vec3 wo, vec3 footprint) {
   int n = TRILLIUM_GLOSSY_SAMPLES;
   int cosine = int(round(p.cosine_fraction * float(n)));
   float q = float(cosine) / float(n);
+  float a2 = p.alpha * p.alpha + footprint.x + footprint.z;
   vec3 r = vec3(0.0);
   for (int i = 0; i < n; ++i) {
     vec3 wi = i < cosine ? trillium_cosine_direction(trillium_lattice(i, cosine))
                          : trillium_visible_normal_direction(
-                               p.alpha, wo, trillium_lattice(i - cosine, n - cosine));
-    float pdf = trillium_mixture_pdf(p, q, wo, wi);
+                               sqrt(a2), wo, trillium_lattice(i - cosine, n - cosine));
+    float pdf = trillium_mixture_pdf(a2, q, wo, wi);
     if (!(pdf > 0.0)) continue;
     vec3 m = rotation[0] * wi.x + rotation[1] * wi.y + rotation[2] * wi.z;
     float lod = trillium_octa_lod(u_remainder, 1.0 / (float(n) * pdf)) + TRILLIUM_GLOSSY_LOD_BIAS;
     r = r + trillium_octa_trilinear(u_remainder, trillium_octa_uv(m), lod) *
-                (trillium_lobe_value(p, wo, wi, 0.0) / pdf);
+                (trillium_lobe_value(p, wo, wi, 0.0, footprint) / pdf);
   }
   return r / float(n);
 }

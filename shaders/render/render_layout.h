@@ -97,6 +97,10 @@ using uvec4 = glm::uvec4;
 // The view a lobe is evaluated at is lifted to at most 89.9 degrees from the normal, like the
 // bake's horizon slices (format/conventions/view_grid.h): cos(89.9 degrees).
 #define TRILLIUM_MIN_VIEW_COS 0.00174532837f
+// The most a sample's footprint widens a lobe by (alpha^2 + variance; shading_kernel.h
+// footprint_variance): a normal spread of about 18 degrees, where the footprint leaves the
+// triangle's plane (a silhouette) and its extrapolated normals mean nothing.
+#define TRILLIUM_MAX_NORMAL_VARIANCE 0.1f
 
 #define TRILLIUM_RENDER_BINDING_VERTICES 5
 #define TRILLIUM_RENDER_BINDING_TRIANGLES 6

@@ -12,6 +12,7 @@ struct TrilliumSurface {
   vec3 view;
   vec2 atlas_uv;
   mat3 rotation;  // local -> map frame
+  vec3 footprint;  // the normal's slope covariance over the footprint (trillium_footprint)
 };
 
 struct TrilliumTexels {
@@ -41,18 +42,26 @@ vec3 trillium_camera_ray(float px, float py) {
   return trillium_unit(d);
 }
 
-vec3 trillium_hit_barycentrics(uint tri, vec3 origin, vec3 dir) {
+// (w1, w2) on the triangle's plane, unclamped; ok false for a ray along the plane.
+vec2 trillium_plane_barycentrics(uint tri, vec3 origin, vec3 dir, out bool ok) {
   uvec4 t = triangles[tri];
   vec3 p0 = vertices[t.x].position.xyz, p1 = vertices[t.y].position.xyz,
        p2 = vertices[t.z].position.xyz;
   vec3 e1 = p1 - p0, e2 = p2 - p0;
   vec3 pv = cross(dir, e2);
   float det = dot(e1, pv);
-  if (det == 0.0) return vec3(1.0 / 3.0);
+  ok = det != 0.0;
+  if (!ok) return vec2(1.0 / 3.0);
   vec3 tv = origin - p0;
-  float u = dot(tv, pv) / det;
   vec3 qv = cross(tv, e1);
-  float v = dot(dir, qv) / det;
+  return vec2(dot(tv, pv) / det, dot(dir, qv) / det);
+}
+
+vec3 trillium_hit_barycentrics(uint tri, vec3 origin, vec3 dir) {
+  bool ok;
+  vec2 h = trillium_plane_barycentrics(tri, origin, dir, ok);
+  if (!ok) return vec3(1.0 / 3.0);
+  float u = h.x, v = h.y;
   u = clamp(u, 0.0, 1.0);
   v = clamp(v, 0.0, 1.0);
   if (u + v > 1.0) {
@@ -189,7 +198,33 @@ TrilliumSurface trillium_surface(uint tri, vec3 dir) {
   s.rotation[0] = r0 * T.x + r1 * T.y + r2 * T.z;
   s.rotation[1] = r0 * B.x + r1 * B.y + r2 * B.z;
   s.rotation[2] = r0 * N.x + r1 * N.y + r2 * N.z;
+  s.footprint = vec3(0.0);
   return s;
+}
+
+// How the interpolated normal spreads over the sample's footprint, as the slope covariance
+// (xx, xy, yy) in tbn's (t, b) (runtime/cpu/shading_kernel.h footprint_covariance).
+vec3 trillium_footprint(uint tri, mat3 tbn, vec3 dir, vec3 dx, vec3 dy) {
+  uvec4 t = triangles[tri];
+  vec3 origin = frame.camera_position.xyz;
+  vec3 na = vertices[t.x].normal.xyz, nb = vertices[t.y].normal.xyz, nc = vertices[t.z].normal.xyz;
+  vec3 widest = vec3(0.5 * TRILLIUM_MAX_NORMAL_VARIANCE, 0.0, 0.5 * TRILLIUM_MAX_NORMAL_VARIANCE);
+  vec3 rays[3] = vec3[3](dir, dx, dy);
+  vec3 n[3];
+  for (int i = 0; i < 3; ++i) {
+    bool ok;
+    vec2 h = trillium_plane_barycentrics(tri, origin, rays[i], ok);
+    vec3 m = na * (1.0 - h.x - h.y) + nb * h.x + nc * h.y;
+    float len2 = dot(m, m);
+    if (!ok || !(len2 > 0.0)) return widest;
+    n[i] = m / sqrt(len2);
+  }
+  vec3 ex = n[1] - n[0], ey = n[2] - n[0];
+  vec2 a = vec2(dot(ex, tbn[0]), dot(ex, tbn[1]));
+  vec2 b = vec2(dot(ey, tbn[0]), dot(ey, tbn[1]));
+  vec3 c = vec3(a.x * a.x + b.x * b.x, a.x * a.y + b.x * b.y, a.y * a.y + b.y * b.y) / 12.0;
+  float trace = c.x + c.z;
+  return trace > TRILLIUM_MAX_NORMAL_VARIANCE ? c * (TRILLIUM_MAX_NORMAL_VARIANCE / trace) : c;
 }
 
 TrilliumTexels trillium_texel_blend(TrilliumSurface s) {

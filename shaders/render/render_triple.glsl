@@ -179,13 +179,14 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
     for (int i = 0; i < sources; ++i) glossy_source[i] = vec3(0.0);
     for (int g = 0; g < rb.glossy; ++g) {
       TrilliumLobeShape p = trillium_lobe_shape(rb.glossy_lobe[g]);
-      vec3 u = trillium_lobe_remainder(s.rotation, p, wo);
+      vec3 u = trillium_lobe_remainder(s.rotation, p, wo, s.footprint);
       unoccluded = unoccluded + rb.glossy_weight[g] * (u * frame.light.z);
       for (int i = 0; i < sources; ++i) {
         glossy_source[i] = glossy_source[i] +
                            rb.glossy_weight[g] * trillium_lobe_from_source(p, s.rotation, wo,
                                                                            light_sources[1 + 2 * i],
-                                                                           light_sources[2 + 2 * i].xyz);
+                                                                           light_sources[2 + 2 * i].xyz,
+                                                                           s.footprint);
       }
     }
     for (int i = 0; i < sources; ++i) unoccluded = unoccluded + glossy_source[i] * frame.light.z;

@@ -192,12 +192,12 @@ TEST(GlossyLobe, UnoccludedLightMatchesBruteForce) {
             glm::mat3_cast(glm::normalize(glm::dquat(g(rng), g(rng), g(rng), g(rng)))));
         for (double theta : {0.0, 45.0, 80.0}) {
           const glm::vec3 wo = lobe_view(glm::vec3(direction(theta, 30.0 * r)));
-          glm::vec3 got =
-              lobe_remainder(view, rot, colored, wo) + lobe_remainder(view, rot, white, wo);
+          glm::vec3 got = lobe_remainder(view, rot, colored, wo, glm::vec3(0.0f)) +
+                          lobe_remainder(view, rot, white, wo, glm::vec3(0.0f));
           for (int i = 0; i < int(packed[0].w); ++i) {
             for (const LobeShape* p : {&colored, &white})
               got += lobe_from_source(*p, rot, wo, packed[size_t(1 + 2 * i)],
-                                      glm::vec3(packed[size_t(2 + 2 * i)]));
+                                      glm::vec3(packed[size_t(2 + 2 * i)]), glm::vec3(0.0f));
           }
           const glm::dvec3 want =
               brute_force(e.chain, colored, rot, wo) + brute_force(e.chain, white, rot, wo);
@@ -215,4 +215,48 @@ TEST(GlossyLobe, UnoccludedLightMatchesBruteForce) {
 }
 
 }  // namespace
+// The footprint-widened GGX (specular antialiasing): normalised for any covariance, the
+// isotropic GGX without one, and wider along the footprint's axis. Slope space makes the integral
+// plain: dh = h.z^3 ds, so integral D h.z dh = integral D h.z^4 ds over the slope plane, here a
+// midpoint sum over |s| < 200 sqrt(largest eigenvalue), whose tail beyond is under 3e-5.
+TEST(GlossyLobe, FootprintWidenedDistributionIsNormalised) {
+  struct Case {
+    float a2;
+    glm::vec3 c;
+  };
+  for (const Case& k :
+       {Case{0.01f, glm::vec3(0.0f)}, Case{0.01f, glm::vec3(0.004f, 0.001f, 0.0005f)},
+        Case{1e-4f, glm::vec3(0.02f, -0.005f, 0.003f)},
+        Case{0.0081f, glm::vec3(0.0f, 0.0f, 0.05f)}}) {
+    const double big = double(k.a2) + std::max(k.c.x, k.c.z) + std::abs(k.c.y);
+    const double r = 200.0 * std::sqrt(big);
+    const int n = 4000;
+    const double ds = 2.0 * r / n;
+    double sum = 0.0;
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < n; ++i) {
+        const double sx = -r + (i + 0.5) * ds, sy = -r + (j + 0.5) * ds;
+        const glm::dvec3 hd = glm::normalize(glm::dvec3(sx, sy, 1.0));
+        const double hz2 = hd.z * hd.z;
+        sum += double(ggx_distribution(k.a2, k.c, glm::vec3(hd))) * hz2 * hz2 * ds * ds;
+      }
+    }
+    EXPECT_NEAR(sum, 1.0, 2e-3) << "a2 " << k.a2 << " c " << k.c.x << " " << k.c.y << " " << k.c.z;
+  }
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int t = 0; t < 100; ++t) {
+    const glm::vec3 h = glm::normalize(glm::vec3(u(rng), u(rng), 1.5f + u(rng)));
+    const float a2 = 0.001f + 0.2f * (u(rng) + 1.0f);
+    const float k = (h.x * h.x + h.y * h.y) + a2 * h.z * h.z;
+    const float iso = a2 / (3.14159265f * k * k);
+    EXPECT_NEAR(ggx_distribution(a2, glm::vec3(0.0f), h), iso, 1e-5f * iso);
+  }
+  // A footprint along x: at equal slope, the lobe reaches further along x than along y.
+  const glm::vec3 c(0.01f, 0.0f, 0.0f);
+  const glm::vec3 along = glm::normalize(glm::vec3(0.1f, 0.0f, 1.0f));
+  const glm::vec3 across = glm::normalize(glm::vec3(0.0f, 0.1f, 1.0f));
+  EXPECT_GT(ggx_distribution(0.001f, c, along), 4.0f * ggx_distribution(0.001f, c, across));
+}
+
 }  // namespace trillium::cpu

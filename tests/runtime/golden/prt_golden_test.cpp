@@ -235,7 +235,10 @@ TEST(GoldenGlossy, MetalBunnyIsWithinThreeDecibelsOfTheNoiseFloor) {
   std::printf(
       "[golden] bunny-metal-forest mesh, wavelet-lookup: %.2f dB, mean ratio %.4f %.4f %.4f\n",
       s.psnr, s.channel_ratio[0], s.channel_ratio[1], s.channel_ratio[2]);
+  // The target is the noise floor less 3 dB; the threshold sits a little under the measured
+  // 34.17 dB (32.78 dB before the footprint widening of docs/glossy.md).
   EXPECT_GE(s.psnr, mesh_floor - 3.0);
+  EXPECT_GE(s.psnr, 33.9);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(s.channel_ratio[c], 1.0, 0.02) << "channel " << c;
   fs::remove_all(dir);
 }
@@ -244,8 +247,8 @@ TEST(GoldenGlossy, MetalBunnyIsWithinThreeDecibelsOfTheNoiseFloor) {
 // `trillium reference` at 512 spp: the reference's own noise is seed 1 scored against seed 0
 // (measured 40.69 dB on the mesh), the lookup mode measured 39.31 dB, mean ratios 0.988 / 0.988 /
 // 0.987. Target:
-// within 3 dB of the reference's noise, every channel within 2 %. (Roughness 0.1 is not there:
-// 15.1 dB against 23.5, docs/glossy.md; it stays open in issue 16.)
+// within 3 dB of the reference's noise, every channel within 2 %. (Roughness 0.1 is not there
+// at SSAA 2: 20.18 dB against 23.51, 0.33 dB short, and 20.86 dB at SSAA 4, docs/glossy.md.)
 TEST(GoldenGlossy, RoughMetalVariantMatchesTheReference) {
   const fs::path golden = fs::path(TRILLIUM_SOURCE_DIR) / "tests" / "data" / "golden";
   const fs::path dir =
