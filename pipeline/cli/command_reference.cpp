@@ -25,15 +25,15 @@ namespace trillium::cli {
 namespace {
 
 struct ReferenceArgs {
-  std::string scene, output, size, tonemap = "pbr-neutral", sampler = "sobol",
-                                   map_sampling = "compensated";
+  std::string scene, output, size, noise_mask, tonemap = "pbr-neutral", sampler = "sobol",
+                                               map_sampling = "compensated";
   int spp = 64;
   double target_psnr = 0.0, time_limit = 0.0;
   int max_spp = 1 << 16;
   uint64_t seed = 0;
   int threads = 0;
   double exposure = 0.0;
-  bool json = false, quiet = false, progress = false;
+  bool json = false, quiet = false, progress = false, no_ground = false;
 };
 
 // "WxH" -> (W, H), both positive.
@@ -52,6 +52,29 @@ void parse_size(const std::string& s, int* w, int* h) {
   }
 }
 
+// --noise-mask: the pixels whose first channel is > 0.5, as the 1-channel mask estimate_noise
+// takes (empty without the flag).
+image::Image load_noise_mask(const ReferenceArgs& a, bool to_noise, int width, int height) {
+  if (a.noise_mask.empty()) return {};
+  if (!to_noise)
+    throw std::invalid_argument("--noise-mask " + a.noise_mask +
+                                ": only with --target-psnr or --time (a fixed-spp render "
+                                "estimates no noise)");
+  const image::Image m = image::read_image(a.noise_mask, false);
+  if (m.width != width || m.height != height)
+    throw std::invalid_argument(fmt::format("--noise-mask {}: {}x{}, the render is {}x{}",
+                                            a.noise_mask, m.width, m.height, width, height));
+  image::Image out(width, height, 1);
+  size_t kept = 0;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      out.at(x, y, 0) = m.at(x, y, 0) > 0.5f ? 1.0f : 0.0f;
+      kept += out.at(x, y, 0) > 0.5f;
+    }
+  if (kept == 0) throw std::invalid_argument("--noise-mask " + a.noise_mask + ": keeps no pixel");
+  return out;
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
@@ -65,7 +88,8 @@ void run(const ReferenceArgs& a) {
   std::filesystem::path png = out;
   png.replace_extension(".png");
 
-  const scene::Scene desc = scene::load_scene(a.scene);
+  scene::Scene desc = scene::load_scene(a.scene);
+  if (a.no_ground) desc.ground.reset();
   const pipeline::LoadedScene scene = pipeline::import_scene(desc);
   const reference::Lighting lighting =
       reference::Lighting::load(desc.environment, a.map_sampling == "compensated");
@@ -83,6 +107,8 @@ void run(const ReferenceArgs& a) {
       "reference", !a.quiet && (a.progress || reference::ProgressBar::stderr_is_terminal()));
   o.progress = [&bar](double f) { bar.update(f); };
   const bool to_noise = a.target_psnr > 0.0 || a.time_limit > 0.0;
+  const image::Image noise_mask = load_noise_mask(a, to_noise, o.width > 0 ? o.width : desc.width,
+                                                  o.height > 0 ? o.height : desc.height);
   reference::RenderStats stats;
   image::Image img;
   std::optional<reference::NoiseRender> noisy;
@@ -91,6 +117,7 @@ void run(const ReferenceArgs& a) {
     target.psnr_db = a.target_psnr;
     target.seconds = a.time_limit;
     target.max_spp = a.max_spp;
+    if (!a.noise_mask.empty()) target.mask = &noise_mask;
     noisy = reference::render_to_noise(scene, lighting, o, target);
     img = std::move(noisy->image);
     stats = noisy->stats;
@@ -209,11 +236,18 @@ void register_reference(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--size", a->size, "Image size WIDTHxHEIGHT (default: the scene's)");
+  cmd->add_option("--noise-mask", a->noise_mask,
+                  "With --target-psnr or --time: estimate the noise over this mask's pixels alone "
+                  "(an image of the render's size; first channel > 0.5), the pixels a comparison "
+                  "will score");
   cmd->add_option("--tonemap", a->tonemap, "Tone mapper of the PNG preview")
       ->check(CLI::IsMember({"pbr-neutral", "aces", "linear"}))
       ->capture_default_str();
   cmd->add_option("--exposure", a->exposure, "Exposure of the PNG preview, in stops")
       ->capture_default_str();
+  cmd->add_flag("--no-ground", a->no_ground,
+                "Leave the scene's ground plane out: A then says which pixels see the meshes "
+                "(trillium sweep --score-on meshes masks with it)");
   cmd->add_flag("--json", a->json, "Print a JSON report (time, samples/s, spp, size) on stdout");
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing but errors (and --json)");
   cmd->add_flag("--progress", a->progress,

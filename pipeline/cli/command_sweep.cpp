@@ -15,7 +15,7 @@ namespace trillium::cli {
 namespace {
 
 struct SweepArgs {
-  std::string scene, output, grid, size;
+  std::string scene, output, grid, size, score_on = "covered";
   bool quick = false, json = false, quiet = false;
   int reference_spp = 0, reference_max_spp = 0, gl_frames = 5, cpu_frames = 3, threads = 0;
   double reference_margin = 6.0;
@@ -35,6 +35,7 @@ void run(const SweepArgs& a) {
   o.gl_frames = a.gl_frames;
   o.cpu_frames = a.cpu_frames;
   o.threads = a.threads;
+  o.score_meshes = a.score_on == "meshes";
   if (!a.size.empty()) {
     const size_t x = a.size.find_first_of("xX");
     try {
@@ -110,6 +111,12 @@ Full sweep of the default sample (about 25 minutes on 2 busy cores with llvmpipe
       ->capture_default_str();
   cmd->add_option("--threads", a->threads, "Threads for bake, light, reference, SH (0: all)")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--score-on", a->score_on,
+                  "Which pixels the errors are over: covered (every pixel that sees geometry) or "
+                  "meshes (the meshes' interior alone: the ground left out, 2 px from the edges; "
+                  "what a material's settings change)")
+      ->check(CLI::IsMember({"covered", "meshes"}))
       ->capture_default_str();
   cmd->add_flag("--json", a->json, "Print results.json on stdout");
   cmd->add_flag("-q,--quiet", a->quiet, "No progress lines");

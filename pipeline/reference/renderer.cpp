@@ -181,14 +181,18 @@ image::Image render(const pipeline::LoadedScene& scene, const Lighting& lighting
   return resolve(runner.width(), runner.height(), film);
 }
 
-NoiseEstimate estimate_noise(const image::Image& a, const image::Image& b) {
+NoiseEstimate estimate_noise(const image::Image& a, const image::Image& b,
+                             const image::Image* mask) {
   if (a.width != b.width || a.height != b.height || a.channels != b.channels)
     throw std::invalid_argument("estimate_noise: the halves differ in size");
+  if (mask && (mask->width != a.width || mask->height != a.height || mask->channels != 1))
+    throw std::invalid_argument("estimate_noise: the mask is not a 1-channel image of its size");
   std::vector<float> values;
   double sd = 0.0;
   for (int y = 0; y < a.height; ++y)
     for (int x = 0; x < a.width; ++x) {
       if (a.channels == 4 && !(a.at(x, y, 3) > 0.0f && b.at(x, y, 3) > 0.0f)) continue;
+      if (mask && !(mask->at(x, y, 0) > 0.5f)) continue;
       for (int c = 0; c < 3; ++c) {
         const double va = a.at(x, y, std::min(c, a.channels - 1));
         const double vb = b.at(x, y, std::min(c, b.channels - 1));
@@ -247,7 +251,7 @@ NoiseRender render_to_noise(const pipeline::LoadedScene& scene, const Lighting& 
     runner.add(b, count, 0, [&](double f) { report(0.5 + 0.5 * f); });
     ++out.passes;
     out.noise = estimate_noise(resolve(runner.width(), runner.height(), a),
-                               resolve(runner.width(), runner.height(), b));
+                               resolve(runner.width(), runner.height(), b), target.mask);
     const double elapsed = seconds_between(t0, Clock::now());
     if (target.psnr_db > 0.0 && out.noise.psnr_db >= target.psnr_db) {
       out.reached = true;

@@ -63,7 +63,10 @@ struct NoiseEstimate {
   double rmse = 0.0, peak = 0.0, psnr_db = 0.0;
   size_t values = 0;  // RGB values compared
 };
-NoiseEstimate estimate_noise(const image::Image& a, const image::Image& b);
+// With `mask` (1 channel, the image's size), only the pixels whose mask value is > 0.5 count: the
+// noise of the pixels a comparison will score (trillium sweep --score-on meshes).
+NoiseEstimate estimate_noise(const image::Image& a, const image::Image& b,
+                             const image::Image* mask = nullptr);
 
 // When render_to_noise stops: whichever comes first.
 struct NoiseTarget {
@@ -71,6 +74,7 @@ struct NoiseTarget {
   double seconds = 0.0;   // > 0: before rendering time would pass it (no pass is started that
                           // is predicted to end after it)
   int max_spp = 1 << 16;  // never more samples per pixel than this (both halves together)
+  const image::Image* mask = nullptr;  // the pixels the noise is estimated over (estimate_noise)
 };
 
 struct NoiseRender {

@@ -10,6 +10,7 @@ trillium_library(trillium_pipeline_sweep
     plot.cpp
     convergence.cpp
     subprocess.cpp
+    mask.cpp
     runner.cpp
   PUBLIC trillium::pipeline_reference trillium::metrics trillium::image trillium::scene
          nlohmann_json::nlohmann_json glm::glm

@@ -9,11 +9,12 @@ namespace trillium::sweep {
 namespace {
 
 // The columns that, with the level left out, name a series: a setting's mode and budget first
-// (every label starts with them), then encoding, atlas, subdivision, views and lighting strategy.
+// (every label starts with them), then encoding, atlas, subdivision, views, lighting strategy and
+// supersampling.
 const std::vector<const char*>& series_columns() {
-  static const std::vector<const char*> c = {"mode",         "budget",        "encoding",
-                                             "atlas_res",    "subdiv",        "views",
-                                             "table_lookup", "rotation_grid", "lookup_size"};
+  static const std::vector<const char*> c = {
+      "mode",  "budget",       "encoding",      "atlas_res",   "subdiv",
+      "views", "table_lookup", "rotation_grid", "lookup_size", "ssaa"};
   return c;
 }
 

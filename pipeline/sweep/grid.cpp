@@ -97,6 +97,8 @@ void apply(const json& obj, const std::string& ptr, const Reader& r, Setting& s)
       s.render.mode = r.choice(v, p, {"paper", "wavelet-lookup", "wavelet-table"});
     } else if (k == "table_lookup") {
       s.render.table_lookup = r.choice(v, p, {"nearest", "interpolate"});
+    } else if (k == "ssaa") {
+      s.render.ssaa = r.integer(v, p, 1, 8);
     } else if (k == "paper_level") {
       s.render.paper_level = r.integer(v, p, 1, 2);
     } else if (k == "grid") {
@@ -172,6 +174,7 @@ std::vector<std::string> RenderSettings::args() const {
   std::vector<std::string> a = {"--mode", mode};
   if (mode != "wavelet-lookup") a.insert(a.end(), {"--table-lookup", table_lookup});
   if (mode == "paper") a.insert(a.end(), {"--paper-level", std::to_string(paper_level)});
+  if (ssaa > 1) a.insert(a.end(), {"--ssaa", std::to_string(ssaa)});
   return a;
 }
 

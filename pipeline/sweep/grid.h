@@ -17,7 +17,8 @@
 // encoding (snorm16 snorm8 float16 float32), atlas_res (8..16384), subdiv (0..8; absent: the
 // scene's), views (2..32), rays_per_side (1..16), mode (paper wavelet-lookup wavelet-table),
 // table_lookup (nearest interpolate), paper_level (1..2, <= level), grid (hopf euler), grid_dims
-// (string, as trillium light --grid-dims), lookup_size (0 or a power of two), paper (bool: the
+// (string, as trillium light --grid-dims), lookup_size (0 or a power of two), ssaa (1..8: the
+// player's supersampling per side, for the image and both timings), paper (bool: the
 // paper's configuration, highlighted), default (bool: the frame time the equal-time Monte Carlo
 // baseline gets). Errors name the file and the JSON pointer of the offending value.
 #pragma once
@@ -60,6 +61,7 @@ struct RenderSettings {
   std::string mode = "wavelet-lookup";
   std::string table_lookup = "interpolate";
   int paper_level = 1;
+  int ssaa = 1;
   std::vector<std::string> args() const;
 };
 

@@ -16,6 +16,7 @@
 #include "pipeline/metrics/metrics.h"
 #include "pipeline/reference/lighting.h"
 #include "pipeline/sweep/convergence.h"
+#include "pipeline/sweep/mask.h"
 #include "pipeline/sweep/pareto.h"
 #include "pipeline/sweep/plot.h"
 #include "pipeline/sweep/sh.h"
@@ -70,6 +71,8 @@ class Sweep {
   scene::Scene desc_;
   int width_ = 0, height_ = 0, spp_ = 0;  // spp_: fixed (reference_spp) or the last render's
   image::Image reference_;
+  image::Image mask_;  // score_meshes: the pixels scored (mask.h); else empty
+  size_t mask_pixels_ = 0;
   double ref_samples_per_s_ = 0;
   double ref_noise_db_ = NAN;  // the truth's noise estimate (NaN: a fixed-spp truth)
   double ref_noise_rmse_ = NAN;
@@ -89,6 +92,14 @@ class Sweep {
     return folder.empty() ? o_.scene.filename().string() : (folder / o_.scene.filename()).string();
   }
   std::string threads_arg() const { return std::to_string(o_.threads); }
+  std::string scored_on() const {
+    return o_.score_meshes
+               ? fmt::format(
+                     "the meshes' interior ({} pixels: every sample on a mesh with the ground "
+                     "left out, 2 px from the edges; the truth's noise is estimated there too)",
+                     mask_pixels_)
+               : std::string("covered pixels (coverage > 0)");
+  }
 
   json run_tool(const std::string& who, std::vector<std::string> argv, const fs::path& log,
                 double* seconds = nullptr) const {
@@ -121,6 +132,7 @@ class Sweep {
     for (int y = 0; y < reference_.height; ++y)
       for (int x = 0; x < reference_.width; ++x) {
         if (reference_.channels == 4 && !(reference_.at(x, y, 3) > 0.0f)) continue;
+        if (o_.score_meshes && !(mask_.at(x, y, 0) > 0.5f)) continue;
         for (int c = 0; c < 3; ++c, ++n) {
           const double v = reference_.at(x, y, std::min(c, reference_.channels - 1));
           sum2 += v * v;
@@ -137,8 +149,17 @@ class Sweep {
               const fs::path& log, fs::path* glb, bool* hit);
   Row measure(const Setting& s, size_t index, size_t count);
   void baselines(const Grid& g, std::vector<Row>& rows, double default_frame_ms);
+  // The meshes' interior mask, from their coverage with the ground left out; written to
+  // mask_file() for the truth's noise estimate.
+  void mesh_mask();
+  fs::path mask_file() const { return dir_ / "cache" / "mesh-mask.exr"; }
   metrics::Report compare(const fs::path& image) const {
-    return metrics::compare(image::read_image(image), reference_);
+    metrics::Options o;
+    if (o_.score_meshes) {
+      o.mask = &mask_;
+      o.mask_channel = 0;
+    }
+    return metrics::compare(image::read_image(image), reference_, o);
   }
   static void put_metrics(Row& r, const metrics::Report& m) {
     r.set("relmse", m.relmse);
@@ -161,6 +182,8 @@ void Sweep::reference(double target_db) {
     key["noise"] = true;
   else
     key["spp"] = spp_;
+  // A truth made clean on the meshes is not one made clean over every pixel, nor the reverse.
+  if (o_.score_meshes && noise_driven()) key["noise_mask"] = fnv_hex(read_file(mask_file()));
   json report;
   bool reuse = false;
   if (fs::exists(exr) && fs::exists(key_file) && fs::exists(report_file)) {
@@ -196,11 +219,13 @@ void Sweep::reference(double target_db) {
                                      threads_arg(),
                                      "--json",
                                      "-q"};
-    if (noise_driven())
+    if (!noise_driven())
+      argv.insert(argv.end(), {"--spp", std::to_string(spp_)});
+    else
       argv.insert(argv.end(), {"--target-psnr", fmt::format("{:.3f}", target_db), "--max-spp",
                                std::to_string(max_spp_)});
-    else
-      argv.insert(argv.end(), {"--spp", std::to_string(spp_)});
+    if (noise_driven() && o_.score_meshes)
+      argv.insert(argv.end(), {"--noise-mask", mask_file().string()});
     report = run_tool("reference", argv, dir_ / "logs" / "reference.log");
     image::write_file_atomically(report_file, report.dump(2));
     image::write_file_atomically(key_file, key.dump(2));  // last: marks the reference complete
@@ -218,6 +243,23 @@ void Sweep::reference(double target_db) {
     ref_noise_rmse_ = report["noise_estimate"].value("rmse", NAN);
   }
   reference_ = image::read_image(exr);
+}
+
+void Sweep::mesh_mask() {
+  const fs::path exr = dir_ / "cache" / "mesh-coverage.exr";
+  // Coverage only needs the camera rays; 16 samples make a partly covered pixel read below 1.
+  run_tool("mesh mask",
+           {tool("trillium").string(), "reference", o_.scene.string(), "--no-ground", "--spp", "16",
+            "--size", size_arg(), "--threads", threads_arg(), "-o", exr.string(), "--json", "-q"},
+           dir_ / "logs" / "mesh-coverage.log");
+  mask_ = interior_mask(image::read_image(exr), 2);
+  mask_pixels_ = mask_pixels(mask_);
+  image::write_exr(mask_file(), mask_);
+  if (mask_pixels_ == 0)
+    throw std::invalid_argument(
+        fmt::format("{}: --score-on meshes: no pixel of the {}x{} image is inside a mesh",
+                    o_.scene.string(), width_, height_));
+  say(fmt::format("scoring the meshes' interior: {} pixels", mask_pixels_));
 }
 
 void Sweep::refine_reference(std::vector<Row>& rows) {
@@ -310,6 +352,7 @@ Row Sweep::measure(const Setting& s, size_t index, size_t count) {
   } else {
     r.set("lookup_size", double(s.light.lookup_size));
   }
+  r.set("ssaa", double(s.render.ssaa));
   r.set("paper", s.paper);
 
   fs::path obj, light;
@@ -518,6 +561,7 @@ SweepResult Sweep::run() {
   say(fmt::format("sweep {}: {} settings{}, {}x{}, output {}", o_.scene.string(),
                   grid.settings.size(), o_.quick ? " (quick)" : "", width_, height_,
                   dir_.string()));
+  if (o_.score_meshes) mesh_mask();
   reference(start_db);
   std::vector<Row> rows;
   double default_ms = NAN;
@@ -557,7 +601,7 @@ SweepResult Sweep::run() {
                     : ", not met within --reference-max-spp");
   const std::string notes = fmt::format(
       "Scene `{}`, {}x{} pixels; converged reference: `trillium reference`, {} spp, seed 0 "
-      "(`reference.exr`){}. Errors over covered pixels (coverage > 0), tone mapper pbr-neutral for "
+      "(`reference.exr`){}. Errors over {}, tone mapper pbr-neutral for "
       "the sRGB PSNR and SSIM; relMSE = sum (t - r)^2 / sum r^2. GL frame times: median GPU time "
       "of `trillium-player --headless` ({} frames, first left out) on `{}`; CPU: `trillium-player "
       "--headless --cpu` ({} frames). Baselines are timed on the CPU: SH PRT and IBL as the "
@@ -566,8 +610,8 @@ SweepResult Sweep::run() {
       "only. Sizes: object archive (per part in results.csv) + light archive; SH: float32 transfer "
       "per covered pixel + float32 RGB light. Front t / s: Pareto front of relMSE against frame "
       "time / total size. Sweep wall time {:.0f} s.\n",
-      o_.scene.string(), width_, height_, spp_, truth, o_.gl_frames, gl_device_, o_.cpu_frames,
-      wall);
+      o_.scene.string(), width_, height_, spp_, truth, scored_on(), o_.gl_frames, gl_device_,
+      o_.cpu_frames, wall);
   SweepResult res;
   res.rows = rows;
   res.report = {
@@ -578,6 +622,8 @@ SweepResult Sweep::run() {
       {"reference_samples_per_second", ref_samples_per_s_},
       {"reference_noise_psnr_db", std::isnan(ref_noise_db_) ? json(nullptr) : json(ref_noise_db_)},
       {"reference_margin_db", o_.reference_margin_db},
+      {"scored_on", o_.score_meshes ? "meshes" : "covered"},
+      {"scored_pixels", o_.score_meshes ? json(mask_pixels_) : json(nullptr)},
       {"best_psnr_linear_db", std::isnan(best_psnr_db_) ? json(nullptr) : json(best_psnr_db_)},
       {"gl_device", gl_device_},
       {"gl_frames", o_.gl_frames},

@@ -10,6 +10,8 @@
 //   cache/light-<key>.glb/.json     the scene key and the flags); .json is the tool's report plus
 //                                   the measured wall time, written last, so a bake interrupted
 //                                   before it is redone
+//   cache/mesh-coverage.exr         with score_meshes: the meshes' coverage, and the mask made
+//   cache/mesh-mask.exr             of it (the truth's noise is estimated over it too)
 //   renders/<setting>.exr           the player's image of each setting, and each baseline's
 //   logs/<setting>.log              the tools' stderr
 //   results.csv/.md/.json, error-vs-frame-time.svg/.png, error-vs-size.svg/.png
@@ -46,7 +48,10 @@ struct SweepOptions {
   int gl_frames = 5;                // frames per GL timing (the first is left out of the median)
   int cpu_frames = 3;               // frames per CPU timing
   int threads = 0;                  // for bake, light, reference and the SH baseline (0: all)
-  std::filesystem::path tools_dir;  // empty: next to /proc/self/exe
+  // Score the meshes' interior alone (mask.h; `trillium reference --no-ground` gives the
+  // coverage) instead of every covered pixel.
+  bool score_meshes = false;
+  std::filesystem::path tools_dir;              // empty: next to /proc/self/exe
   std::function<void(const std::string&)> log;  // one progress line each call
 };
 

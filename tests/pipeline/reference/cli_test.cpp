@@ -149,6 +149,53 @@ TEST_F(ReferenceCli, TargetPsnrReportsTheNoiseEstimate) {
   EXPECT_EQ(c["spp"], 8);
 }
 
+// --no-ground leaves the floor out, so A is the sphere's coverage alone; --noise-mask estimates
+// the noise over the mask's pixels, which is what decides when a --target-psnr render stops.
+TEST_F(ReferenceCli, NoGroundAndNoiseMask) {
+  const ToolRun bare = run("reference " + path("scene.json") + " -o " + path("s.exr") +
+                           " --size 20x12 --spp 4 --no-ground -q");
+  ASSERT_EQ(bare.status, 0) << bare.out;
+  const image::Image s = image::read_image(path("s.exr"));
+  size_t sphere = 0, all = 0;
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      sphere += s.at(x, y, 3) >= 1.0f;
+      all += s.at(x, y, 3) > 0.0f;
+    }
+  EXPECT_GT(sphere, 10u);
+  EXPECT_LT(all, 20u * 12u);  // the floor covered every pixel; the sphere alone does not
+  // The sphere's pixels as a mask, and a mask that keeps no pixel.
+  image::Image mask(20, 12, 1), none(20, 12, 1);
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) mask.at(x, y, 0) = s.at(x, y, 3) >= 1.0f ? 1.0f : 0.0f;
+  image::write_exr(dir_ / "mask.exr", mask);
+  image::write_exr(dir_ / "none.exr", none);
+  const std::string noisy = " --size 20x12 --target-psnr 30 --json --noise-mask ";
+  const ToolRun masked =
+      run("reference " + path("scene.json") + " -o " + path("m.exr") + noisy + path("mask.exr"));
+  ASSERT_EQ(masked.status, 0) << masked.out;
+  const nlohmann::json j = nlohmann::json::parse(masked.out);
+  EXPECT_GE(j["noise_estimate"]["psnr_db"].get<double>(), 30.0);
+  EXPECT_EQ(j["noise_estimate"]["values"].get<size_t>(), 3u * sphere);
+  // Bad masks name the file: no pixel kept, the wrong size, or no noise target to use it for.
+  const auto run_with_errors = [](const std::string& args) {
+    return testing::run_command(kTool + " " + args, true);
+  };
+  const ToolRun empty = run_with_errors("reference " + path("scene.json") + " -o " + path("e.exr") +
+                                        noisy + path("none.exr"));
+  EXPECT_EQ(empty.status, 1);
+  EXPECT_NE(empty.out.find("none.exr: keeps no pixel"), std::string::npos) << empty.out;
+  const ToolRun sized =
+      run_with_errors("reference " + path("scene.json") + " -o " + path("e.exr") +
+                      " --size 16x12 --target-psnr 30 --noise-mask " + path("mask.exr"));
+  EXPECT_EQ(sized.status, 1);
+  EXPECT_NE(sized.out.find("20x12, the render is 16x12"), std::string::npos) << sized.out;
+  const ToolRun fixed = run_with_errors("reference " + path("scene.json") + " -o " + path("e.exr") +
+                                        " --size 20x12 --noise-mask " + path("mask.exr"));
+  EXPECT_EQ(fixed.status, 1);
+  EXPECT_FALSE(fs::exists(dir_ / "e.exr"));
+}
+
 TEST_F(ReferenceCli, ByteIdenticalForOneAndTwoThreads) {
   const std::string common = " --spp 8 --seed 11 -q";
   ASSERT_EQ(

@@ -75,6 +75,23 @@ TEST(EstimateNoise, HalvesOfKnownNoise) {
   EXPECT_NEAR(e.peak, 0.5 + 0.5 * 0.995 * 198.0 / 199.0, 0.005);
   EXPECT_NEAR(e.psnr_db, 20.0 * std::log10(e.peak / e.rmse), 1e-9);
   EXPECT_THROW(estimate_noise(a, image::Image(10, 10, 4)), std::invalid_argument);
+
+  // A mask keeps its pixels alone: here the left half (values 0.5 .. 0.75), where a's top half
+  // gets 3 sigma more noise. a - b then has variance 11 sigma^2 there and 2 sigma^2 below, so the
+  // average's RMSE over the mask is sqrt((11 + 2) / 2) sigma / 2.
+  image::Image m(200, 100, 1);
+  for (int y = 0; y < 100; ++y)
+    for (int x = 0; x < 100; ++x) {
+      m.at(x, y, 0) = 1.0f;
+      if (y < 50)
+        for (int c = 0; c < 3; ++c) a.at(x, y, c) += float(3.0 * noise(rng));
+    }
+  const NoiseEstimate h = estimate_noise(a, b, &m);
+  EXPECT_EQ(h.values, size_t(100 * 100 * 3));
+  const double want = std::sqrt((11.0 + 2.0) / 2.0) * 0.01 / 2.0;
+  EXPECT_NEAR(h.rmse, want, want * 0.03);
+  EXPECT_NEAR(h.peak, 0.5 + 0.25 * 0.995, 0.02);
+  EXPECT_THROW(estimate_noise(a, b, &a), std::invalid_argument);
 }
 
 // Renders of map_scene() under map_lighting() to a noise target.

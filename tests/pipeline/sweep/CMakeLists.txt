@@ -2,7 +2,7 @@
 # --cpu flag the sweep times, and the end-to-end `sweep_quick` (the --quick grid on a generated
 # sphere-box; about 2 minutes on 2 cores).
 trillium_test(pipeline_sweep_tests
-  SOURCES sh_test.cpp grid_test.cpp results_test.cpp
+  SOURCES sh_test.cpp grid_test.cpp results_test.cpp mask_test.cpp
   LINKS trillium::sweep trillium::image
   LABELS pipeline sweep)
 

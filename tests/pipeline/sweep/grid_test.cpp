@@ -29,7 +29,8 @@ TEST(Grid, ParsesSettingsOverDefaults) {
     "settings": [
       {"name": "p", "level": 1, "dense": 1, "mode": "paper", "paper": true, "grid": "euler"},
       {"coeffs": 16, "encoding": "snorm8", "default": true},
-      {"name": "t", "error": 0.1, "mode": "wavelet-table", "table_lookup": "nearest", "subdiv": 1}
+      {"name": "t", "error": 0.1, "mode": "wavelet-table", "table_lookup": "nearest", "subdiv": 1,
+       "ssaa": 2}
     ],
     "baselines": {"sh_orders": [3, 5], "ibl": false}
   })"),
@@ -52,6 +53,11 @@ TEST(Grid, ParsesSettingsOverDefaults) {
   EXPECT_NE(std::find(ba.begin(), ba.end(), "--coeffs"), ba.end());
   EXPECT_NE(std::find(ba.begin(), ba.end(), "snorm8"), ba.end());
   EXPECT_EQ(g.settings[2].light.level, 2);  // wavelet-table: a table at the bake's level
+  const std::vector<std::string> ra = g.settings[2].render.args(), r1 = g.settings[1].render.args();
+  const auto ssaa = std::find(ra.begin(), ra.end(), "--ssaa");
+  ASSERT_NE(ssaa, ra.end());
+  EXPECT_EQ(*(ssaa + 1), "2");
+  EXPECT_EQ(std::find(r1.begin(), r1.end(), "--ssaa"), r1.end());  // 1: the player's default
   ASSERT_TRUE(g.settings[2].bake.subdiv.has_value());
   EXPECT_EQ(g.baselines.sh_orders, (std::vector<int>{3, 5}));
   EXPECT_FALSE(g.baselines.ibl);
@@ -66,6 +72,9 @@ TEST(Grid, ErrorsNameThePointer) {
             std::string::npos);
   EXPECT_NE(error_of(json::parse(R"({"settings": [{"level": 9}]})"))
                 .find("/settings/0/level: 9 outside 0..7"),
+            std::string::npos);
+  EXPECT_NE(error_of(json::parse(R"({"settings": [{"ssaa": 9}]})"))
+                .find("/settings/0/ssaa: 9 outside 1..8"),
             std::string::npos);
   EXPECT_NE(error_of(json::parse(R"({"settings": [{"coeffs": 4, "error": 0.1}]})"))
                 .find("/settings/0: at most one"),

@@ -147,6 +147,20 @@ TEST(SweepQuick, EndToEnd) {
   EXPECT_NE(again.out.find("s (cached), "), std::string::npos) << "bake: " << again.out;
   EXPECT_NE(again.out.find("KiB (cached)"), std::string::npos) << "light: " << again.out;
   EXPECT_EQ(parse_csv(slurp(out / "results.csv")).size(), 2u);
+
+  // The same setting scored on the meshes' interior alone: fewer pixels than the covered ones
+  // (the ground is most of the image), a mask from `trillium reference --no-ground`, a row.
+  const Result meshes =
+      run(kTrillium + " sweep " + (work() / "scene" / "scene.json").string() + " --grid " +
+          grid.string() + " --size 96x96 --score-on meshes -o " + out.string() + " --json -q");
+  ASSERT_EQ(meshes.status, 0) << meshes.out;
+  const nlohmann::json report = nlohmann::json::parse(meshes.out.substr(meshes.out.find('{')));
+  EXPECT_EQ(report.at("scored_on"), "meshes");
+  const size_t kept = report.at("scored_pixels").get<size_t>();
+  EXPECT_GT(kept, 100u);
+  EXPECT_LT(kept, 96u * 96u / 2u);
+  EXPECT_TRUE(fs::exists(out / "cache" / "mesh-coverage.exr"));
+  EXPECT_NE(slurp(out / "results.md").find("the meshes' interior"), std::string::npos);
 }
 
 TEST(SweepQuick, BadInput) {
