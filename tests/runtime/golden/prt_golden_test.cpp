@@ -243,54 +243,78 @@ TEST(GoldenGlossy, MetalBunnyIsWithinThreeDecibelsOfTheNoiseFloor) {
   fs::remove_all(dir);
 }
 
-// The metal bunny at roughness 0.6 (the golden's scene with only the roughness changed) against
-// `trillium reference` at 512 spp: the reference's own noise is seed 1 scored against seed 0
-// (measured 40.69 dB on the mesh), the lookup mode measured 39.31 dB, mean ratios 0.988 / 0.988 /
-// 0.987. Target:
-// within 3 dB of the reference's noise, every channel within 2 %. (Roughness 0.1 is not there
-// at SSAA 2: 20.18 dB against 23.51, 0.33 dB short, and 20.86 dB at SSAA 4, docs/glossy.md.)
-TEST(GoldenGlossy, RoughMetalVariantMatchesTheReference) {
+// The golden's scene with only the roughness changed, rendered in lookup mode at `ssaa` and
+// scored on the mesh against `trillium reference` at 512 spp (seed 0); the reference's own noise
+// is seed 1 scored against seed 0.
+struct VariantScores {
+  Score noise, render;
+};
+VariantScores score_metal_variant(double roughness, int ssaa) {
   const fs::path golden = fs::path(TRILLIUM_SOURCE_DIR) / "tests" / "data" / "golden";
-  const fs::path dir =
-      fs::temp_directory_path() / fmt::format("trillium-golden-glossy-r06-{}", ::getpid());
+  const fs::path dir = fs::temp_directory_path() /
+                       fmt::format("trillium-golden-glossy-r{}-{}", roughness, ::getpid());
   fs::remove_all(dir);
   fs::create_directories(dir);
-  // The golden's scene with absolute paths and roughness 0.6.
   std::ifstream in(golden / "bunny-metal-forest" / "scene.json");
   nlohmann::json scene_json = nlohmann::json::parse(in);
   scene_json["meshes"][0]["file"] = (golden / "bunny-forest" / "mesh.ply").string();
   scene_json["environment"]["file"] = (golden / "bunny-forest" / "forest.exr").string();
-  scene_json["materials"]["m"]["roughness"] = 0.6;
+  scene_json["materials"]["m"]["roughness"] = roughness;
   const fs::path scene = dir / "scene.json";
   std::ofstream(scene) << scene_json.dump(1);
   const fs::path object = dir / "object.glb", light = dir / "light.glb", out = dir / "lookup.exr";
-  ASSERT_NO_FATAL_FAILURE(run_ok(fmt::format("{} bake {} --preset all-frequency -o {} -q",
-                                             tool("trillium"), scene.string(), object.string())));
-  ASSERT_NO_FATAL_FAILURE(
-      run_ok(fmt::format("{} light {} -o {} -q --strategy lookup", tool("trillium"),
-                         (golden / "bunny-forest" / "forest.exr").string(), light.string())));
-  ASSERT_NO_FATAL_FAILURE(run_ok(fmt::format(
-      "{} {} --light {} --scene {} --headless --cpu --ssaa 2 --mode wavelet-lookup --out {} "
-      "--no-stream -q",
-      tool("trillium-player"), object.string(), light.string(), scene.string(), out.string())));
+  VariantScores v;
+  std::vector<std::string> commands = {
+      fmt::format("{} bake {} --preset all-frequency -o {} -q", tool("trillium"), scene.string(),
+                  object.string()),
+      fmt::format("{} light {} -o {} -q --strategy lookup", tool("trillium"),
+                  (golden / "bunny-forest" / "forest.exr").string(), light.string()),
+      fmt::format(
+          "{} {} --light {} --scene {} --headless --cpu --ssaa {} --mode wavelet-lookup --out {} "
+          "--no-stream -q",
+          tool("trillium-player"), object.string(), light.string(), scene.string(), ssaa,
+          out.string())};
   for (int seed : {0, 1}) {
-    ASSERT_NO_FATAL_FAILURE(
-        run_ok(fmt::format("{} reference {} -o {} --spp 512 --seed {} -q", tool("trillium"),
-                           scene.string(), (dir / fmt::format("ref{}.exr", seed)).string(), seed)));
+    commands.push_back(fmt::format("{} reference {} -o {} --spp 512 --seed {} -q", tool("trillium"),
+                                   scene.string(), (dir / fmt::format("ref{}.exr", seed)).string(),
+                                   seed));
+  }
+  for (const std::string& c : commands) {
+    run_ok(c);
+    if (::testing::Test::HasFatalFailure()) return v;
   }
   const image::Image masks = image::read_image(golden / "bunny-forest" / "masks.exr", false);
   const image::Image ref0 = image::read_image(dir / "ref0.exr", false);
   const double peak = peak_of(ref0, masks);
-  const Score noise =
-      score_against(ref0, masks, image::read_image(dir / "ref1.exr", false), peak, true);
-  const Score s = score_against(ref0, masks, image::read_image(out, false), peak, true);
+  v.noise = score_against(ref0, masks, image::read_image(dir / "ref1.exr", false), peak, true);
+  v.render = score_against(ref0, masks, image::read_image(out, false), peak, true);
   std::printf(
-      "[golden] roughness 0.6 mesh: reference noise %.2f dB; wavelet-lookup %.2f dB, mean "
-      "ratio %.4f %.4f %.4f\n",
-      noise.psnr, s.psnr, s.channel_ratio[0], s.channel_ratio[1], s.channel_ratio[2]);
-  EXPECT_GE(s.psnr, noise.psnr - 3.0);
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(s.channel_ratio[c], 1.0, 0.02) << "channel " << c;
+      "[golden] roughness %.1f mesh, SSAA %d: reference noise %.2f dB; wavelet-lookup %.2f dB, "
+      "mean ratio %.4f %.4f %.4f\n",
+      roughness, ssaa, v.noise.psnr, v.render.psnr, v.render.channel_ratio[0],
+      v.render.channel_ratio[1], v.render.channel_ratio[2]);
   fs::remove_all(dir);
+  return v;
+}
+
+// Roughness 0.6: measured 39.30 dB against the reference's 40.69 dB of noise, mean ratios
+// 0.988 / 0.987 / 0.987. Target: within 3 dB of the reference's noise, every channel within 2 %.
+TEST(GoldenGlossy, RoughMetalVariantMatchesTheReference) {
+  const VariantScores v = score_metal_variant(0.6, 2);
+  ASSERT_FALSE(HasFatalFailure());
+  EXPECT_GE(v.render.psnr, v.noise.psnr - 3.0);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(v.render.channel_ratio[c], 1.0, 0.02) << "channel " << c;
+}
+
+// Roughness 0.1, the same target, at SSAA 4: a lobe about 1 degree wide, narrower than the normal's
+// turn across a sample, so its highlights need the footprint widening (docs/glossy.md) and more
+// than 2 x 2 samples. Measured 20.48 dB against 23.14 dB of noise, mean ratios 0.996 / 0.994 /
+// 0.994. At SSAA 2 it is 0.33 dB short of the target (issue 16, docs/glossy.md).
+TEST(GoldenGlossy, SharpMetalVariantMatchesTheReferenceAtSsaa4) {
+  const VariantScores v = score_metal_variant(0.1, 4);
+  ASSERT_FALSE(HasFatalFailure());
+  EXPECT_GE(v.render.psnr, v.noise.psnr - 3.0);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(v.render.channel_ratio[c], 1.0, 0.02) << "channel " << c;
 }
 
 INSTANTIATE_TEST_SUITE_P(Golden, GoldenPrt,
