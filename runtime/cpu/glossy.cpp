@@ -130,7 +130,12 @@ float lobe_value(const LobeShape& p, const vec3& wo, const vec3& wi, float sprea
   const float a2 = p.alpha * p.alpha;
   float f = p.lambert * TRILLIUM_INV_PI + p.diffuse * (0.96f - 0.96f * fs) * TRILLIUM_INV_PI;
   if (p.c0 != 0.0f || p.c1 != 0.0f) {
-    f += ggx_distribution(a2 + spread, footprint, h) * ggx_vis(a2, wo, wi) * (p.c0 + p.c1 * fs);
+    // Masking widens with the footprint's mean slope variance: with alpha's alone, a footprint
+    // far wider than the lobe (a chrome sphere a few pixels across) gains energy at grazing
+    // directions, where unmasked microfacets reflect 1 / cos.
+    const float masking = a2 + 0.5f * (footprint.x + footprint.z);
+    f +=
+        ggx_distribution(a2 + spread, footprint, h) * ggx_vis(masking, wo, wi) * (p.c0 + p.c1 * fs);
   }
   return f * wi.z;
 }

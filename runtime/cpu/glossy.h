@@ -46,7 +46,8 @@ glm::vec3 lobe_view(const glm::vec3& view);
 // the GGX distribution, alpha^2 -> alpha^2 + spread, to what a light of that extent sees, and
 // `footprint` (slope covariance xx, xy, yy; shading_kernel.h footprint_covariance) to what the
 // sample's footprint sees: D's slope covariance alpha^2 I becomes (alpha^2 + spread) I + it.
-// Masking keeps alpha, so widening moves the lobe's energy without losing any.
+// Masking widens by the footprint's mean slope variance, (xx + yy) / 2, and keeps alpha for the
+// spread: a wide footprint otherwise gains energy at grazing directions.
 float lobe_value(const LobeShape& p, const glm::vec3& wo, const glm::vec3& wi, float spread = 0.0f,
                  const glm::vec3& footprint = glm::vec3(0.0f));
 

@@ -115,7 +115,8 @@ float trillium_lobe_value(TrilliumLobeShape p, vec3 wo, vec3 wi, float spread, v
   float a2 = p.alpha * p.alpha;
   float f = p.lambert * TRILLIUM_INV_PI + p.diffuse * (0.96 - 0.96 * fs) * TRILLIUM_INV_PI;
   if (p.c0 != 0.0 || p.c1 != 0.0) {
-    f += trillium_ggx_distribution(a2 + spread, footprint, h) * trillium_ggx_vis(a2, wo, wi) *
+    float masking = a2 + 0.5 * (footprint.x + footprint.z);
+    f += trillium_ggx_distribution(a2 + spread, footprint, h) * trillium_ggx_vis(masking, wo, wi) *
          (p.c0 + p.c1 * fs);
   }
   return f * wi.z;

@@ -297,7 +297,7 @@ VariantScores score_metal_variant(double roughness, int ssaa) {
   return v;
 }
 
-// Roughness 0.6: measured 39.30 dB against the reference's 40.69 dB of noise, mean ratios
+// Roughness 0.6: measured 39.25 dB against the reference's 40.69 dB of noise, mean ratios
 // 0.988 / 0.987 / 0.987. Target: within 3 dB of the reference's noise, every channel within 2 %.
 TEST(GoldenGlossy, RoughMetalVariantMatchesTheReference) {
   const VariantScores v = score_metal_variant(0.6, 2);
