@@ -768,11 +768,15 @@ glm::vec4 shade_sample(const KernelData& k, uint32_t id, uint32_t x, uint32_t y_
     return vec4(k.environment->level(0)[size_t(j) * size_t(size) + size_t(i)] * f.light.y, 0.0f);
   }
   SurfaceSample s = surface_sample(k, id - 1u, dir);
-  const vec3 dx = camera_ray(f, (float(x) + 1.5f) / n, (float(y_down) + 0.5f) / n);
-  const vec3 dy = camera_ray(f, (float(x) + 0.5f) / n, (float(y_down) + 1.5f) / n);
-  s.footprint = footprint_covariance(k, id - 1u, glm::mat3(s.t, s.b, s.n), dir, dx, dy);
   const TexelBlend tx = texel_blend(k, s);
   const RhoBlend rb = rho_blend(k, s);
+  // Only the wavelet modes' analytic glossy lobes read the footprint: two more rays and three
+  // plane solves a sample, so the paper mode and Lambert-only samples skip them.
+  if (f.mode.x != TRILLIUM_MODE_PAPER && rb.glossy > 0) {
+    const vec3 dx = camera_ray(f, (float(x) + 1.5f) / n, (float(y_down) + 0.5f) / n);
+    const vec3 dy = camera_ray(f, (float(x) + 0.5f) / n, (float(y_down) + 1.5f) / n);
+    s.footprint = footprint_covariance(k, id - 1u, glm::mat3(s.t, s.b, s.n), dir, dx, dy);
+  }
   const vec3 b =
       f.mode.x == TRILLIUM_MODE_PAPER ? shade_paper(k, s, tx, rb) : shade_wavelet(k, s, tx, rb);
   return vec4(b * f.light.x, 1.0f);
