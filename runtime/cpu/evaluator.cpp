@@ -76,7 +76,7 @@ image::Image CpuEvaluator::shade(const runtime::ShadingOptions& options,
                                  const runtime::ImageSpec& spec, const IdBuffer& ids,
                                  image::Image* samples_out) const {
   const gpu::RenderFrame frame = runtime::make_render_frame(scene_, options, spec);
-  if (ids.width != int(frame.target.y) || ids.height != int(frame.target.z)) {
+  if (ids.width != int(frame.target.width) || ids.height != int(frame.target.height)) {
     throw runtime::SceneError("CpuEvaluator::shade: the id buffer does not have the target's size");
   }
   const KernelData k = make_kernel_data(scene_, basis_, frame, options);
@@ -90,7 +90,8 @@ image::Image CpuEvaluator::shade(const runtime::ShadingOptions& options,
           }
         }
       });
-  image::Image out = frame.target.x == 1u ? samples : resolve_samples(samples, int(frame.target.x));
+  image::Image out =
+      frame.target.ssaa == 1u ? samples : resolve_samples(samples, int(frame.target.ssaa));
   if (samples_out) *samples_out = std::move(samples);
   return out;
 }

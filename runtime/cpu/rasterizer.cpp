@@ -39,8 +39,8 @@ IdBuffer rasterize(std::span<const gpu::RenderVertex> vertices,
                    std::span<const glm::uvec4> triangles, const gpu::RenderFrame& f,
                    float near_plane) {
   IdBuffer out;
-  out.width = int(f.target.y);
-  out.height = int(f.target.z);
+  out.width = int(f.target.width);
+  out.height = int(f.target.height);
   const size_t n = size_t(out.width) * size_t(out.height);
   out.ids.assign(n, 0u);
   out.depth.assign(n, 0.0f);

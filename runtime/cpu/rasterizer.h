@@ -31,7 +31,7 @@ struct IdBuffer {
   uint32_t at(int x, int y_down) const { return ids[size_t(y_down) * size_t(width) + size_t(x)]; }
 };
 
-// target: frame.target.y x frame.target.z samples (N W x N H).
+// target: frame.target.width x frame.target.height samples (N W x N H).
 IdBuffer rasterize(std::span<const gpu::RenderVertex> vertices,
                    std::span<const glm::uvec4> triangles, const gpu::RenderFrame& frame,
                    float near_plane);

@@ -23,6 +23,7 @@ using glm::vec4;
 
 constexpr uint32_t kNone = TRILLIUM_RENDER_NONE;
 constexpr uint32_t kEnd = TRILLIUM_END_OF_LIST;
+constexpr uint32_t kUv0AndTangents = TRILLIUM_PRIMITIVE_HAS_UV0 | TRILLIUM_PRIMITIVE_HAS_TANGENTS;
 
 float bits_float(uint32_t w) {
   return std::bit_cast<float>(w);
@@ -53,17 +54,17 @@ int wrap(int i, int n) {
 }
 
 // Bilinear RGB8 with repeat wrapping (glTF's default sampler), texel centres at (i + 0.5) / n.
-vec3 normal_texel(const KernelData& k, const uvec4& rec, vec2 uv) {
-  const int w = int(rec.x), h = int(rec.y);
+vec3 normal_texel(const KernelData& k, const gpu::NormalMapRecord& rec, vec2 uv) {
+  const int w = int(rec.width), h = int(rec.height);
   const float x = uv.x * float(w) - 0.5f, y = uv.y * float(h) - 0.5f;
   const float fx0 = std::floor(x), fy0 = std::floor(y);
   const float fx = x - fx0, fy = y - fy0;
   const int i0 = wrap(int(fx0), w), i1 = wrap(int(fx0) + 1, w);
   const int j0 = wrap(int(fy0), h), j1 = wrap(int(fy0) + 1, h);
-  const vec3 t00 = rgb8(k.words[rec.z + uint32_t(j0 * w + i0)]);
-  const vec3 t10 = rgb8(k.words[rec.z + uint32_t(j0 * w + i1)]);
-  const vec3 t01 = rgb8(k.words[rec.z + uint32_t(j1 * w + i0)]);
-  const vec3 t11 = rgb8(k.words[rec.z + uint32_t(j1 * w + i1)]);
+  const vec3 t00 = rgb8(k.words[rec.texels + uint32_t(j0 * w + i0)]);
+  const vec3 t10 = rgb8(k.words[rec.texels + uint32_t(j0 * w + i1)]);
+  const vec3 t01 = rgb8(k.words[rec.texels + uint32_t(j1 * w + i0)]);
+  const vec3 t11 = rgb8(k.words[rec.texels + uint32_t(j1 * w + i1)]);
   const vec3 row0 = t00 * (1.0f - fx) + t10 * fx;
   const vec3 row1 = t01 * (1.0f - fx) + t11 * fx;
   return row0 * (1.0f - fy) + row1 * fy;
@@ -92,13 +93,16 @@ int atlas_texels(uint32_t w, uint32_t h, vec2 uv, bool bilinear, int* ti, int* t
 }
 
 vec3 weight_value(const KernelData& k, uint32_t texture, uint32_t lobe, vec2 uv) {
-  const uvec4 rec = k.records[k.frame->records_b.y + texture];
+  const gpu::WeightTextureRecord rec =
+      gpu::trillium_weight_texture_record(k.records[k.frame->records_b.weight_textures + texture]);
   int ti[4], tj[4];
   float tw[4];
-  const int n = atlas_texels(rec.x, rec.y, uv, k.frame->mode.z != 0u, ti, tj, tw);
+  const int n =
+      atlas_texels(rec.width, rec.height, uv, k.frame->mode.texel_bilinear != 0u, ti, tj, tw);
   vec3 sum(0.0f);
   for (int q = 0; q < n; ++q) {
-    const uint32_t at = rec.w + 2u * ((lobe * rec.y + uint32_t(tj[q])) * rec.x + uint32_t(ti[q]));
+    const uint32_t at =
+        rec.texels + 2u * ((lobe * rec.height + uint32_t(tj[q])) * rec.width + uint32_t(ti[q]));
     const vec2 rg = glm::unpackHalf2x16(k.words[at]);
     const vec2 ba = glm::unpackHalf2x16(k.words[at + 1u]);
     sum = sum + vec3(rg.x, rg.y, ba.x) * tw[q];
@@ -125,14 +129,15 @@ float albedo_position(const vec3& view) {
 // E(theta_view) / sum_j beta_j E_j for a lobe record with albedo samples, else 1
 // (format/conventions/view_grid.h energy correction; render_surface.glsl, same order of sums).
 // `position` is albedo_position(view).
-float energy_correction(const KernelData& k, const uvec4& lobe, const uint32_t slice[4],
+float energy_correction(const KernelData& k, const gpu::LobeRecord& lobe, const uint32_t slice[4],
                         const float beta[4], float position) {
-  const uint32_t m = lobe.w;
+  const uint32_t m = lobe.albedo_samples;
   if (m < 2u) return 1.0f;
   float blended = 0.0f;
-  for (int j = 0; j < 4; ++j) blended = blended + beta[j] * bits_float(k.words[lobe.z + slice[j]]);
+  for (int j = 0; j < 4; ++j)
+    blended = blended + beta[j] * bits_float(k.words[lobe.energy_base + slice[j]]);
   if (!(blended > 0.0f)) return 1.0f;
-  const uint32_t at = lobe.z + lobe.y * lobe.y;
+  const uint32_t at = lobe.energy_base + lobe.view_resolution * lobe.view_resolution;
   const float t = position * float(m - 1u);
   const uint32_t i = std::min(static_cast<uint32_t>(t), m - 2u);
   const float f = std::clamp(t - float(i), 0.0f, 1.0f);
@@ -150,11 +155,11 @@ struct TableBlend {
 
 TableBlend table_blend(const KernelData& k, const glm::mat3& r) {
   const runtime::RotationBlend rb =
-      runtime::rotation_lookup(*k.rotations, r, k.frame->mode.y != 0u);
+      runtime::rotation_lookup(*k.rotations, r, k.frame->mode.table_interpolate != 0u);
   TableBlend t;
   for (int i = 0; i < rb.count; ++i) {
     if (rb.weight[i] == 0.0f) continue;
-    t.base[t.count] = k.frame->table_layout.z + rb.sample[i] * k.frame->table_layout.y;
+    t.base[t.count] = k.frame->table_layout.base + rb.sample[i] * k.frame->table_layout.stride;
     t.weight[t.count++] = rb.weight[i];
   }
   return t;
@@ -379,10 +384,11 @@ SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const vec3&
   const uvec4 t = k.triangles[triangle];
   const vec3 w = hit_barycentrics(k, triangle, vec3(f.camera_position), dir);
   const gpu::RenderVertex &a = k.vertices[t.x], &b = k.vertices[t.y], &c = k.vertices[t.z];
-  const uvec4 prim = k.records[f.records_a.x + t.w];
+  const gpu::PrimitiveRecord prim =
+      gpu::trillium_primitive_record(k.records[f.records_a.primitives + t.w]);
   s.primitive = t.w;
-  s.material = prim.x;
-  s.atlas = prim.y;
+  s.material = prim.material;
+  s.atlas = prim.atlas;
   const vec3 n = interp(w, vec3(a.normal), vec3(b.normal), vec3(c.normal));
   const vec3 tf = interp(w, vec3(a.frame_tangent), vec3(b.frame_tangent), vec3(c.frame_tangent));
   const vec4 uv = interp(w, a.uv, b.uv, c.uv);
@@ -393,9 +399,11 @@ SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const vec3&
   vec3 T = len > 1e-6f ? tt / len : any_perpendicular(N);
   vec3 B = glm::cross(N, T);
   // Normal map: rotate the frame by the rotation taking N to the perturbed normal.
-  if (f.target.w != 0u && prim.w != kNone && (prim.z & 3u) == 3u) {
-    const uvec4 rec = k.records[f.records_b.z + prim.w];
-    const float scale = bits_float(rec.w);
+  if (f.target.normal_maps != 0u && prim.normal_map != kNone &&
+      (prim.flags & kUv0AndTangents) == kUv0AndTangents) {
+    const gpu::NormalMapRecord rec =
+        gpu::trillium_normal_map_record(k.records[f.records_b.normal_maps + prim.normal_map]);
+    const float scale = rec.scale;
     const vec3 c8 = normal_texel(k, rec, vec2(uv.z, uv.w));
     const vec3 nts((2.0f * c8.x - 1.0f) * scale, (2.0f * c8.y - 1.0f) * scale, 2.0f * c8.z - 1.0f);
     const vec4 tg = interp(w, a.tangent, b.tangent, c.tangent);
@@ -428,14 +436,16 @@ SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const vec3&
 }
 
 TexelBlend texel_blend(const KernelData& k, const SurfaceSample& s) {
-  const uvec4 rec = k.records[k.frame->records_b.x + s.atlas];
+  const gpu::AtlasRecord rec =
+      gpu::trillium_atlas_record(k.records[k.frame->records_b.atlases + s.atlas]);
   int ti[4], tj[4];
   float tw[4];
-  const int n = atlas_texels(rec.x, rec.y, s.atlas_uv, k.frame->mode.z != 0u, ti, tj, tw);
+  const int n = atlas_texels(rec.width, rec.height, s.atlas_uv, k.frame->mode.texel_bilinear != 0u,
+                             ti, tj, tw);
   TexelBlend t;
   for (int q = 0; q < n; ++q) {
     if (tw[q] == 0.0f) continue;
-    const uint32_t item = k.words[rec.z + uint32_t(tj[q]) * rec.x + uint32_t(ti[q])];
+    const uint32_t item = k.words[rec.item_map + uint32_t(tj[q]) * rec.width + uint32_t(ti[q])];
     bool merged = false;
     for (int p = 0; p < t.count; ++p) {
       if (t.item[p] == item) {
@@ -452,30 +462,33 @@ TexelBlend texel_blend(const KernelData& k, const SurfaceSample& s) {
 
 RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s) {
   const gpu::RenderFrame& f = *k.frame;
-  const uvec4 mat = k.records[f.records_a.y + s.material];
+  const gpu::MaterialRecord mat =
+      gpu::trillium_material_record(k.records[f.records_a.materials + s.material]);
   // The view's place on the view grids and on the albedo samples: the same for every lobe.
   const vec2 uv = hemi_oct_coords(s.view);
   const float position = albedo_position(s.view);
   RhoBlend r;
-  for (uint32_t q = 0; q < mat.y; ++q) {
-    const uvec4 ml = k.records[f.records_a.z + mat.x + q];
-    const vec3 w = mat.z == kNone ? vec3(bits_float(ml.y), bits_float(ml.z), bits_float(ml.w))
-                                  : weight_value(k, mat.z, q, s.atlas_uv);
+  for (uint32_t q = 0; q < mat.lobe_count; ++q) {
+    const gpu::MaterialLobeRecord ml = gpu::trillium_material_lobe_record(
+        k.records[f.records_a.material_lobes + mat.first_lobe + q]);
+    const vec3 w = mat.weight_texture == kNone ? ml.weight
+                                               : weight_value(k, mat.weight_texture, q, s.atlas_uv);
     if (w == vec3(0.0f)) continue;
-    const uvec4 lobe = k.records[f.records_a.w + ml.x];
-    if (lobe.z == TRILLIUM_LOBE_LAMBERT) {
+    const gpu::LobeRecord lobe = gpu::trillium_lobe_record(k.records[f.records_a.lobes + ml.lobe]);
+    if (lobe.energy_base == TRILLIUM_LOBE_LAMBERT) {
       r.lambert_weight = r.lambert_weight + w;
     } else {
-      r.analytic = r.analytic && f.words_a.w != 0u && k.records[f.words_a.z + 2u * ml.x].x != 0u;
-      r.glossy_lobe[r.glossy] = ml.x;
+      r.analytic = r.analytic && f.words_a.exact_lobes != 0u &&
+                   gpu::trillium_lobe_model_known(k.records[f.words_a.lobe_models + 2u * ml.lobe]);
+      r.glossy_lobe[r.glossy] = ml.lobe;
       r.glossy_weight[r.glossy++] = w;
     }
-    if (lobe.y == 1u) {
-      r.item[r.count] = lobe.x;
+    if (lobe.view_resolution == 1u) {
+      r.item[r.count] = lobe.first_rho_item;
       r.weight[r.count++] = w;
       continue;
     }
-    const uint32_t res = lobe.y;
+    const uint32_t res = lobe.view_resolution;
     const float x = uv.x * float(res - 1u), y = uv.y * float(res - 1u);
     const uint32_t i0 = std::min(static_cast<uint32_t>(x), res - 2u);
     const uint32_t j0 = std::min(static_cast<uint32_t>(y), res - 2u);
@@ -487,7 +500,7 @@ RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s) {
     const float c = energy_correction(k, lobe, slice, beta, position);
     for (int j = 0; j < 4; ++j) {
       if (beta[j] == 0.0f) continue;
-      r.item[r.count] = lobe.x + slice[j];
+      r.item[r.count] = lobe.first_rho_item + slice[j];
       r.weight[r.count++] = w * (beta[j] * c);
     }
   }
@@ -497,23 +510,24 @@ RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s) {
 vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend& tx,
                    const RhoBlend& rb) {
   const gpu::RenderFrame& f = *k.frame;
-  const bool table = f.mode.x == TRILLIUM_MODE_WAVELET_TABLE;
+  const bool table = f.mode.shading == TRILLIUM_MODE_WAVELET_TABLE;
   const gpu::SparseSetLayout& V = *k.visibility[s.atlas];
   const gpu::BasisTables& bt = *k.basis;
   VCursor vc[TRILLIUM_MAX_TEXELS];
   vec2 vs[TRILLIUM_MAX_TEXELS];
   for (int i = 0; i < tx.count; ++i) {
     vs[i] = set_scales(V, tx.item[i]);
-    v_cursor_init(V, tx.item[i], f.budget.x, f.budget.y, vc[i]);
+    v_cursor_init(V, tx.item[i], f.budget.band_limit, f.budget.node_cap, vc[i]);
   }
   RhoCursor rc[TRILLIUM_MAX_RHO_STREAMS];
   for (int j = 0; j < rb.count; ++j) {
-    const uvec4 rec = k.records[f.records_b.w + rb.item[j]];
-    rc[j].roots = rec.x;
-    rc[j].first = rec.y;
-    rc[j].pos = rec.y;
-    rc[j].end = rec.y + rec.z;
-    rc[j].coeffs = rec.w;
+    const gpu::RhoItemRecord rec =
+        gpu::trillium_rho_item_record(k.records[f.records_b.rho_items + rb.item[j]]);
+    rc[j].roots = rec.roots;
+    rc[j].first = rec.first_entry;
+    rc[j].pos = rec.first_entry;
+    rc[j].end = rec.first_entry + rec.entry_count;
+    rc[j].coeffs = rec.coefficients;
     rc[j].weight = rb.weight[j];
   }
   auto v_root = [&](uint32_t r) {
@@ -546,7 +560,7 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
     const vec3 wo = lobe_view(s.view);
     for (int i = 0; i < sources; ++i) glossy_source[i] = vec3(0.0f);
     for (int g = 0; g < rb.glossy; ++g) {
-      const LobeShape p = lobe_shape(k.records, f.words_a.z, rb.glossy_lobe[g]);
+      const LobeShape p = lobe_shape(k.records, f.words_a.lobe_models, rb.glossy_lobe[g]);
       const vec3 u = lobe_remainder(k.lookup_light, s.rotation, p, wo, s.footprint);
       unoccluded = unoccluded + rb.glossy_weight[g] * (u * f.light.z);
       for (int i = 0; i < sources; ++i) {
@@ -603,7 +617,7 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
     uint32_t id = kEnd;
     for (int i = 0; i < tx.count; ++i) id = std::min(id, v_head(vc[i]));
     for (int j = 0; j < rb.count; ++j) {
-      if (rc[j].pos < rc[j].end) id = std::min(id, k.words[f.words_a.x + rc[j].pos]);
+      if (rc[j].pos < rc[j].end) id = std::min(id, k.words[f.words_a.rho_nodes + rc[j].pos]);
     }
     if (id == kEnd) break;
     vec3 G(0.0f);
@@ -617,7 +631,7 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
     }
     vec3 H0(0.0f), H1(0.0f), H2(0.0f);
     for (int j = 0; j < rb.count; ++j) {
-      if (rc[j].pos >= rc[j].end || k.words[f.words_a.x + rc[j].pos] != id) continue;
+      if (rc[j].pos >= rc[j].end || k.words[f.words_a.rho_nodes + rc[j].pos] != id) continue;
       const uint32_t c = rc[j].coeffs + 3u * (rc[j].pos - rc[j].first);
       H0 = H0 + rc[j].weight * bits_float(k.words[c]);
       H1 = H1 + rc[j].weight * bits_float(k.words[c + 1u]);
@@ -650,7 +664,8 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
       for (int i = 0; i < tx.count; ++i) below = below || v_head(vc[i]) <= last;
       if (!below) {
         for (int j = 0; j < rb.count; ++j) {
-          while (rc[j].pos < rc[j].end && k.words[f.words_a.x + rc[j].pos] <= last) rc[j].pos += 1u;
+          while (rc[j].pos < rc[j].end && k.words[f.words_a.rho_nodes + rc[j].pos] <= last)
+            rc[j].pos += 1u;
         }
         continue;
       }
@@ -731,8 +746,8 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
 vec3 shade_paper(const KernelData& k, const SurfaceSample& s, const TexelBlend& tx,
                  const RhoBlend& rb) {
   const gpu::RenderFrame& f = *k.frame;
-  const uint32_t atlases = f.words_a.y;
-  const uint32_t leaves = 20u << (2u * f.budget.z);
+  const uint32_t atlases = f.words_a.atlas_count;
+  const uint32_t leaves = 20u << (2u * f.budget.paper_level);
   const uint32_t v_base = k.paper[s.atlas];
   const uint32_t rho_base = k.paper[atlases];
   const uint32_t inv_base = k.paper[atlases + 1u];
@@ -755,10 +770,10 @@ vec3 shade_paper(const KernelData& k, const SurfaceSample& s, const TexelBlend& 
 
 glm::vec4 shade_sample(const KernelData& k, uint32_t id, uint32_t x, uint32_t y_down) {
   const gpu::RenderFrame& f = *k.frame;
-  const float n = float(f.target.x);
+  const float n = float(f.target.ssaa);
   const vec3 dir = camera_ray(f, (float(x) + 0.5f) / n, (float(y_down) + 0.5f) / n);
   if (id == 0u) {
-    if (f.mode.w == 0u || !k.environment) return vec4(0.0f);
+    if (f.mode.background == 0u || !k.environment) return vec4(0.0f);
     const vec3 r0 = vec3(f.env_rotation0), r1 = vec3(f.env_rotation1), r2 = vec3(f.env_rotation2);
     const vec3 m = r0 * dir.x + r1 * dir.y + r2 * dir.z;
     const vec2 uv = conventions::octahedral_uv(m);
@@ -772,13 +787,13 @@ glm::vec4 shade_sample(const KernelData& k, uint32_t id, uint32_t x, uint32_t y_
   const RhoBlend rb = rho_blend(k, s);
   // Only the wavelet modes' analytic glossy lobes read the footprint: two more rays and three
   // plane solves a sample, so the paper mode and Lambert-only samples skip them.
-  if (f.mode.x != TRILLIUM_MODE_PAPER && rb.glossy > 0) {
+  if (f.mode.shading != TRILLIUM_MODE_PAPER && rb.glossy > 0) {
     const vec3 dx = camera_ray(f, (float(x) + 1.5f) / n, (float(y_down) + 0.5f) / n);
     const vec3 dy = camera_ray(f, (float(x) + 0.5f) / n, (float(y_down) + 1.5f) / n);
     s.footprint = footprint_covariance(k, id - 1u, glm::mat3(s.t, s.b, s.n), dir, dx, dy);
   }
-  const vec3 b =
-      f.mode.x == TRILLIUM_MODE_PAPER ? shade_paper(k, s, tx, rb) : shade_wavelet(k, s, tx, rb);
+  const vec3 b = f.mode.shading == TRILLIUM_MODE_PAPER ? shade_paper(k, s, tx, rb)
+                                                       : shade_wavelet(k, s, tx, rb);
   return vec4(b * f.light.x, 1.0f);
 }
 

@@ -247,7 +247,7 @@ void Renderer::render(const runtime::ShadingOptions& o, const conventions::Camer
 }
 
 void Renderer::render_frame(const runtime::ShadingOptions& o, const gpu::RenderFrame& frame) {
-  const int n = int(frame.target.x), tw = int(frame.target.y), th = int(frame.target.z);
+  const int n = int(frame.target.ssaa), tw = int(frame.target.width), th = int(frame.target.height);
   const int width = tw / n, height = th / n;
   pump();
   frame_bands_ = resident_bands();
@@ -301,8 +301,8 @@ void Renderer::render_frame(const runtime::ShadingOptions& o, const gpu::RenderF
   ids_timer_.end();
 
   // 2. shade, one pass per visibility texture.
-  const int grid =
-      frame.table.x == TRILLIUM_GRID_EULER_ZYZ ? TRILLIUM_GRID_EULER_ZYZ : TRILLIUM_GRID_HOPF_ICOSA;
+  const int grid = frame.table.grid == TRILLIUM_GRID_EULER_ZYZ ? TRILLIUM_GRID_EULER_ZYZ
+                                                               : TRILLIUM_GRID_HOPF_ICOSA;
   shade_timer_.begin();
   if (options_.compute) {
     glBindImageTexture(TRILLIUM_RENDER_IMAGE_IDS, t.ids.id(), 0, GL_FALSE, 0, GL_READ_ONLY,

@@ -101,7 +101,9 @@ gpu::RenderFrame make_render_frame(const ResidentScene& scene, const ShadingOpti
   f.env_rotation2 =
       glm::vec4(glm::vec3(conventions::rotate_y({0, 0, 1}, o.env_rotation_deg)), 0.0f);
   const uint32_t n = static_cast<uint32_t>(ssaa);
-  f.target = glm::uvec4(n, n * uint32_t(cam.width), n * uint32_t(cam.height), 0u);
+  f.target.ssaa = n;
+  f.target.width = n * uint32_t(cam.width);
+  f.target.height = n * uint32_t(cam.height);
   const LightData& light = scene.lights[size_t(o.light)];
   // The stored prefiltered map is radiance / scale: the lookup mode's shading (linear in L) and
   // the background, which read it, multiply the scale back with the intensity.
@@ -113,26 +115,32 @@ gpu::RenderFrame make_render_frame(const ResidentScene& scene, const ShadingOpti
   f.light = glm::vec4(float(o.intensity * surface), float(o.intensity * map_factor),
                       float(irradiance), 0.0f);
   const bool env_background = o.background == Background::kEnvironment && light.has_prefiltered;
-  f.mode = glm::uvec4(uint32_t(o.mode), o.table_lookup == TableLookup::kInterpolate ? 1u : 0u,
-                      o.texel_filter == TexelFilter::kBilinear ? 1u : 0u, env_background ? 1u : 0u);
-  f.budget = glm::uvec4(uint32_t(std::min(o.band_limit, TRILLIUM_MAX_BANDS)), uint32_t(o.node_cap),
-                        uint32_t(o.paper_level), uint32_t(scene.level));
-  f.table = glm::uvec4(TRILLIUM_RENDER_NONE, 0u, 0u, 0u);
+  f.mode.shading = uint32_t(o.mode);
+  f.mode.table_interpolate = o.table_lookup == TableLookup::kInterpolate ? 1u : 0u;
+  f.mode.texel_bilinear = o.texel_filter == TexelFilter::kBilinear ? 1u : 0u;
+  f.mode.background = env_background ? 1u : 0u;
+  f.budget.band_limit = uint32_t(std::min(o.band_limit, TRILLIUM_MAX_BANDS));
+  f.budget.node_cap = uint32_t(o.node_cap);
+  f.budget.paper_level = uint32_t(o.paper_level);
+  f.budget.v_level = uint32_t(scene.level);
+  f.table.grid = TRILLIUM_RENDER_NONE;
   if (const PackedTable* t = mode_table(scene, o)) {
     const RotationTables& r = light.rotations;
-    f.table =
-        glm::uvec4(r.kind == conventions::RotationGrid::Kind::kEulerZyz ? TRILLIUM_GRID_EULER_ZYZ
-                                                                        : TRILLIUM_GRID_HOPF_ICOSA,
-                   r.dims[0], r.dims[1], r.dims[2]);
-    f.table_layout = glm::uvec4(r.samples, t->stride, 0u, 0u);
-    f.hopf = glm::uvec4(r.root_edges, r.inner, r.leaf_corners, r.vertex_frames);
+    f.table.grid = r.kind == conventions::RotationGrid::Kind::kEulerZyz ? TRILLIUM_GRID_EULER_ZYZ
+                                                                        : TRILLIUM_GRID_HOPF_ICOSA;
+    f.table.dim0 = r.dims[0];
+    f.table.dim1 = r.dims[1];
+    f.table.dim2 = r.dims[2];
+    f.table_layout.samples = r.samples;
+    f.table_layout.stride = t->stride;
+    f.hopf = {r.root_edges, r.inner, r.leaf_corners, r.vertex_frames};
   }
   f.records_a = scene.records_a;
   f.records_b = scene.records_b;
   f.words_a = scene.words_a;
-  // Normal maps can be switched off without repacking: flags in target.w.
-  f.target.w = o.normal_maps ? 1u : 0u;
-  f.words_a.w = o.exact_lobes ? 1u : 0u;
+  // Normal maps and exact lobes can be switched off without repacking.
+  f.target.normal_maps = o.normal_maps ? 1u : 0u;
+  f.words_a.exact_lobes = o.exact_lobes ? 1u : 0u;
   return f;
 }
 

@@ -586,8 +586,8 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
       if (pr.x == material) pr.w = index;
     }
   }
-  s.words_a = glm::uvec4(word_offset(words.size(), "packed words"),
-                         static_cast<uint32_t>(s.visibility.size()), 0u, 0u);
+  s.words_a.rho_nodes = word_offset(words.size(), "packed words");
+  s.words_a.atlas_count = static_cast<uint32_t>(s.visibility.size());
   std::vector<glm::uvec4> rho_records;
   {
     uint32_t entry = 0;
@@ -617,15 +617,15 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
     s.records.insert(s.records.end(), table.begin(), table.end());
     return at;
   };
-  s.records_a.x = append(prim_records);
-  s.records_a.y = append(material_records);
-  s.records_a.z = append(material_lobe_records);
-  s.records_a.w = append(lobe_records);
-  s.records_b.x = append(atlas_records);
-  s.records_b.y = append(weight_records);
-  s.records_b.z = append(normal_records);
-  s.records_b.w = append(rho_records);
-  s.words_a.z = append(lobe_model_table(object));
+  s.records_a.primitives = append(prim_records);
+  s.records_a.materials = append(material_records);
+  s.records_a.material_lobes = append(material_lobe_records);
+  s.records_a.lobes = append(lobe_records);
+  s.records_b.atlases = append(atlas_records);
+  s.records_b.weight_textures = append(weight_records);
+  s.records_b.normal_maps = append(normal_records);
+  s.records_b.rho_items = append(rho_records);
+  s.words_a.lobe_models = append(lobe_model_table(object));
   s.rho_functions = std::move(rho);
 
   // Lights.
@@ -841,15 +841,20 @@ MemoryReport ResidentScene::packed_parts() const {
   m.add_cpu("geometry", vertices.size() * sizeof(gpu::RenderVertex) + triangles.size() * 16);
   uint64_t item_maps = 0, weights = 0, normals = 0;
   for (const VisibilityData& v : visibility) item_maps += v.item_map.size() * 4;
-  for (uint32_t i = records_b.y; i < records_b.z; ++i)
-    weights += uint64_t(records[i].x) * records[i].y * records[i].z * 8;
-  for (uint32_t i = records_b.z; i < records_b.w; ++i)
-    normals += uint64_t(records[i].x) * records[i].y * 4;
+  for (uint32_t i = records_b.weight_textures; i < records_b.normal_maps; ++i) {
+    const gpu::WeightTextureRecord w = gpu::trillium_weight_texture_record(records[i]);
+    weights += uint64_t(w.width) * w.height * w.lobe_count * 8;
+  }
+  for (uint32_t i = records_b.normal_maps; i < records_b.rho_items; ++i) {
+    const gpu::NormalMapRecord n = gpu::trillium_normal_map_record(records[i]);
+    normals += uint64_t(n.width) * n.height * 4;
+  }
   m.add_cpu("visibility/item-map", item_maps);
   m.add_cpu("weights", weights);
   m.add_cpu("normal-maps", normals);
-  m.add_cpu("brdf/slices", (words.size() - words_a.x) * 4 + (records.size() - records_b.w) * 16);
-  m.add_cpu("records", uint64_t(records_b.w) * 16);
+  m.add_cpu("brdf/slices",
+            (words.size() - words_a.rho_nodes) * 4 + (records.size() - records_b.rho_items) * 16);
+  m.add_cpu("records", uint64_t(records_b.rho_items) * 16);
   return m;
 }
 

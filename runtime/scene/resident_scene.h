@@ -155,7 +155,9 @@ struct ResidentScene {
   // Packed tables (render_layout.h) and their offsets.
   std::vector<glm::uvec4> records;
   std::vector<uint32_t> words;
-  glm::uvec4 records_a{0}, records_b{0}, words_a{0};
+  gpu::RenderRecordsA records_a{};
+  gpu::RenderRecordsB records_b{};
+  gpu::RenderWordsA words_a{};
   std::vector<VisibilityData> visibility;
   std::vector<LobeData> lobes;
   std::vector<basis::SparseWaveletsF> rho_functions;  // by rho item (every lobe's slices)

@@ -15,7 +15,8 @@ struct TrilliumLobeShape {
 };
 
 TrilliumLobeShape trillium_lobe_shape(uint lobe) {
-  uvec4 a = records[frame.words_a.z + 2u * lobe], b = records[frame.words_a.z + 2u * lobe + 1u];
+  uvec4 a = records[frame.words_a.lobe_models + 2u * lobe];
+  uvec4 b = records[frame.words_a.lobe_models + 2u * lobe + 1u];
   TrilliumLobeShape p;
   p.known = a.x != 0u;
   p.alpha = uintBitsToFloat(a.y);

@@ -2,7 +2,9 @@
 // per-frame block and the packed scene arrays that runtime/scene builds on the CPU, that
 // runtime/render uploads unchanged and that the CPU evaluator (runtime/cpu) reads, so GL and CPU
 // shade from the same bytes. In C++ it lives in namespace trillium::gpu with glm types; GLSL
-// includes it as `#include "render_layout.h"`. vec4 / uvec4 members only (std140 = std430).
+// includes it as `#include "render_layout.h"`. vec4 members and structs of four uints only
+// (std140 = std430); the packed records are uvec4s that both languages decode with the same
+// functions (trillium_*_record below) into named fields.
 //
 // Buffers (bindings after gpu_layout.h's, which uses 0..4 for the basis tables and sparse sets):
 //
@@ -22,11 +24,11 @@
 //                    items first .. first + res^2 - 1 (slice j * res + i,
 //                    format/conventions/view_grid.h); at the energy word base res^2 slice
 //                    energies then m albedo samples, float bits (view_grid.h energy correction)
-//   lobe model k    2 records per lobe at RenderFrame.words_a.z + 2 k, the lobe's analytic form
-//                   (runtime/scene/lobe_models.h), which the occlusion form integrates exactly
-//                   against the unoccluded light:
-//                   (known (0/1), alpha, lambert, diffuse) and (c0, c1, cosine fraction, 0),
-//                   floats as bits: P(wi; wo) = cos(theta_i) [lambert / pi
+//   lobe model k    2 records per lobe at RenderFrame.words_a.lobe_models + 2 k, the lobe's
+//                   analytic form (runtime/scene/lobe_models.h), which the occlusion form
+//                   integrates exactly against the unoccluded light: (known (0/1), alpha, lambert,
+//                   diffuse) and (c0, c1, cosine fraction, 0), floats as bits: P(wi; wo) =
+//                   cos(theta_i) [lambert / pi
 //                   + diffuse (1 - F_d) / pi + D Vis (c0 + c1 F_s)], F_s = (1 - |wo.h|)^5,
 //                   F_d = 0.04 + 0.96 F_s, D Vis the height-correlated GGX term at alpha
 //   atlas t         (width, height, item-map word base, paper V word base)
@@ -35,7 +37,7 @@
 //   normal map      (width, height, word base, scale bits): 1 word RGBA8 per texel, row 0 = v 0
 //   rho item i      (root word base, first entry, entry count, coefficient word base): a BRDF
 //                   slice as one merged sparse function in float32 (node ids at RenderFrame
-//                   words_a.x + entry, 20 roots and 3 coefficients per entry as float bits)
+//                   words_a.rho_nodes + entry, 20 roots and 3 coefficients per entry as float bits)
 // TRILLIUM_RENDER_BINDING_WORDS      uint[]: item maps (per texel the covered item whose
 //                                    coefficients it uses, gutters dilated to their nearest
 //                                    covered texel), weight and normal-map texels, rho node ids
@@ -63,13 +65,16 @@
 #define TRILLIUM_RENDER_LAYOUT_H
 
 #ifdef __cplusplus
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 
+#include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
 namespace trillium::gpu {
 using uint = uint32_t;
+using vec3 = glm::vec3;
 using vec4 = glm::vec4;
 using uvec4 = glm::uvec4;
 #endif
@@ -120,12 +125,12 @@ using uvec4 = glm::uvec4;
 
 #define TRILLIUM_RENDER_NONE 0xffffffffu
 
-// Modes (RenderFrame.mode.x): values of runtime::ShadingMode.
+// Modes (RenderFrame.mode.shading): values of runtime::ShadingMode.
 #define TRILLIUM_MODE_PAPER 0
 #define TRILLIUM_MODE_WAVELET_LOOKUP 1
 #define TRILLIUM_MODE_WAVELET_TABLE 2
 
-// Rotation grids (RenderFrame.table.x).
+// Rotation grids (RenderFrame.table.grid).
 #define TRILLIUM_GRID_EULER_ZYZ 0
 #define TRILLIUM_GRID_HOPF_ICOSA 1
 
@@ -159,6 +164,53 @@ struct RenderVertex {  // 80 bytes
   vec4 tangent;        // glTF tangent (xyz, w = +-1; 0 when absent)
 };
 
+// RenderFrame's integer blocks: four named uints each, 16 bytes (std140 aligns a struct to 16,
+// C++ packs four uint32_t in 16), so the frame's offsets are those of a uvec4 in both languages.
+struct RenderTarget {
+  uint ssaa;           // N: N x N samples per output pixel
+  uint width, height;  // the sample target: N W x N H
+  uint normal_maps;    // 0/1: ShadingOptions::normal_maps (switched off without repacking)
+};
+struct RenderModes {
+  uint shading;            // TRILLIUM_MODE_*
+  uint table_interpolate;  // 0/1: rotation table lookup interpolates (else nearest)
+  uint texel_bilinear;     // 0/1: visibility texels bilinear (else nearest)
+  uint background;         // 0/1: the environment behind the object (else black)
+};
+struct RenderBudget {
+  uint band_limit;   // V bands read
+  uint node_cap;     // per-texel node cap (0: none)
+  uint paper_level;  // the paper mode's level p
+  uint v_level;      // the object's (V's) basis level
+};
+struct RenderTable {
+  uint grid;              // TRILLIUM_GRID_* or TRILLIUM_RENDER_NONE
+  uint dim0, dim1, dim2;  // the grid's dimensions (hopf-icosa: depth D, M, unused)
+};
+struct RenderTableLayout {
+  uint samples;  // rotation samples
+  uint stride;   // floats per table entry
+  uint base;     // the table's first float
+  uint unused;
+};
+// Light-record offsets of the hopf-icosa point location; rotations start at light record 0.
+struct RenderHopfTables {
+  uint root_edges, inner, leaf_corners, vertex_frames;
+};
+// Record offsets of the packed tables (see the records above).
+struct RenderRecordsA {
+  uint primitives, materials, material_lobes, lobes;
+};
+struct RenderRecordsB {
+  uint atlases, weight_textures, normal_maps, rho_items;
+};
+struct RenderWordsA {
+  uint rho_nodes;    // word offset of the rho node ids
+  uint atlas_count;  // visibility textures
+  uint lobe_models;  // record offset of the lobe-model records (2 per lobe)
+  uint exact_lobes;  // 0/1: ShadingOptions::exact_lobes
+};
+
 struct RenderFrame {
   vec4 camera_position;  // xyz
   vec4 camera_forward;   // xyz: f
@@ -173,24 +225,183 @@ struct RenderFrame {
   // PrefilteredEnvironment::scale); the irradiance factor takes the occlusion form's unoccluded
   // irradiance (from the prefiltered map) to the surface factor's units, 0 without a map.
   vec4 light;
-  uvec4 target;  // (ssaa N, sample width N W, sample height N H, 0)
-  uvec4 mode;    // (mode, table interpolate (0/1), texel bilinear (0/1), background env (0/1))
-  uvec4 budget;  // (V band limit, per-texel node cap (0: none), paper level, V level)
-  uvec4 table;   // (grid kind or NONE, dims[0], dims[1], dims[2])
-  uvec4 table_layout;  // (rotation samples, entry stride (floats), table base (floats), 0)
-  uvec4 hopf;          // light-record offsets: (root edge normals, inner normals, leaf corners,
-                       //  vertex frames); rotations start at light record 0
-  uvec4 records_a;     // record offsets: (primitives, materials, material lobes, lobes)
-  uvec4 records_b;     // record offsets: (atlases, weight textures, normal maps, rho items)
-  uvec4 words_a;       // (word offset of the rho node ids, atlas count, lobe-model
-                       //  records, exact lobes (0/1): ShadingOptions::exact_lobes)
+  RenderTarget target;
+  RenderModes mode;
+  RenderBudget budget;
+  RenderTable table;
+  RenderTableLayout table_layout;
+  RenderHopfTables hopf;
+  RenderRecordsA records_a;
+  RenderRecordsB records_b;
+  RenderWordsA words_a;
 };
+
+// The packed records (uvec4 each, see the top of this file), decoded to their fields by the same
+// functions in both languages. Float fields are stored as their bits.
+#ifdef __cplusplus
+#define TRILLIUM_LAYOUT_FUNCTION inline
+inline float uintBitsToFloat(uint w) {
+  return std::bit_cast<float>(w);
+}
+#else
+#define TRILLIUM_LAYOUT_FUNCTION
+#endif
+
+#define TRILLIUM_PRIMITIVE_HAS_UV0 1u
+#define TRILLIUM_PRIMITIVE_HAS_TANGENTS 2u
+
+struct PrimitiveRecord {
+  uint material, atlas;  // the material and the visibility texture
+  uint flags;            // TRILLIUM_PRIMITIVE_HAS_*
+  uint normal_map;       // or TRILLIUM_RENDER_NONE
+};
+struct MaterialRecord {
+  uint first_lobe;  // the first material-lobe record
+  uint lobe_count;
+  uint weight_texture;  // or TRILLIUM_RENDER_NONE (the material lobes' constant weights)
+};
+struct MaterialLobeRecord {
+  uint lobe;
+  vec3 weight;  // the constant weight (used without a weight texture)
+};
+struct LobeRecord {
+  uint first_rho_item;
+  uint view_resolution;  // 1: constant
+  uint energy_base;      // or TRILLIUM_LOBE_LAMBERT
+  uint albedo_samples;   // 0: blend uncorrected
+};
+struct AtlasRecord {
+  uint width, height;
+  uint item_map;  // word base
+  uint paper_v;   // word base of the paper mode's V
+};
+struct WeightTextureRecord {
+  uint width, height, lobe_count;
+  uint texels;  // word base
+};
+struct NormalMapRecord {
+  uint width, height;
+  uint texels;  // word base
+  float scale;
+};
+struct RhoItemRecord {
+  uint roots;        // word base of the 20 roots
+  uint first_entry;  // of the node ids at RenderFrame.words_a.rho_nodes
+  uint entry_count;
+  uint coefficients;  // word base, 3 per entry
+};
+
+TRILLIUM_LAYOUT_FUNCTION PrimitiveRecord trillium_primitive_record(uvec4 r) {
+  PrimitiveRecord p;
+  p.material = r.x;
+  p.atlas = r.y;
+  p.flags = r.z;
+  p.normal_map = r.w;
+  return p;
+}
+TRILLIUM_LAYOUT_FUNCTION MaterialRecord trillium_material_record(uvec4 r) {
+  MaterialRecord m;
+  m.first_lobe = r.x;
+  m.lobe_count = r.y;
+  m.weight_texture = r.z;
+  return m;
+}
+TRILLIUM_LAYOUT_FUNCTION MaterialLobeRecord trillium_material_lobe_record(uvec4 r) {
+  MaterialLobeRecord m;
+  m.lobe = r.x;
+  m.weight = vec3(uintBitsToFloat(r.y), uintBitsToFloat(r.z), uintBitsToFloat(r.w));
+  return m;
+}
+TRILLIUM_LAYOUT_FUNCTION LobeRecord trillium_lobe_record(uvec4 r) {
+  LobeRecord l;
+  l.first_rho_item = r.x;
+  l.view_resolution = r.y;
+  l.energy_base = r.z;
+  l.albedo_samples = r.w;
+  return l;
+}
+TRILLIUM_LAYOUT_FUNCTION AtlasRecord trillium_atlas_record(uvec4 r) {
+  AtlasRecord a;
+  a.width = r.x;
+  a.height = r.y;
+  a.item_map = r.z;
+  a.paper_v = r.w;
+  return a;
+}
+TRILLIUM_LAYOUT_FUNCTION WeightTextureRecord trillium_weight_texture_record(uvec4 r) {
+  WeightTextureRecord w;
+  w.width = r.x;
+  w.height = r.y;
+  w.lobe_count = r.z;
+  w.texels = r.w;
+  return w;
+}
+TRILLIUM_LAYOUT_FUNCTION NormalMapRecord trillium_normal_map_record(uvec4 r) {
+  NormalMapRecord n;
+  n.width = r.x;
+  n.height = r.y;
+  n.texels = r.z;
+  n.scale = uintBitsToFloat(r.w);
+  return n;
+}
+TRILLIUM_LAYOUT_FUNCTION RhoItemRecord trillium_rho_item_record(uvec4 r) {
+  RhoItemRecord h;
+  h.roots = r.x;
+  h.first_entry = r.y;
+  h.entry_count = r.z;
+  h.coefficients = r.w;
+  return h;
+}
+// Whether a lobe's first lobe-model record gives it an analytic form.
+TRILLIUM_LAYOUT_FUNCTION bool trillium_lobe_model_known(uvec4 first) {
+  return first.x != 0u;
+}
 
 #ifdef __cplusplus
 static_assert(sizeof(RenderVertex) == 80);
 static_assert(sizeof(RenderFrame) == 18 * 16);
+static_assert(offsetof(RenderFrame, light) == 8 * 16);
 static_assert(offsetof(RenderFrame, target) == 9 * 16);
+static_assert(offsetof(RenderFrame, mode) == 10 * 16);
+static_assert(offsetof(RenderFrame, budget) == 11 * 16);
+static_assert(offsetof(RenderFrame, table) == 12 * 16);
+static_assert(offsetof(RenderFrame, table_layout) == 13 * 16);
+static_assert(offsetof(RenderFrame, hopf) == 14 * 16);
+static_assert(offsetof(RenderFrame, records_a) == 15 * 16);
+static_assert(offsetof(RenderFrame, records_b) == 16 * 16);
 static_assert(offsetof(RenderFrame, words_a) == 17 * 16);
+static_assert(sizeof(RenderTarget) == 16 && sizeof(RenderModes) == 16 &&
+              sizeof(RenderBudget) == 16 && sizeof(RenderTable) == 16 &&
+              sizeof(RenderTableLayout) == 16 && sizeof(RenderHopfTables) == 16 &&
+              sizeof(RenderRecordsA) == 16 && sizeof(RenderRecordsB) == 16 &&
+              sizeof(RenderWordsA) == 16);
+
+// The records' encodings, for the CPU side that packs them (runtime/scene).
+inline uvec4 pack_record(const PrimitiveRecord& p) {
+  return {p.material, p.atlas, p.flags, p.normal_map};
+}
+inline uvec4 pack_record(const MaterialRecord& m) {
+  return {m.first_lobe, m.lobe_count, m.weight_texture, 0u};
+}
+inline uvec4 pack_record(const MaterialLobeRecord& m) {
+  return {m.lobe, std::bit_cast<uint>(m.weight.x), std::bit_cast<uint>(m.weight.y),
+          std::bit_cast<uint>(m.weight.z)};
+}
+inline uvec4 pack_record(const LobeRecord& l) {
+  return {l.first_rho_item, l.view_resolution, l.energy_base, l.albedo_samples};
+}
+inline uvec4 pack_record(const AtlasRecord& a) {
+  return {a.width, a.height, a.item_map, a.paper_v};
+}
+inline uvec4 pack_record(const WeightTextureRecord& w) {
+  return {w.width, w.height, w.lobe_count, w.texels};
+}
+inline uvec4 pack_record(const NormalMapRecord& n) {
+  return {n.width, n.height, n.texels, std::bit_cast<uint>(n.scale)};
+}
+inline uvec4 pack_record(const RhoItemRecord& h) {
+  return {h.roots, h.first_entry, h.entry_count, h.coefficients};
+}
 }  // namespace trillium::gpu
 #endif
 

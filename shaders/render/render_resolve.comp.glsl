@@ -13,7 +13,7 @@ void main() {
   uvec2 p = gl_GlobalInvocationID.xy;
   uint w = uint(frame.image.z), h = uint(frame.image.w);
   if (p.x >= w || p.y >= h) return;
-  uint n = frame.target.x;
+  uint n = frame.target.ssaa;
   vec4 sum = vec4(0.0);
   for (uint b = 0u; b < n; ++b) {
     for (uint a = 0u; a < n; ++a) sum = sum + imageLoad(u_shaded, ivec2(p * n + uvec2(a, b)));

@@ -32,7 +32,7 @@ void trillium_periodic_split(float a, uint n, out uint i0, out uint i1, out floa
 }
 
 void trillium_euler_interpolate(mat3 r, out TrilliumRotationBlend w) {
-  uvec3 dims = frame.table.yzw;
+  uvec3 dims = uvec3(frame.table.dim0, frame.table.dim1, frame.table.dim2);
   float cb = clamp(r[2][2], -1.0, 1.0);
   float sb = sqrt(r[2][0] * r[2][0] + r[2][1] * r[2][1]);
   float b = trillium_atan2(sb, cb);
@@ -73,8 +73,8 @@ void trillium_euler_interpolate(mat3 r, out TrilliumRotationBlend w) {
 float trillium_side(vec4 n, vec3 d) { return d.x * n.x + d.y * n.y + d.z * n.z; }
 
 uint trillium_hopf_locate(vec3 d) {
-  int depth = int(frame.table.y);
-  uint root_edges = frame.hopf.x, inner = frame.hopf.y;
+  int depth = int(frame.table.dim0);
+  uint root_edges = frame.hopf.root_edges, inner = frame.hopf.inner;
   int root = -1, best_root = 0;
   float best = -3.402823466e+38;
   for (int r = 0; r < 20; ++r) {
@@ -113,9 +113,9 @@ uint trillium_hopf_locate(vec3 d) {
 void trillium_hopf_interpolate(mat3 r, out TrilliumRotationBlend w) {
   vec3 axis = r[2];
   uint leaf = trillium_hopf_locate(axis);
-  uvec4 lc = floatBitsToUint(light_records[frame.hopf.z + leaf]);
+  uvec4 lc = floatBitsToUint(light_records[frame.hopf.leaf_corners + leaf]);
   uint corner[3] = uint[3](lc.x, lc.y, lc.z);
-  uint frames = frame.hopf.w;
+  uint frames = frame.hopf.vertex_frames;
   vec3 c[3];
   for (int k = 0; k < 3; ++k) c[k] = light_records[frames + 3u * corner[k] + 2u].xyz;
   vec3 e1 = c[1] - c[0], e2 = c[2] - c[0];
@@ -128,7 +128,7 @@ void trillium_hopf_interpolate(mat3 r, out TrilliumRotationBlend w) {
     bw[k] = max(0.0, bw[k]);
   }
   float sum = bw[0] + bw[1] + bw[2];
-  uint m = frame.table.z;
+  uint m = frame.table.dim1;
   w.count = 0;
   for (int k = 0; k < 3; ++k) {
     uint f0 = frames + 3u * corner[k];

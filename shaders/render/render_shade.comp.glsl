@@ -11,8 +11,8 @@ uniform uint u_atlas;
 
 void main() {
   uvec2 p = gl_GlobalInvocationID.xy;
-  if (p.x >= frame.target.y || p.y >= frame.target.z) return;
+  if (p.x >= frame.target.width || p.y >= frame.target.height) return;
   uint id = imageLoad(u_ids, ivec2(p)).x;
   if (trillium_sample_atlas(id) != u_atlas) return;
-  imageStore(u_shaded, ivec2(p), trillium_shade_sample(id, p.x, frame.target.z - 1u - p.y));
+  imageStore(u_shaded, ivec2(p), trillium_shade_sample(id, p.x, frame.target.height - 1u - p.y));
 }

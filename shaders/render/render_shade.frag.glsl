@@ -12,5 +12,5 @@ void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
   uint id = texelFetch(u_id_texture, p, 0).x;
   if (trillium_sample_atlas(id) != u_atlas) discard;
-  o_color = trillium_shade_sample(id, uint(p.x), frame.target.z - 1u - uint(p.y));
+  o_color = trillium_shade_sample(id, uint(p.x), frame.target.height - 1u - uint(p.y));
 }

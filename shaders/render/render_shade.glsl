@@ -6,10 +6,10 @@
 #include "render_triple.glsl"
 
 vec4 trillium_shade_sample(uint id, uint x, uint y_down) {
-  float n = float(frame.target.x);
+  float n = float(frame.target.ssaa);
   vec3 dir = trillium_camera_ray((float(x) + 0.5) / n, (float(y_down) + 0.5) / n);
   if (id == 0u) {
-    if (frame.mode.w == 0u) return vec4(0.0);
+    if (frame.mode.background == 0u) return vec4(0.0);
     vec3 m = frame.env_rotation0.xyz * dir.x + frame.env_rotation1.xyz * dir.y +
              frame.env_rotation2.xyz * dir.z;
     vec2 uv = trillium_octa_uv(m);
@@ -38,7 +38,8 @@ vec4 trillium_shade_sample(uint id, uint x, uint y_down) {
 // The atlas whose pass shades a sample (the background goes with atlas 0).
 uint trillium_sample_atlas(uint id) {
   if (id == 0u) return 0u;
-  return records[frame.records_a.x + triangles[id - 1u].w].y;
+  uint primitive = triangles[id - 1u].w;
+  return trillium_primitive_record(records[frame.records_a.primitives + primitive]).atlas;
 }
 
 #endif  // TRILLIUM_RENDER_SHADE_GLSL

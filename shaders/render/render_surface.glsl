@@ -79,17 +79,17 @@ vec3 trillium_rgb8(uint w) {
 
 int trillium_wrap(int i, int n) { return ((i % n) + n) % n; }
 
-vec3 trillium_normal_texel(uvec4 rec, vec2 uv) {
-  int w = int(rec.x), h = int(rec.y);
+vec3 trillium_normal_texel(NormalMapRecord rec, vec2 uv) {
+  int w = int(rec.width), h = int(rec.height);
   float x = uv.x * float(w) - 0.5, y = uv.y * float(h) - 0.5;
   float fx0 = floor(x), fy0 = floor(y);
   float fx = x - fx0, fy = y - fy0;
   int i0 = trillium_wrap(int(fx0), w), i1 = trillium_wrap(int(fx0) + 1, w);
   int j0 = trillium_wrap(int(fy0), h), j1 = trillium_wrap(int(fy0) + 1, h);
-  vec3 t00 = trillium_rgb8(words[rec.z + uint(j0 * w + i0)]);
-  vec3 t10 = trillium_rgb8(words[rec.z + uint(j0 * w + i1)]);
-  vec3 t01 = trillium_rgb8(words[rec.z + uint(j1 * w + i0)]);
-  vec3 t11 = trillium_rgb8(words[rec.z + uint(j1 * w + i1)]);
+  vec3 t00 = trillium_rgb8(words[rec.texels + uint(j0 * w + i0)]);
+  vec3 t10 = trillium_rgb8(words[rec.texels + uint(j0 * w + i1)]);
+  vec3 t01 = trillium_rgb8(words[rec.texels + uint(j1 * w + i0)]);
+  vec3 t11 = trillium_rgb8(words[rec.texels + uint(j1 * w + i1)]);
   vec3 row0 = t00 * (1.0 - fx) + t10 * fx;
   vec3 row1 = t01 * (1.0 - fx) + t11 * fx;
   return row0 * (1.0 - fy) + row1 * fy;
@@ -126,13 +126,14 @@ int trillium_atlas_texels(uint w, uint h, vec2 uv, bool bilinear, out ivec2 tx[4
 }
 
 vec3 trillium_weight_value(uint texture_, uint lobe, vec2 uv) {
-  uvec4 rec = records[frame.records_b.y + texture_];
+  WeightTextureRecord rec =
+      trillium_weight_texture_record(records[frame.records_b.weight_textures + texture_]);
   ivec2 tx[4];
   float tw[4];
-  int n = trillium_atlas_texels(rec.x, rec.y, uv, frame.mode.z != 0u, tx, tw);
+  int n = trillium_atlas_texels(rec.width, rec.height, uv, frame.mode.texel_bilinear != 0u, tx, tw);
   vec3 sum = vec3(0.0);
   for (int q = 0; q < n; ++q) {
-    uint at = rec.w + 2u * ((lobe * rec.y + uint(tx[q].y)) * rec.x + uint(tx[q].x));
+    uint at = rec.texels + 2u * ((lobe * rec.height + uint(tx[q].y)) * rec.width + uint(tx[q].x));
     vec2 rg = unpackHalf2x16(words[at]);
     vec2 ba = unpackHalf2x16(words[at + 1u]);
     sum = sum + vec3(rg.x, rg.y, ba.x) * tw[q];
@@ -152,10 +153,10 @@ TrilliumSurface trillium_surface(uint tri, vec3 dir) {
   TrilliumSurface s;
   uvec4 t = triangles[tri];
   vec3 w = trillium_hit_barycentrics(tri, frame.camera_position.xyz, dir);
-  uvec4 prim = records[frame.records_a.x + t.w];
+  PrimitiveRecord prim = trillium_primitive_record(records[frame.records_a.primitives + t.w]);
   s.primitive = t.w;
-  s.material = prim.x;
-  s.atlas = prim.y;
+  s.material = prim.material;
+  s.atlas = prim.atlas;
   vec3 n = w.x * vertices[t.x].normal.xyz + w.y * vertices[t.y].normal.xyz +
            w.z * vertices[t.z].normal.xyz;
   vec3 tf = w.x * vertices[t.x].frame_tangent.xyz + w.y * vertices[t.y].frame_tangent.xyz +
@@ -167,9 +168,12 @@ TrilliumSurface trillium_surface(uint tri, vec3 dir) {
   float len = sqrt(dot(tt, tt));
   vec3 T = len > 1e-6 ? tt / len : trillium_any_perpendicular(N);
   vec3 B = cross(N, T);
-  if (frame.target.w != 0u && prim.w != TRILLIUM_RENDER_NONE && (prim.z & 3u) == 3u) {
-    uvec4 rec = records[frame.records_b.z + prim.w];
-    float scale = uintBitsToFloat(rec.w);
+  const uint uv0_and_tangents = TRILLIUM_PRIMITIVE_HAS_UV0 | TRILLIUM_PRIMITIVE_HAS_TANGENTS;
+  if (frame.target.normal_maps != 0u && prim.normal_map != TRILLIUM_RENDER_NONE &&
+      (prim.flags & uv0_and_tangents) == uv0_and_tangents) {
+    NormalMapRecord rec =
+        trillium_normal_map_record(records[frame.records_b.normal_maps + prim.normal_map]);
+    float scale = rec.scale;
     vec3 c8 = trillium_normal_texel(rec, uv.zw);
     vec3 nts = vec3((2.0 * c8.x - 1.0) * scale, (2.0 * c8.y - 1.0) * scale, 2.0 * c8.z - 1.0);
     vec4 tg = w.x * vertices[t.x].tangent + w.y * vertices[t.y].tangent + w.z * vertices[t.z].tangent;
@@ -228,10 +232,11 @@ vec3 trillium_footprint(uint tri, mat3 tbn, vec3 dir, vec3 dx, vec3 dy) {
 }
 
 TrilliumTexels trillium_texel_blend(TrilliumSurface s) {
-  uvec4 rec = records[frame.records_b.x + s.atlas];
+  AtlasRecord rec = trillium_atlas_record(records[frame.records_b.atlases + s.atlas]);
   ivec2 tx[4];
   float tw[4];
-  int n = trillium_atlas_texels(rec.x, rec.y, s.atlas_uv, frame.mode.z != 0u, tx, tw);
+  int n = trillium_atlas_texels(rec.width, rec.height, s.atlas_uv, frame.mode.texel_bilinear != 0u,
+                                tx, tw);
   TrilliumTexels t;
   t.count = 0;
   for (int q = 0; q < TRILLIUM_MAX_TEXELS; ++q) {
@@ -240,7 +245,7 @@ TrilliumTexels trillium_texel_blend(TrilliumSurface s) {
   }
   for (int q = 0; q < n; ++q) {
     if (tw[q] == 0.0) continue;
-    uint item = words[rec.z + uint(tx[q].y) * rec.x + uint(tx[q].x)];
+    uint item = words[rec.item_map + uint(tx[q].y) * rec.width + uint(tx[q].x)];
     bool merged = false;
     for (int p = 0; p < t.count; ++p) {
       if (t.item[p] == item) {
@@ -265,13 +270,15 @@ float trillium_albedo_position(vec3 view) {
 // E(theta_view) / sum_j beta_j E_j for a lobe record with albedo samples, else 1
 // (format/conventions/view_grid.h energy correction; runtime/cpu/shading_kernel.cpp).
 // `position` is trillium_albedo_position(view).
-float trillium_energy_correction(uvec4 lobe, uint slice[4], float beta[4], float position) {
-  uint m = lobe.w;
+float trillium_energy_correction(LobeRecord lobe, uint slice[4], float beta[4], float position) {
+  uint m = lobe.albedo_samples;
   if (m < 2u) return 1.0;
   float blended = 0.0;
-  for (int j = 0; j < 4; ++j) blended = blended + beta[j] * uintBitsToFloat(words[lobe.z + slice[j]]);
+  for (int j = 0; j < 4; ++j) {
+    blended = blended + beta[j] * uintBitsToFloat(words[lobe.energy_base + slice[j]]);
+  }
   if (!(blended > 0.0)) return 1.0;
-  uint at = lobe.z + lobe.y * lobe.y;
+  uint at = lobe.energy_base + lobe.view_resolution * lobe.view_resolution;
   float t = position * float(m - 1u);
   uint i = min(uint(t), m - 2u);
   float f = clamp(t - float(i), 0.0, 1.0);
@@ -280,7 +287,7 @@ float trillium_energy_correction(uvec4 lobe, uint slice[4], float beta[4], float
 }
 
 TrilliumRho trillium_rho_blend(TrilliumSurface s) {
-  uvec4 mat = records[frame.records_a.y + s.material];
+  MaterialRecord mat = trillium_material_record(records[frame.records_a.materials + s.material]);
   // The view's place on the view grids and on the albedo samples: the same for every lobe.
   vec2 uv = trillium_hemi_oct_coords(s.view);
   float position = trillium_albedo_position(s.view);
@@ -289,27 +296,30 @@ TrilliumRho trillium_rho_blend(TrilliumSurface s) {
   r.analytic = true;
   r.lambert_weight = vec3(0.0);
   r.glossy = 0;
-  for (uint q = 0u; q < mat.y; ++q) {
-    uvec4 ml = records[frame.records_a.z + mat.x + q];
-    vec3 w = mat.z == TRILLIUM_RENDER_NONE ? uintBitsToFloat(ml.yzw)
-                                           : trillium_weight_value(mat.z, q, s.atlas_uv);
+  for (uint q = 0u; q < mat.lobe_count; ++q) {
+    MaterialLobeRecord ml =
+        trillium_material_lobe_record(records[frame.records_a.material_lobes + mat.first_lobe + q]);
+    vec3 w = mat.weight_texture == TRILLIUM_RENDER_NONE
+                 ? ml.weight
+                 : trillium_weight_value(mat.weight_texture, q, s.atlas_uv);
     if (w == vec3(0.0)) continue;
-    uvec4 lobe = records[frame.records_a.w + ml.x];
-    if (lobe.z == TRILLIUM_LOBE_LAMBERT) {
+    LobeRecord lobe = trillium_lobe_record(records[frame.records_a.lobes + ml.lobe]);
+    if (lobe.energy_base == TRILLIUM_LOBE_LAMBERT) {
       r.lambert_weight = r.lambert_weight + w;
     } else {
-      r.analytic = r.analytic && frame.words_a.w != 0u && records[frame.words_a.z + 2u * ml.x].x != 0u;
-      r.glossy_lobe[r.glossy] = ml.x;
+      r.analytic = r.analytic && frame.words_a.exact_lobes != 0u &&
+                   trillium_lobe_model_known(records[frame.words_a.lobe_models + 2u * ml.lobe]);
+      r.glossy_lobe[r.glossy] = ml.lobe;
       r.glossy_weight[r.glossy] = w;
       r.glossy += 1;
     }
-    if (lobe.y == 1u) {
-      r.item[r.count] = lobe.x;
+    if (lobe.view_resolution == 1u) {
+      r.item[r.count] = lobe.first_rho_item;
       r.weight[r.count] = w;
       r.count += 1;
       continue;
     }
-    uint res = lobe.y;
+    uint res = lobe.view_resolution;
     float x = uv.x * float(res - 1u), y = uv.y * float(res - 1u);
     uint i0 = min(uint(x), res - 2u);
     uint j0 = min(uint(y), res - 2u);
@@ -320,7 +330,7 @@ TrilliumRho trillium_rho_blend(TrilliumSurface s) {
     float c = trillium_energy_correction(lobe, slice, beta, position);
     for (int j = 0; j < 4; ++j) {
       if (beta[j] == 0.0) continue;
-      r.item[r.count] = lobe.x + slice[j];
+      r.item[r.count] = lobe.first_rho_item + slice[j];
       r.weight[r.count] = w * (beta[j] * c);
       r.count += 1;
     }

@@ -53,12 +53,12 @@ struct TrilliumTableBlend {
 
 TrilliumTableBlend trillium_table_blend(mat3 r) {
   TrilliumRotationBlend rb;
-  trillium_rotation_lookup(r, frame.mode.y != 0u, rb);
+  trillium_rotation_lookup(r, frame.mode.table_interpolate != 0u, rb);
   TrilliumTableBlend t;
   t.count = 0;
   for (int i = 0; i < rb.count; ++i) {
     if (rb.weight[i] == 0.0) continue;
-    t.base[t.count] = frame.table_layout.z + rb.sample_[i] * frame.table_layout.y;
+    t.base[t.count] = frame.table_layout.base + rb.sample_[i] * frame.table_layout.stride;
     t.weight[t.count] = rb.weight[i];
     t.count += 1;
   }
@@ -84,10 +84,11 @@ void trillium_table_coeffs(TrilliumTableBlend t, uint node, out vec3 c0, out vec
   }
 }
 
-// V's cursor: sparse_set.glsl's, limited to frame.budget.x bands and, with a cap, to the item's
-// first frame.budget.y nodes in band order.
+// V's cursor: sparse_set.glsl's, limited to frame.budget.band_limit bands and, with a cap, to the
+// item's first frame.budget.node_cap nodes in band order.
 void trillium_v_cursor_init(uint item, out TrilliumCursor c) {
-  trillium_cursor_init_budget(TRILLIUM_SET_V, item, frame.budget.x, frame.budget.y, c);
+  trillium_cursor_init_budget(TRILLIUM_SET_V, item, frame.budget.band_limit, frame.budget.node_cap,
+                              c);
 }
 
 vec3 trillium_node_term_rgb(uint node, vec3 f0, vec3 f1, vec3 f2, vec3 fm, vec3 g, float gm, vec3 h0,
@@ -150,12 +151,12 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
   }
   TrilliumRhoCursor rc[TRILLIUM_MAX_RHO_STREAMS];
   for (int j = 0; j < rb.count; ++j) {
-    uvec4 rec = records[frame.records_b.w + rb.item[j]];
-    rc[j].roots = rec.x;
-    rc[j].first = rec.y;
-    rc[j].pos = rec.y;
-    rc[j].end_ = rec.y + rec.z;
-    rc[j].coeffs = rec.w;
+    RhoItemRecord rec = trillium_rho_item_record(records[frame.records_b.rho_items + rb.item[j]]);
+    rc[j].roots = rec.roots;
+    rc[j].first = rec.first_entry;
+    rc[j].pos = rec.first_entry;
+    rc[j].end_ = rec.first_entry + rec.entry_count;
+    rc[j].coeffs = rec.coefficients;
     rc[j].weight = rb.weight[j];
   }
   TrilliumTableBlend tb;
@@ -247,7 +248,7 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
   // Lookup mode only: its L there is the split's remainder, whose contrast the split caps (the
   // sources, evaluated at their leaves, hold the rest). A table's L keeps a sun's peak.
   uint mean_spans = table ? 0u : trillium_mean_product_spans(trillium_basis_info.level);
-  uint rho_nodes = frame.words_a.x;
+  uint rho_nodes = frame.words_a.rho_nodes;
   for (;;) {
     uint id = TRILLIUM_END_OF_LIST;
     for (int i = 0; i < tx.count; ++i) id = min(id, trillium_cursor_head(vc[i]));
@@ -399,8 +400,8 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
 
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_PAPER
 vec3 trillium_shade_paper(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb) {
-  uint atlases = frame.words_a.y;
-  uint leaves = 20u << (2u * frame.budget.z);
+  uint atlases = frame.words_a.atlas_count;
+  uint leaves = 20u << (2u * frame.budget.paper_level);
   uint v_base = paper[s.atlas];
   uint rho_base = paper[atlases];
   uint inv_base = paper[atlases + 1u];

@@ -95,10 +95,10 @@ struct Reference {
 // Blended table coefficients at the object's level (wavelet table) as a dense vector.
 std::vector<glm::dvec3> dense_light(const KernelData& k, const SurfaceSample& s, int level) {
   const runtime::RotationBlend rb =
-      runtime::rotation_lookup(*k.rotations, s.rotation, k.frame->mode.y != 0u);
+      runtime::rotation_lookup(*k.rotations, s.rotation, k.frame->mode.table_interpolate != 0u);
   const basis::HaarBasis& hb = basis::HaarBasis::at_level(level);
   std::vector<glm::dvec3> d(hb.size(), glm::dvec3(0.0));
-  const uint32_t stride = k.frame->table_layout.y;
+  const uint32_t stride = k.frame->table_layout.stride;
   for (int e = 0; e < rb.count; ++e) {
     const float* t = k.light_floats.data() + size_t(rb.sample[size_t(e)]) * stride;
     for (int r = 0; r < 20; ++r)
@@ -249,7 +249,7 @@ TEST(Evaluator, PaperModeEqualsTheDenseScalingProduct) {
       for (uint32_t t = 0; t < hb.size(); ++t) {
         for (int e = 0; e < rot.count; ++e) {
           const float* lt =
-              k.light_floats.data() + size_t(rot.sample[size_t(e)]) * f.table_layout.y + 3 * t;
+              k.light_floats.data() + size_t(rot.sample[size_t(e)]) * f.table_layout.stride + 3 * t;
           L[t] += glm::dvec3(lt[0], lt[1], lt[2]) * double(rot.weight[size_t(e)]);
         }
         for (int i = 0; i < tx.count; ++i) {

@@ -108,7 +108,7 @@ TEST(Rasterizer, SharedEdgesAreCoveredExactlyOnce) {
   f.camera_right = glm::vec4(1, 0, 0, 0);
   f.camera_up = glm::vec4(0, 1, 0, 0);
   f.image = glm::vec4(1.0f, 1.0f, 16.0f, 16.0f);
-  f.target = glm::uvec4(1, 16, 16, 0);
+  f.target = {1, 16, 16, 0};
   // Window x = (x_ndc + 1) 8: ndc of sample centre i is (i + 0.5) / 8 - 1. At depth 1 (z = -1).
   auto at = [](float i, float j) {
     gpu::RenderVertex v{};
@@ -149,7 +149,7 @@ TEST(Rasterizer, ClipsTrianglesCrossingTheNearPlane) {
   f.camera_right = glm::vec4(1, 0, 0, 0);
   f.camera_up = glm::vec4(0, 1, 0, 0);
   f.image = glm::vec4(1.0f, 1.0f, 8.0f, 8.0f);
-  f.target = glm::uvec4(1, 8, 8, 0);
+  f.target = {1, 8, 8, 0};
   // A floor below the camera reaching behind it: the part in front is drawn.
   std::vector<gpu::RenderVertex> v(3);
   v[0].position = glm::vec4(-10, -1, 5, 1);
