@@ -77,7 +77,8 @@ image::Image CpuEvaluator::shade(const runtime::ShadingOptions& options,
                                  image::Image* samples_out) const {
   const gpu::RenderFrame frame = runtime::make_render_frame(scene_, options, spec);
   if (ids.width != int(frame.target.width) || ids.height != int(frame.target.height)) {
-    throw runtime::SceneError("CpuEvaluator::shade: the id buffer does not have the target's size");
+    throw runtime::ResidentSceneError(
+        "CpuEvaluator::shade: the id buffer does not have the target's size");
   }
   const KernelData k = make_kernel_data(scene_, basis_, frame, options);
   image::Image samples(ids.width, ids.height, 4);

@@ -64,10 +64,10 @@
 // construction; the finer bands stream in (coarse to fine, on a worker thread and the GPU's copy
 // engine) while you draw, and each frame reads the bands resident when it is issued.
 //
-// ERRORS. Loading throws runtime::SceneError or format errors naming the file and the problem;
-// draw() throws runtime::SceneError for settings the archives cannot serve (e.g. wavelet-lookup
-// on a light without a prefiltered map) and std::invalid_argument for a camera it cannot use
-// (not a rigid view, not a symmetric perspective); GL errors throw gl::GlError.
+// ERRORS. Loading throws runtime::ResidentSceneError or format errors naming the file and the
+// problem; draw() throws runtime::ResidentSceneError for settings the archives cannot serve (e.g.
+// wavelet-lookup on a light without a prefiltered map) and std::invalid_argument for a camera it
+// cannot use (not a rigid view, not a symmetric perspective); GL errors throw gl::GlError.
 #pragma once
 
 #include <memory>

@@ -99,7 +99,6 @@ class UploadRing {
   // Bytes reserved by jobs not yet retired.
   size_t bytes_in_flight() const;
   const UploadStats& stats() const { return stats_; }
-  GLuint buffer_id() const { return ring_.id(); }
 
  private:
   struct Job {

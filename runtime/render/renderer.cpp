@@ -105,7 +105,8 @@ Renderer::Renderer(const runtime::ResidentScene& scene, const RendererOptions& o
       const runtime::VisibilityData* v = &scene.visibility[t];
       const runtime::BandSource* source = scene.band_source.get();
       if (!source)
-        throw runtime::SceneError("renderer: bands to stream but the scene has no band source");
+        throw runtime::ResidentSceneError(
+            "renderer: bands to stream but the scene has no band source");
       const gpu::WordRange r = v->layout.bands[size_t(b)];
       const size_t offset = sizeof(gpu::TrilliumSparseSetHeader) + r.begin * 4;
       if (!options_.stream) {

@@ -70,7 +70,7 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Issues the finished uploads, then the frame's passes. Throws SceneError for options the
+  // Issues the finished uploads, then the frame's passes. Throws ResidentSceneError for options the
   // scene cannot serve.
   void render(const runtime::ShadingOptions& options, const runtime::ImageSpec& image);
   // The same with the camera frame given directly (runtime/embed: from a caller's matrices); the
@@ -107,8 +107,6 @@ class Renderer {
 
   runtime::MemoryReport gpu_memory() const;
   const gl::UploadStats& upload_stats() const { return ring_.stats(); }
-  // Shader programs compiled so far (each mode x band count x pass kind once).
-  size_t program_count() const { return programs_.size(); }
 
  private:
   struct VisibilitySet;

@@ -4,10 +4,8 @@
 //
 //   atan2f_poly(y, x)   atan2 on the full circle from the degree-8 polynomial of
 //                       format/conventions/octahedral_map.h (|error| < 1e-7 rad); (0, 0) -> 0
-//   acosf_poly(x)       acos(x) = atan2(sqrt(1 - x^2), x), x clamped to [-1, 1]
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 
 #include "format/conventions/octahedral_map.h"
@@ -19,11 +17,6 @@ inline float atan2f_poly(float y, float x) {
   if (x < 0.0f) a = 3.14159265358979323846f - a;
   if (y < 0.0f) a = -a;
   return a;
-}
-
-inline float acosf_poly(float x) {
-  const float c = std::clamp(x, -1.0f, 1.0f);
-  return atan2f_poly(std::sqrt(std::max(1.0f - c * c, 0.0f)), c);
 }
 
 }  // namespace trillium::runtime

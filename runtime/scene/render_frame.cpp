@@ -13,13 +13,14 @@ namespace trillium::runtime {
 
 void check_shading_options(const ResidentScene& scene, const ShadingOptions& o) {
   if (o.light < 0 || size_t(o.light) >= scene.lights.size()) {
-    throw SceneError(fmt::format("light {} of {} light archives", o.light, scene.lights.size()));
+    throw ResidentSceneError(
+        fmt::format("light {} of {} light archives", o.light, scene.lights.size()));
   }
   const LightData& light = scene.lights[size_t(o.light)];
   switch (o.mode) {
     case ShadingMode::kWaveletLookup:
       if (!light.has_prefiltered) {
-        throw SceneError(
+        throw ResidentSceneError(
             fmt::format("{}: wavelet-lookup mode needs a prefiltered environment "
                         "(this archive has only a rotation table)",
                         light.name));
@@ -30,15 +31,16 @@ void check_shading_options(const ResidentScene& scene, const ShadingOptions& o) 
       break;
     case ShadingMode::kPaper:
       if (o.paper_level < 1 || o.paper_level > 2) {
-        throw SceneError(
+        throw ResidentSceneError(
             fmt::format("paper level {} (the paper's mode is level 1 or 2)", o.paper_level));
       }
       scene.paper_table(o.light, o.paper_level);
       scene.paper_data(o.paper_level);
       break;
   }
-  if (o.band_limit < 1) throw SceneError(fmt::format("band limit {} (at least 1)", o.band_limit));
-  if (o.node_cap < 0) throw SceneError(fmt::format("node cap {} (0: none)", o.node_cap));
+  if (o.band_limit < 1)
+    throw ResidentSceneError(fmt::format("band limit {} (at least 1)", o.band_limit));
+  if (o.node_cap < 0) throw ResidentSceneError(fmt::format("node cap {} (0: none)", o.node_cap));
 }
 
 ShadingMode default_shading_mode(const ResidentScene& scene, int light) {
@@ -64,7 +66,7 @@ namespace {
 
 void check_image(int width, int height, int ssaa) {
   if (width < 1 || height < 1 || ssaa < 1) {
-    throw SceneError(
+    throw ResidentSceneError(
         fmt::format("image {} x {} with {} x {} samples per pixel", width, height, ssaa, ssaa));
   }
 }

@@ -11,8 +11,8 @@
 
 namespace trillium::runtime {
 
-// Throws SceneError when the mode cannot run on this scene and light (no table, no prefiltered
-// environment, levels that do not fit), naming what is missing.
+// Throws ResidentSceneError when the mode cannot run on this scene and light (no table, no
+// prefiltered environment, levels that do not fit), naming what is missing.
 gpu::RenderFrame make_render_frame(const ResidentScene& scene, const ShadingOptions& options,
                                    const ImageSpec& image);
 // The same from a camera frame given directly (its width x height is the image, `ssaa` x `ssaa`

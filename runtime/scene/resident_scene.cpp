@@ -37,13 +37,13 @@ std::string basis_text(const format::BasisId& b) {
 
 void check_basis(const std::string& what, const format::BasisId& b) {
   if (b.level < 0 || b.level > basis::kMaxLevel) {
-    throw SceneError(
+    throw ResidentSceneError(
         fmt::format("{}: basis level {} outside 0..{}", what, b.level, basis::kMaxLevel));
   }
   const format::BasisId current = format::BasisId::current(b.level);
   if (!(b == current)) {
-    throw SceneError(fmt::format("{}: its basis ({}) is not this build's ({})", what, basis_text(b),
-                                 basis_text(current)));
+    throw ResidentSceneError(fmt::format("{}: its basis ({}) is not this build's ({})", what,
+                                         basis_text(b), basis_text(current)));
   }
 }
 
@@ -57,7 +57,7 @@ class MemoryBandSource final : public BandSource {
       : bands_(std::move(bands)) {}
   format::CoefficientBand band(size_t texture, int b) const override {
     if (texture >= bands_.size() || b < 0 || size_t(b) >= bands_[texture].size()) {
-      throw SceneError(
+      throw ResidentSceneError(
           fmt::format("band {} of visibility texture {} is not in the archive", b, texture));
     }
     return bands_[texture][size_t(b)];
@@ -82,7 +82,7 @@ struct RhoFunctions {
 // An offset into the packed word (or record) arrays: they are indexed by uint32 in the shaders.
 uint32_t word_offset(size_t at, const char* what) {
   if (at > UINT32_MAX) {
-    throw SceneError(
+    throw ResidentSceneError(
         "TRL_LIMIT_WORD_OFFSET",
         fmt::format("object archive: {} at word {} is beyond the 32-bit offsets of the "
                     "packed arrays ({} words)",
@@ -109,16 +109,17 @@ uint64_t planned_set_words(const CoefficientSet& head, const std::vector<BandSha
   return words;
 }
 
-// Throws SceneError with the budget's code when the plan exceeds it, naming the parts.
+// Throws ResidentSceneError with the budget's code when the plan exceeds it, naming the parts.
 void check_plan(const MemoryReport& plan, const format::ResourceBudget& budget,
                 uint64_t packed_words, uint64_t atlas_texels) {
   if (atlas_texels > budget.atlas_texels) {
-    throw SceneError("TRL_LIMIT_ATLAS_TEXELS",
-                     fmt::format("object archive: visibility textures of {} texels, beyond the "
-                                 "budget of {} (4 bytes of item map per texel whatever the "
-                                 "coverage); raise it with SceneOptions::budget.atlas_texels or "
-                                 "--max-atlas-texels",
-                                 atlas_texels, budget.atlas_texels));
+    throw ResidentSceneError(
+        "TRL_LIMIT_ATLAS_TEXELS",
+        fmt::format("object archive: visibility textures of {} texels, beyond the "
+                    "budget of {} (4 bytes of item map per texel whatever the "
+                    "coverage); raise it with SceneOptions::budget.atlas_texels or "
+                    "--max-atlas-texels",
+                    atlas_texels, budget.atlas_texels));
   }
   auto parts = [&](bool gpu) {
     std::string out;
@@ -129,7 +130,7 @@ void check_plan(const MemoryReport& plan, const format::ResourceBudget& budget,
     return out;
   };
   if (plan.total_cpu() > budget.host_bytes) {
-    throw SceneError(
+    throw ResidentSceneError(
         "TRL_LIMIT_HOST_BYTES",
         fmt::format("object archive: the resident scene plans {} of host memory, "
                     "beyond the budget of {} (by part: {}); raise it with "
@@ -137,7 +138,7 @@ void check_plan(const MemoryReport& plan, const format::ResourceBudget& budget,
                     bytes_text(plan.total_cpu()), bytes_text(budget.host_bytes), parts(false)));
   }
   if (plan.total_gpu() > budget.gpu_bytes) {
-    throw SceneError(
+    throw ResidentSceneError(
         "TRL_LIMIT_GPU_BYTES",
         fmt::format("object archive: the resident scene plans {} of GPU memory, "
                     "beyond the budget of {} (by part: {}); raise it with "
@@ -145,10 +146,11 @@ void check_plan(const MemoryReport& plan, const format::ResourceBudget& budget,
                     bytes_text(plan.total_gpu()), bytes_text(budget.gpu_bytes), parts(true)));
   }
   if (packed_words > UINT32_MAX) {
-    throw SceneError("TRL_LIMIT_WORD_OFFSET",
-                     fmt::format("object archive: the packed word array would hold {} words, "
-                                 "beyond its 32-bit offsets",
-                                 packed_words));
+    throw ResidentSceneError(
+        "TRL_LIMIT_WORD_OFFSET",
+        fmt::format("object archive: the packed word array would hold {} words, "
+                    "beyond its 32-bit offsets",
+                    packed_words));
   }
 }
 
@@ -181,11 +183,12 @@ uint64_t planned_packed_words(const format::ObjectArchive& object, const SceneOp
 void check_table_budget(const std::string& light, const char* kind, uint64_t bytes,
                         const format::ResourceBudget& budget) {
   if (bytes > budget.host_bytes) {
-    throw SceneError("TRL_LIMIT_HOST_BYTES",
-                     fmt::format("{}: the {} table would take {} of host memory, beyond the "
-                                 "budget of {}; raise it with SceneOptions::budget.host_bytes or "
-                                 "--max-host-bytes",
-                                 light, kind, bytes_text(bytes), bytes_text(budget.host_bytes)));
+    throw ResidentSceneError(
+        "TRL_LIMIT_HOST_BYTES",
+        fmt::format("{}: the {} table would take {} of host memory, beyond the "
+                    "budget of {}; raise it with SceneOptions::budget.host_bytes or "
+                    "--max-host-bytes",
+                    light, kind, bytes_text(bytes), bytes_text(budget.host_bytes)));
   }
 }
 
@@ -328,12 +331,12 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
     const std::string what = light_names[i];
     if (b.orientation != object.basis.orientation || b.numbering != object.basis.numbering ||
         b.wavelet != object.basis.wavelet) {
-      throw SceneError(fmt::format("{}: basis ({}) differs from the object archive's ({})", what,
-                                   basis_text(b), basis_text(object.basis)));
+      throw ResidentSceneError(fmt::format("{}: basis ({}) differs from the object archive's ({})",
+                                           what, basis_text(b), basis_text(object.basis)));
     }
     check_basis(what, b);
   }
-  if (object.primitives.empty()) throw SceneError("object archive: no primitives");
+  if (object.primitives.empty()) throw ResidentSceneError("object archive: no primitives");
   // The budget, from the counts, before the arrays below are allocated.
   s.budget = options.budget;
   {
@@ -353,23 +356,24 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
     const std::string where = fmt::format("object archive: primitive {} ('{}')", p, prim.name);
     const size_t n = prim.positions.size();
     if (prim.normals.size() != n || prim.atlas_uv.size() != n || prim.frame_tangent.size() != n) {
-      throw SceneError(
+      throw ResidentSceneError(
           fmt::format("{}: {} positions but {} normals, {} atlas uvs, {} frame tangents", where, n,
                       prim.normals.size(), prim.atlas_uv.size(), prim.frame_tangent.size()));
     }
     const bool has_uv0 = prim.uv0.size() == n && n > 0;
     const bool has_tangents = prim.tangents.size() == n && n > 0;
     if (prim.indices.size() % 3 != 0) {
-      throw SceneError(fmt::format("{}: {} indices is not a whole number of triangles", where,
-                                   prim.indices.size()));
+      throw ResidentSceneError(fmt::format("{}: {} indices is not a whole number of triangles",
+                                           where, prim.indices.size()));
     }
     if (prim.material < 0 || size_t(prim.material) >= object.materials.size()) {
-      throw SceneError(
+      throw ResidentSceneError(
           fmt::format("{}: material {} of {}", where, prim.material, object.materials.size()));
     }
     if (prim.visibility < 0 || size_t(prim.visibility) >= object.visibility.size()) {
-      throw SceneError(fmt::format("{}: visibility texture {} of {} (every primitive needs one)",
-                                   where, prim.visibility, object.visibility.size()));
+      throw ResidentSceneError(
+          fmt::format("{}: visibility texture {} of {} (every primitive needs one)", where,
+                      prim.visibility, object.visibility.size()));
     }
     const uint32_t base = static_cast<uint32_t>(s.vertices.size());
     for (size_t v = 0; v < n; ++v) {
@@ -389,7 +393,7 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
       for (int k = 0; k < 3; ++k) {
         const uint32_t i = prim.indices[t + size_t(k)];
         if (i >= n) {
-          throw SceneError(
+          throw ResidentSceneError(
               fmt::format("{}: triangle {} names vertex {} of {}", where, t / 3, i, n));
         }
         tri[k] = base + i;
@@ -401,7 +405,7 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
                             static_cast<uint32_t>(prim.visibility), flags, TRILLIUM_RENDER_NONE});
     s.primitive_visibility.push_back(prim.visibility);
   }
-  if (s.triangles.empty()) throw SceneError("object archive: no triangles");
+  if (s.triangles.empty()) throw ResidentSceneError("object archive: no triangles");
 
   // Visibility textures.
   std::vector<glm::uvec4> atlas_records;
@@ -410,8 +414,8 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
     const std::string where = fmt::format("object archive: visibility texture {}", t);
     if (tex.width == 0 || tex.height == 0 ||
         tex.coverage.size() != (size_t(tex.width) * tex.height + 7) / 8) {
-      throw SceneError(fmt::format("{}: {} x {} texels with {} coverage bytes", where, tex.width,
-                                   tex.height, tex.coverage.size()));
+      throw ResidentSceneError(fmt::format("{}: {} x {} texels with {} coverage bytes", where,
+                                           tex.width, tex.height, tex.coverage.size()));
     }
     VisibilityData v;
     v.width = tex.width;
@@ -419,14 +423,15 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
     v.item_map = dilated_item_map(tex, &v.items);
     const CoefficientSet& set = tex.coefficients;
     if (set.level != s.level) {
-      throw SceneError(fmt::format("{}: coefficients at level {}, the object's basis is level {}",
-                                   where, set.level, s.level));
+      throw ResidentSceneError(
+          fmt::format("{}: coefficients at level {}, the object's basis is level {}", where,
+                      set.level, s.level));
     }
     if (set.item_count != v.items) {
-      throw SceneError(fmt::format("{}: {} coefficient items for {} covered texels", where,
-                                   set.item_count, v.items));
+      throw ResidentSceneError(fmt::format("{}: {} coefficient items for {} covered texels", where,
+                                           set.item_count, v.items));
     }
-    if (v.items == 0) throw SceneError(fmt::format("{}: no covered texel", where));
+    if (v.items == 0) throw ResidentSceneError(fmt::format("{}: no covered texel", where));
     v.bands = shapes.at(t);
     v.encoding = set.encoding;
     v.dense = set.dense;
@@ -448,27 +453,28 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
       d.view_resolution = 1;
     } else if (lobe.views.kind == "octahedral-hemisphere") {
       if (lobe.views.resolution < 2) {
-        throw SceneError(fmt::format("{}: octahedral-hemisphere view grid of resolution {} (>= 2)",
-                                     where, lobe.views.resolution));
+        throw ResidentSceneError(
+            fmt::format("{}: octahedral-hemisphere view grid of resolution {} (>= 2)", where,
+                        lobe.views.resolution));
       }
       d.view_resolution = lobe.views.resolution;
     } else {
-      throw SceneError(fmt::format("{}: unknown view grid '{}' (constant, octahedral-hemisphere)",
-                                   where, lobe.views.kind));
+      throw ResidentSceneError(fmt::format(
+          "{}: unknown view grid '{}' (constant, octahedral-hemisphere)", where, lobe.views.kind));
     }
     if (lobe.slices.level != s.level) {
-      throw SceneError(fmt::format("{}: slices at level {}, the object's basis is level {}", where,
-                                   lobe.slices.level, s.level));
+      throw ResidentSceneError(fmt::format("{}: slices at level {}, the object's basis is level {}",
+                                           where, lobe.slices.level, s.level));
     }
     if (lobe.slices.item_count != d.slice_count()) {
-      throw SceneError(fmt::format("{}: {} slices for a view grid of {}", where,
-                                   lobe.slices.item_count, d.slice_count()));
+      throw ResidentSceneError(fmt::format("{}: {} slices for a view grid of {}", where,
+                                           lobe.slices.item_count, d.slice_count()));
     }
     d.first_item = static_cast<uint32_t>(rho.size());
     for (uint32_t i = 0; i < lobe.slices.item_count; ++i) rho.push_back(lobe.slices.decode(i));
     if (d.view_resolution > 1 && !lobe.albedo.empty()) {
       if (lobe.albedo.size() < 2) {
-        throw SceneError(
+        throw ResidentSceneError(
             fmt::format("{}: {} albedo sample (at least 2)", where, lobe.albedo.size()));
       }
       d.albedo = lobe.albedo;
@@ -499,27 +505,27 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
     int streams = 0;
     for (int k : mat.lobes) {
       if (k < 0 || size_t(k) >= s.lobes.size()) {
-        throw SceneError(fmt::format("{}: lobe {} of {}", where, k, s.lobes.size()));
+        throw ResidentSceneError(fmt::format("{}: lobe {} of {}", where, k, s.lobes.size()));
       }
       streams += s.lobes[size_t(k)].view_resolution == 1 ? 1 : 4;
     }
     if (streams > TRILLIUM_MAX_RHO_STREAMS) {
-      throw SceneError(fmt::format("{}: {} lobe slices blended per pixel, at most {}", where,
-                                   streams, TRILLIUM_MAX_RHO_STREAMS));
+      throw ResidentSceneError(fmt::format("{}: {} lobe slices blended per pixel, at most {}",
+                                           where, streams, TRILLIUM_MAX_RHO_STREAMS));
     }
     if (mat.weight_texture >= 0) {
       if (size_t(mat.weight_texture) >= object.weights.size()) {
-        throw SceneError(fmt::format("{}: weight texture {} of {}", where, mat.weight_texture,
-                                     object.weights.size()));
+        throw ResidentSceneError(fmt::format("{}: weight texture {} of {}", where,
+                                             mat.weight_texture, object.weights.size()));
       }
       if (object.weights[size_t(mat.weight_texture)].lobe_count != mat.lobes.size()) {
-        throw SceneError(fmt::format("{}: weight texture has {} lobes, the material {}", where,
-                                     object.weights[size_t(mat.weight_texture)].lobe_count,
-                                     mat.lobes.size()));
+        throw ResidentSceneError(
+            fmt::format("{}: weight texture has {} lobes, the material {}", where,
+                        object.weights[size_t(mat.weight_texture)].lobe_count, mat.lobes.size()));
       }
     } else if (mat.lobe_weights.size() != mat.lobes.size()) {
-      throw SceneError(fmt::format("{}: {} lobe weights for {} lobes", where,
-                                   mat.lobe_weights.size(), mat.lobes.size()));
+      throw ResidentSceneError(fmt::format("{}: {} lobe weights for {} lobes", where,
+                                           mat.lobe_weights.size(), mat.lobes.size()));
     }
     material_records.push_back(
         {static_cast<uint32_t>(material_lobe_records.size()),
@@ -544,7 +550,7 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
     const format::WeightTexture& wt = object.weights[w];
     const size_t texels = size_t(wt.width) * wt.height;
     if (wt.width == 0 || wt.height == 0 || wt.texels.size() != texels * wt.lobe_count * 4) {
-      throw SceneError(
+      throw ResidentSceneError(
           fmt::format("object archive: weight texture {}: {} halves for {} x {} x {} lobes", w,
                       wt.texels.size(), wt.width, wt.height, wt.lobe_count));
     }
@@ -560,11 +566,11 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
     const auto it = std::find(s.material_names.begin(), s.material_names.end(), nm.material);
     if (it == s.material_names.end()) {
       if (options.ignore_unknown_materials) continue;
-      throw SceneError(fmt::format(
+      throw ResidentSceneError(fmt::format(
           "normal map for material '{}': the object archive has no such material", nm.material));
     }
     if (!nm.image || nm.image->width < 1 || nm.image->height < 1 || nm.image->channels < 3) {
-      throw SceneError(
+      throw ResidentSceneError(
           fmt::format("normal map for material '{}': expected an RGB image", nm.material));
     }
     const uint32_t index = static_cast<uint32_t>(normal_records.size());
@@ -639,17 +645,18 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
     if (la.prefiltered) {
       const format::PrefilteredEnvironment& pe = *la.prefiltered;
       if (pe.mapping != conventions::kOctahedralMappingName) {
-        throw SceneError(fmt::format("{}: prefiltered mapping '{}' (expected '{}')", where,
-                                     pe.mapping, conventions::kOctahedralMappingName));
+        throw ResidentSceneError(fmt::format("{}: prefiltered mapping '{}' (expected '{}')", where,
+                                             pe.mapping, conventions::kOctahedralMappingName));
       }
       if (pe.base_size == 0 || (pe.base_size & (pe.base_size - 1)) != 0 || pe.mip_count == 0 ||
           pe.texels.size() != pe.texel_value_count()) {
-        throw SceneError(
+        throw ResidentSceneError(
             fmt::format("{}: prefiltered environment of base {} with {} mips and {} values", where,
                         pe.base_size, pe.mip_count, pe.texels.size()));
       }
       if (!(std::isfinite(pe.scale) && pe.scale > 0.0f)) {
-        throw SceneError(fmt::format("{}: prefiltered scale {} (finite and > 0)", where, pe.scale));
+        throw ResidentSceneError(
+            fmt::format("{}: prefiltered scale {} (finite and > 0)", where, pe.scale));
       }
       d.has_prefiltered = true;
       d.prefiltered_scale = pe.scale;
@@ -669,11 +676,11 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
       try {
         grid = conventions::RotationGrid::from_name(rt.grid, rt.dims);
       } catch (const std::invalid_argument& e) {
-        throw SceneError(fmt::format("{}: rotation table: {}", where, e.what()));
+        throw ResidentSceneError(fmt::format("{}: rotation table: {}", where, e.what()));
       }
       const CoefficientSet& set = rt.coefficients;
       if (!set.dense || set.item_count != 3u * grid.size()) {
-        throw SceneError(
+        throw ResidentSceneError(
             fmt::format("{}: rotation table needs a dense set of 3 x {} items, has {}{}", where,
                         grid.size(), set.item_count, set.dense ? "" : " (sparse)"));
       }
@@ -683,12 +690,12 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
       d.table_set = set;
     }
     if (!d.has_prefiltered && !d.has_table) {
-      throw SceneError(
+      throw ResidentSceneError(
           fmt::format("{}: neither a prefiltered environment nor a rotation table", where));
     }
     s.lights.push_back(std::move(d));
   }
-  if (s.lights.empty()) throw SceneError("no light archive");
+  if (s.lights.empty()) throw ResidentSceneError("no light archive");
 
   const int resident = resident_bands < 0 ? TRILLIUM_MAX_BANDS : resident_bands;
   for (size_t t = 0; t < s.visibility.size(); ++t) {
@@ -701,7 +708,7 @@ void ResidentScene::ensure_bands(size_t texture, int count) {
   VisibilityData& v = visibility.at(texture);
   count = std::min(count, v.layout.band_total);
   for (int b = v.resident_bands(); b < count; ++b) {
-    if (!band_source) throw SceneError("visibility bands requested without a band source");
+    if (!band_source) throw ResidentSceneError("visibility bands requested without a band source");
     fill_band(v.layout, b, band_source->band(texture, b));
     v.layout.header.band_count = static_cast<uint32_t>(b + 1);
   }
@@ -713,16 +720,16 @@ void ResidentScene::ensure_all_bands() {
 
 const PackedTable& ResidentScene::wavelet_table(int light) const {
   if (light < 0 || size_t(light) >= lights.size()) {
-    throw SceneError(fmt::format("light {} of {}", light, lights.size()));
+    throw ResidentSceneError(fmt::format("light {} of {}", light, lights.size()));
   }
   if (auto it = wavelet_tables_.find(light); it != wavelet_tables_.end()) return it->second;
   const LightData& d = lights[size_t(light)];
   if (!d.has_table) {
-    throw SceneError(fmt::format(
+    throw ResidentSceneError(fmt::format(
         "{}: wavelet-table mode needs a rotation table (this archive has none)", d.name));
   }
   if (d.table_level < level) {
-    throw SceneError(
+    throw ResidentSceneError(
         fmt::format("{}: the rotation table is at level {}, wavelet-table mode needs level {} "
                     "(the object's) or finer",
                     d.name, d.table_level, level));
@@ -752,17 +759,17 @@ const PackedTable& ResidentScene::wavelet_table(int light) const {
 
 const PackedTable& ResidentScene::paper_table(int light, int p_level) const {
   if (light < 0 || size_t(light) >= lights.size()) {
-    throw SceneError(fmt::format("light {} of {}", light, lights.size()));
+    throw ResidentSceneError(fmt::format("light {} of {}", light, lights.size()));
   }
   const auto key = std::make_pair(light, p_level);
   if (auto it = paper_tables_.find(key); it != paper_tables_.end()) return it->second;
   const LightData& d = lights[size_t(light)];
   if (!d.has_table) {
-    throw SceneError(
+    throw ResidentSceneError(
         fmt::format("{}: paper mode needs a rotation table (this archive has none)", d.name));
   }
   if (d.table_level < p_level) {
-    throw SceneError(
+    throw ResidentSceneError(
         fmt::format("{}: the rotation table is at level {}, paper mode at level {} needs it "
                     "at that level or finer",
                     d.name, d.table_level, p_level));
@@ -787,7 +794,7 @@ const PackedTable& ResidentScene::paper_table(int light, int p_level) const {
 const PaperData& ResidentScene::paper_data(int p_level) const {
   if (auto it = paper_data_.find(p_level); it != paper_data_.end()) return it->second;
   if (p_level < 1 || p_level > level) {
-    throw SceneError(
+    throw ResidentSceneError(
         fmt::format("paper mode at level {} needs an object baked at that level or finer "
                     "(this one is level {})",
                     p_level, level));

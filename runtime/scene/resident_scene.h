@@ -17,9 +17,9 @@
 //   paper mode  level-p leaf scaling coefficients of V (float16), rho and the table (float),
 //               built on demand by paper_data()
 //
-// Compatibility (throws SceneError naming the archive and what differs): every archive's basis
-// is this build's basis (names and area checksum), the object's visibility and lobe sets are at
-// the object's level, every primitive names a visibility texture and a material, and a material
+// Compatibility (throws ResidentSceneError naming the archive and what differs): every archive's
+// basis is this build's basis (names and area checksum), the object's visibility and lobe sets are
+// at the object's level, every primitive names a visibility texture and a material, and a material
 // has at most TRILLIUM_MAX_RHO_STREAMS lobe slices blended per pixel (lobes x 4 for view grids).
 #pragma once
 
@@ -49,12 +49,14 @@
 
 namespace trillium::runtime {
 
-class SceneError : public std::runtime_error {
+// What the resident scene refuses: archives it cannot hold together, options it cannot serve,
+// budgets exceeded (format/scene/scene.h's scene::SceneError is the scene files' own).
+class ResidentSceneError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
   // A finding with a code (a limit of the resource budget, format/container/limits.h): the
   // message ends with " [CODE]", as an archive finding's does.
-  SceneError(std::string code, const std::string& message)
+  ResidentSceneError(std::string code, const std::string& message)
       : std::runtime_error(message + " [" + code + "]"), code_(std::move(code)) {}
   const std::string& code() const { return code_; }  // "" for other errors
 
@@ -171,7 +173,8 @@ struct ResidentScene {
   // Makes bands [0, count) of texture t resident on the CPU (fetching from band_source).
   void ensure_bands(size_t texture, int count);
   void ensure_all_bands();
-  // On-demand tables (cached; throws SceneError when the light has no table or levels mismatch).
+  // On-demand tables (cached; throws ResidentSceneError when the light has no table or levels
+  // mismatch).
   const PackedTable& wavelet_table(int light) const;
   const PackedTable& paper_table(int light, int level) const;
   const PaperData& paper_data(int level) const;
@@ -198,7 +201,7 @@ struct SceneOptions {
   // The resource budget: the archives are read within its decoded-bytes, decompressions and
   // atlas-texel parts (format::ReadOptions::budget), and the scene's planned host and GPU bytes
   // are checked against host_bytes and gpu_bytes before anything is allocated
-  // (SceneError with TRL_LIMIT_HOST_BYTES / TRL_LIMIT_GPU_BYTES / TRL_LIMIT_WORD_OFFSET).
+  // (ResidentSceneError with TRL_LIMIT_HOST_BYTES / TRL_LIMIT_GPU_BYTES / TRL_LIMIT_WORD_OFFSET).
   format::ResourceBudget budget;
 };
 

@@ -19,7 +19,8 @@ class ReaderBandSource final : public BandSource {
       : reader_(std::move(reader)), set_of_texture_(std::move(set_of_texture)) {}
   format::CoefficientBand band(size_t texture, int b) const override {
     if (texture >= set_of_texture_.size()) {
-      throw SceneError(fmt::format("{}: no visibility texture {}", reader_->name(), texture));
+      throw ResidentSceneError(
+          fmt::format("{}: no visibility texture {}", reader_->name(), texture));
     }
     return reader_->read_band(set_of_texture_[texture], b);
   }
@@ -49,7 +50,7 @@ ResidentScene load_resident_scene(std::shared_ptr<format::ArchiveReader> reader,
                                   std::vector<format::ArchiveReader> light_readers,
                                   const SceneOptions& options, int resident_bands) {
   if (reader->kind() != format::ArchiveKind::kObject) {
-    throw SceneError(
+    throw ResidentSceneError(
         fmt::format("{}: a light archive where an object archive was expected", reader->name()));
   }
   format::ObjectArchive object = reader->read_object(std::max(resident_bands, 0));
@@ -79,7 +80,7 @@ ResidentScene load_resident_scene(std::shared_ptr<format::ArchiveReader> reader,
   std::vector<std::string> names;
   for (const format::ArchiveReader& lr : light_readers) {
     if (lr.kind() != format::ArchiveKind::kLight) {
-      throw SceneError(
+      throw ResidentSceneError(
           fmt::format("{}: an object archive where a light archive was expected", lr.name()));
     }
     lights.push_back(lr.read_light());

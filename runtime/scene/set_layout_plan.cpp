@@ -25,14 +25,15 @@ std::vector<BandShape> band_shapes(const format::CoefficientSet& set) {
 gpu::SparseSetLayout plan_sparse_set(const format::CoefficientSet& head,
                                      const std::vector<BandShape>& shapes) {
   if (shapes.size() > TRILLIUM_MAX_BANDS) {
-    throw SceneError(fmt::format("coefficient set: {} bands, the GPU layout holds at most {}",
-                                 shapes.size(), TRILLIUM_MAX_BANDS));
+    throw ResidentSceneError(
+        fmt::format("coefficient set: {} bands, the GPU layout holds at most {}", shapes.size(),
+                    TRILLIUM_MAX_BANDS));
   }
   const size_t eb = format::encoding_bytes(head.encoding);
   const uint32_t per_word = static_cast<uint32_t>(4 / eb);
   const size_t items = head.item_count;
   if (head.roots.size() != 20 * items * eb) {
-    throw SceneError(
+    throw ResidentSceneError(
         fmt::format("coefficient set: {} root bytes for {} items", head.roots.size(), items));
   }
   gpu::SparseSetLayout out;
@@ -51,7 +52,8 @@ gpu::SparseSetLayout plan_sparse_set(const format::CoefficientSet& head,
   h.roots_base = 0;
   if (format::encoding_has_scales(head.encoding)) {
     if (head.root_scales.size() != items || head.scales.size() != items) {
-      throw SceneError("coefficient set: snorm encoding without one root scale and scale per item");
+      throw ResidentSceneError(
+          "coefficient set: snorm encoding without one root scale and scale per item");
     }
     out.scales.begin = out.words.size();
     out.words.resize(out.words.size() + 2 * items);
@@ -84,10 +86,11 @@ gpu::SparseSetLayout plan_sparse_set(const format::CoefficientSet& head,
     out.bands.push_back(r);
   }
   if (at * per_word > 0xfffffff0ull) {
-    throw SceneError("TRL_LIMIT_WORD_OFFSET",
-                     fmt::format("coefficient set of {} items: {} words ({} codes a word) exceed "
-                                 "the layout's 32-bit indexing",
-                                 items, at, per_word));
+    throw ResidentSceneError(
+        "TRL_LIMIT_WORD_OFFSET",
+        fmt::format("coefficient set of {} items: {} words ({} codes a word) exceed "
+                    "the layout's 32-bit indexing",
+                    items, at, per_word));
   }
   out.words.resize(at, 0u);
   return out;
@@ -107,21 +110,21 @@ std::vector<uint32_t> band_words(const gpu::SparseSetLayout& layout, int b,
     const std::vector<uint32_t> ids =
         format::band_wavelets(layout.level, band.depth_begin, band.depth_end);
     if (ids.size() != h.dense_nodes[b]) {
-      throw SceneError(fmt::format("band {}: depths [{}, {}) do not match the planned band", b,
-                                   band.depth_begin, band.depth_end));
+      throw ResidentSceneError(fmt::format("band {}: depths [{}, {}) do not match the planned band",
+                                           b, band.depth_begin, band.depth_end));
     }
     std::memcpy(w.data(), ids.data(), ids.size() * 4);
     at = ids.size();
     entries = ids.size() * items;
   } else {
     if (band.offsets.size() != items + 1 || band.nodes.size() != band.offsets.back()) {
-      throw SceneError(fmt::format("band {}: {} offsets and {} nodes for {} items", b,
-                                   band.offsets.size(), band.nodes.size(), items));
+      throw ResidentSceneError(fmt::format("band {}: {} offsets and {} nodes for {} items", b,
+                                           band.offsets.size(), band.nodes.size(), items));
     }
     entries = band.nodes.size();
     if (h.nodes_base[b] - h.offsets_base[b] != items + 1 || r.end - h.nodes_base[b] < entries) {
-      throw SceneError(fmt::format("band {}: {} entries, the plan has room for {}", b, entries,
-                                   r.end - h.nodes_base[b]));
+      throw ResidentSceneError(fmt::format("band {}: {} entries, the plan has room for {}", b,
+                                           entries, r.end - h.nodes_base[b]));
     }
     std::memcpy(w.data(), band.offsets.data(), (items + 1) * 4);
     at = items + 1;
@@ -132,8 +135,8 @@ std::vector<uint32_t> band_words(const gpu::SparseSetLayout& layout, int b,
   }
   if (band.codes.size() != 3 * entries * eb ||
       at + words_for_bytes(band.codes.size()) != w.size()) {
-    throw SceneError(fmt::format("band {}: {} code bytes do not fill the planned {} words", b,
-                                 band.codes.size(), w.size() - at));
+    throw ResidentSceneError(fmt::format("band {}: {} code bytes do not fill the planned {} words",
+                                         b, band.codes.size(), w.size() - at));
   }
   if (!band.codes.empty()) std::memcpy(w.data() + at, band.codes.data(), band.codes.size());
   return w;

@@ -20,8 +20,8 @@ namespace trillium::runtime {
 gpu::SparseSetLayout plan_sparse_set(const format::CoefficientSet& head,
                                      const std::vector<BandShape>& shapes);
 
-// Band b's words (offsets, node ids, codes; a dense band's ids once). Throws SceneError when the
-// band does not have the planned shape.
+// Band b's words (offsets, node ids, codes; a dense band's ids once). Throws ResidentSceneError
+// when the band does not have the planned shape.
 std::vector<uint32_t> band_words(const gpu::SparseSetLayout& layout, int b,
                                  const format::CoefficientBand& band);
 

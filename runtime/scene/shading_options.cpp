@@ -47,9 +47,6 @@ std::string_view texel_filter_name(TexelFilter t) {
 Background parse_background(std::string_view n) {
   return parse_enum<Background>(n, "background", kBackgrounds);
 }
-std::string_view background_name(Background b) {
-  return kBackgrounds[static_cast<int>(b)];
-}
 
 std::string describe(const ShadingOptions& o) {
   std::string s(shading_mode_name(o.mode));

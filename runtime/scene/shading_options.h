@@ -40,7 +40,6 @@ std::string_view table_lookup_name(TableLookup t);
 TexelFilter parse_texel_filter(std::string_view name);  // "nearest", "bilinear"
 std::string_view texel_filter_name(TexelFilter t);
 Background parse_background(std::string_view name);  // "black", "environment"
-std::string_view background_name(Background b);
 
 // A camera in the convention of format/conventions/camera.h (full vertical field of view).
 struct CameraSpec {

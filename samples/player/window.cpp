@@ -163,7 +163,7 @@ int run_window(const PlayerArgs& a) {
       view.draw(cam, target, {o, s.image.ssaa, embed::Output::kDisplay});
       last_good = o;
       error.clear();
-    } catch (const runtime::SceneError& e) {
+    } catch (const runtime::ResidentSceneError& e) {
       // E.g. a mode the light cannot serve: the last settings that could.
       error = e.what();
       view.draw(cam, target, {last_good, s.image.ssaa, embed::Output::kDisplay});

@@ -8,8 +8,8 @@
 // Checksums are off (Draco payloads keep theirs, as in fuzz_archive.cpp): a checksum proves
 // nothing against a hostile writer, so the runtime must refuse bad data behind valid checksums
 // by its own checks. The only outcomes a bad input may have are an ArchiveError (the reader) or
-// a SceneError (the runtime); any other exception escapes and libFuzzer reports it, as it does
-// sanitizer reports, leaks and timeouts.
+// a ResidentSceneError (the runtime); any other exception escapes and libFuzzer reports it, as it
+// does sanitizer reports, leaks and timeouts.
 //
 // TRILLIUM_FUZZ_VERBOSE=1 prints how far each input got (for reading a corpus or a finding:
 // `trillium_fuzz_player FILE...` runs the given inputs once).
@@ -76,14 +76,14 @@ format::ReadOptions read_options() {
   return r;
 }
 
-// One 16 x 16 frame in `mode`, or nothing where the scene cannot run it (a SceneError).
+// One 16 x 16 frame in `mode`, or nothing where the scene cannot run it (a ResidentSceneError).
 void render_frame(const cpu::CpuEvaluator& evaluator, runtime::ShadingOptions options,
                   runtime::ShadingMode mode) {
   options.mode = mode;
   if (mode == runtime::ShadingMode::kPaper) options.paper_level = evaluator.scene().level;
   try {
     runtime::check_shading_options(evaluator.scene(), options);
-  } catch (const runtime::SceneError&) {
+  } catch (const runtime::ResidentSceneError&) {
     return;
   }
   runtime::ImageSpec image;
@@ -138,7 +138,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     load_and_render(std::vector<uint8_t>(data, data + size));
   } catch (const format::ArchiveError& e) {
     note("refused by the reader: ", e.what());
-  } catch (const runtime::SceneError& e) {
+  } catch (const runtime::ResidentSceneError& e) {
     note("refused by the runtime: ", e.what());
   }
   return 0;

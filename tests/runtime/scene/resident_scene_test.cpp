@@ -72,7 +72,7 @@ TEST(SetLayoutPlan, RefusesABandOfAnotherShape) {
   format::CoefficientSet head = set;
   head.bands.clear();
   const gpu::SparseSetLayout plan = plan_sparse_set(head, band_shapes(set));
-  EXPECT_THROW(band_words(plan, 0, set.bands[1]), SceneError);
+  EXPECT_THROW(band_words(plan, 0, set.bands[1]), ResidentSceneError);
 }
 
 TEST(ResidentScene, StreamsBandsIntoThePlannedLayout) {
@@ -292,7 +292,7 @@ TEST(ResidentScene, PlannedMemoryIsCheckedAgainstTheBudget) {
     try {
       make_resident_scene(std::move(obj), a.lights, o);
       ADD_FAILURE() << "no error; expected " << code;
-    } catch (const SceneError& e) {
+    } catch (const ResidentSceneError& e) {
       EXPECT_EQ(e.code(), code) << e.what();
       EXPECT_NE(std::string(e.what()).find("[" + code + "]"), std::string::npos) << e.what();
     }
@@ -371,7 +371,7 @@ TEST(ResidentScene, BuildsExactlyTheCorpusArchivesTheValidatorPasses) {
     } catch (const format::ArchiveError& e) {
       EXPECT_FALSE(valid) << v.name << ": the reader refused a valid archive: " << e.what();
       ++refused;
-    } catch (const SceneError& e) {
+    } catch (const ResidentSceneError& e) {
       EXPECT_FALSE(valid) << v.name << ": the runtime refused a valid archive: " << e.what();
       ++refused;
     }
@@ -389,7 +389,7 @@ TEST(ResidentScene, RefusesIncompatibleArchives) {
     try {
       make_resident_scene(std::move(obj), std::move(lights));
       ADD_FAILURE() << "no error; expected one mentioning '" << needle << "'";
-    } catch (const SceneError& e) {
+    } catch (const ResidentSceneError& e) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
   };
@@ -424,14 +424,14 @@ TEST(ResidentScene, RefusesIncompatibleArchives) {
   ShadingOptions o;
   o.light = 1;
   o.mode = ShadingMode::kWaveletLookup;
-  EXPECT_THROW(check_shading_options(s, o), SceneError);
+  EXPECT_THROW(check_shading_options(s, o), ResidentSceneError);
   o.mode = ShadingMode::kPaper;
   o.paper_level = 3;
-  EXPECT_THROW(check_shading_options(s, o), SceneError);
+  EXPECT_THROW(check_shading_options(s, o), ResidentSceneError);
   o.paper_level = 2;
   EXPECT_NO_THROW(check_shading_options(s, o));
   o.light = 2;
-  EXPECT_THROW(check_shading_options(s, o), SceneError);
+  EXPECT_THROW(check_shading_options(s, o), ResidentSceneError);
 }
 
 TEST(ResidentScene, MemoryReportAddsUp) {
