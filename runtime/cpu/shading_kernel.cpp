@@ -303,6 +303,8 @@ uint32_t mean_product_spans(uint32_t level) {
   return ((1u << (2u * (level - 1u - d))) - 1u) / 3u + 1u;
 }
 
+// ---- The fused traversal of one sample (shade_wavelet), in render_triple.glsl's steps.
+
 struct StackEntry {
   uint32_t id = 0, span = 0;
   vec3 g{0.0f};
@@ -310,6 +312,345 @@ struct StackEntry {
   vec3 h0{0.0f}, h1{0.0f}, h2{0.0f}, hm{0.0f};
   vec3 f0{0.0f}, f1{0.0f}, f2{0.0f}, lm{0.0f};
 };
+
+// What the traversal of one sample reads and advances. render_triple.glsl keeps the same state
+// in a global (g_trillium_pass): GLSL has no references, and passing its arrays to every step
+// would copy them in and out.
+struct WaveletPass {
+  const KernelData& k;
+  const SurfaceSample& s;
+  const TexelBlend& tx;
+  const RhoBlend& rb;
+  const gpu::SparseSetLayout& V;
+  const gpu::BasisTables& bt;
+  bool table = false;      // L from the blended table entries, else the lookup mode's split light
+  bool occlusion = false;  // the sum is the occlusion form's O L rho (see shade_wavelet)
+  // The sorted streams the traversal merges: V per texel, rho per slice.
+  VCursor vc[TRILLIUM_MAX_TEXELS];
+  vec2 vs[TRILLIUM_MAX_TEXELS];
+  RhoCursor rc[TRILLIUM_MAX_RHO_STREAMS];
+  // L: the table entries, or the split light's root means and its sources' leaves.
+  TableBlend tb;
+  vec3 root_lm[20];
+  SourceLeaves src;
+  // What the glossy lobes receive from each of the first `sources` sources (occlusion form).
+  int sources = 0;
+  vec3 glossy_source[TRILLIUM_MAX_LIGHT_SOURCES];
+  // The listed ancestors of the current node, nearest last.
+  StackEntry st[TRILLIUM_TRAVERSAL_STACK];
+  int top = 0;
+};
+
+// V's cursors per texel and rho's per slice, at their first entries.
+void open_streams(WaveletPass& p) {
+  const gpu::RenderFrame& f = *p.k.frame;
+  for (int i = 0; i < p.tx.count; ++i) {
+    p.vs[i] = set_scales(p.V, p.tx.item[i]);
+    v_cursor_init(p.V, p.tx.item[i], f.budget.band_limit, f.budget.node_cap, p.vc[i]);
+  }
+  for (int j = 0; j < p.rb.count; ++j) {
+    const gpu::RhoItemRecord rec =
+        gpu::trillium_rho_item_record(p.k.records[f.records_b.rho_items + p.rb.item[j]]);
+    p.rc[j].roots = rec.roots;
+    p.rc[j].first = rec.first_entry;
+    p.rc[j].pos = rec.first_entry;
+    p.rc[j].end = rec.first_entry + rec.entry_count;
+    p.rc[j].coeffs = rec.coefficients;
+    p.rc[j].weight = p.rb.weight[j];
+  }
+}
+
+// The blend's V and rho scaling coefficients on root r.
+float v_root(const WaveletPass& p, uint32_t r) {
+  float g = 0.0f;
+  for (int i = 0; i < p.tx.count; ++i)
+    g = g + set_root(p.V, p.tx.item[i], r, p.vs[i].x) * p.tx.weight[i];
+  return g;
+}
+vec3 rho_root(const WaveletPass& p, uint32_t r) {
+  vec3 h(0.0f);
+  for (int j = 0; j < p.rb.count; ++j)
+    h = h + p.rc[j].weight * gpu::uintBitsToFloat(p.k.words[p.rc[j].roots + r]);
+  return h;
+}
+
+// V's mean as the sum reads it: V's, or in occlusion form O's = 1 - V's.
+float occluded(const WaveletPass& p, float v) {
+  return p.occlusion ? 1.0f - v : v;
+}
+
+// What the sample's lobes receive unoccluded, in the surface factor's units (Lambert: the
+// irradiance; the others: glossy.h), and in p.glossy_source what the glossy lobes receive from
+// each source (U adds them all; in lookup mode each source's leaf takes its own back where O
+// occludes it).
+vec3 unoccluded_light(WaveletPass& p) {
+  const int sources = p.sources;
+  vec3* glossy_source = p.glossy_source;
+  const KernelData& k = p.k;
+  const SurfaceSample& s = p.s;
+  const float irradiance_factor = k.frame->light.z;
+  vec3 unoccluded =
+      p.rb.lambert_weight * (unoccluded_irradiance(k.lookup_light, s.rotation) * irradiance_factor);
+  const vec3 wo = lobe_view(s.view);
+  for (int i = 0; i < sources; ++i) glossy_source[i] = vec3(0.0f);
+  for (int g = 0; g < p.rb.glossy; ++g) {
+    const LobeShape shape =
+        lobe_shape(k.records, k.frame->words_a.lobe_models, p.rb.glossy_lobe[g]);
+    const vec3 u = lobe_remainder(k.lookup_light, s.rotation, shape, wo, s.footprint);
+    unoccluded = unoccluded + p.rb.glossy_weight[g] * (u * irradiance_factor);
+    for (int i = 0; i < sources; ++i) {
+      glossy_source[i] =
+          glossy_source[i] +
+          p.rb.glossy_weight[g] *
+              lobe_from_source(shape, s.rotation, wo, k.lookup_light.sources[size_t(1 + 2 * i)],
+                               vec3(k.lookup_light.sources[size_t(2 + 2 * i)]), s.footprint);
+    }
+  }
+  for (int i = 0; i < sources; ++i) unoccluded = unoccluded + glossy_source[i] * irradiance_factor;
+  return unoccluded;
+}
+
+// Whether O = 1 - V is anywhere nonzero: V has a coefficient, or a root's mean is not 1.
+bool occludes(const WaveletPass& p) {
+  bool any = false;
+  for (int i = 0; i < p.tx.count; ++i) any = any || v_head(p.vc[i]) != kEnd;
+  for (uint32_t r = 0; r < 20u && !any; ++r) {
+    any = std::abs(1.0f - v_root(p, r) * p.bt.roots[r].inv_sqrt_area) > TRILLIUM_OCCLUSION_EPSILON;
+  }
+  return any;
+}
+
+// L at the sample's rotation: the blended table entries, or the split light's root means and
+// the leaves holding its compact sources.
+void locate_light(WaveletPass& p) {
+  if (p.table) {
+    p.tb = table_blend(p.k, p.s.rotation);
+  } else {
+    root_light_means(p.k.lookup_light, p.s.rotation, p.root_lm);
+    p.src = locate_sources(p.k.lookup_light, p.s.rotation);
+  }
+}
+
+// The 20 roots' terms: L's, V's (or O's) and rho's means times the root's area.
+void add_root_terms(const WaveletPass& p, vec3& sum) {
+  for (uint32_t r = 0; r < 20u; ++r) {
+    const float g = v_root(p, r);
+    const vec3 h = rho_root(p, r);
+    const float inv = p.bt.roots[r].inv_sqrt_area;
+    if (p.table) {
+      sum = sum + table_value(p.k, p.tb, 3u * r) * (occluded(p, g * inv) * h);
+    } else {
+      const vec4 ca = p.bt.roots[r].centre_area;
+      sum = sum + p.root_lm[r] * (ca.w * occluded(p, g * inv) * (h * inv));
+    }
+  }
+}
+
+// Each source leaf starts from V's and rho's root means (the traversal adds their detail).
+void seed_source_leaves(WaveletPass& p) {
+  for (int u = 0; u < p.src.count; ++u) {
+    const float inv = p.bt.roots[p.src.root[u]].inv_sqrt_area;
+    p.src.v[u] = v_root(p, p.src.root[u]) * inv;
+    p.src.h[u] = rho_root(p, p.src.root[u]) * inv;
+  }
+}
+
+// The smallest node id either stream still lists (kEnd: both are exhausted).
+uint32_t next_node(const WaveletPass& p) {
+  const uint32_t rho_nodes = p.k.frame->words_a.rho_nodes;
+  uint32_t id = kEnd;
+  for (int i = 0; i < p.tx.count; ++i) id = std::min(id, v_head(p.vc[i]));
+  for (int j = 0; j < p.rb.count; ++j) {
+    if (p.rc[j].pos < p.rc[j].end) id = std::min(id, p.k.words[rho_nodes + p.rc[j].pos]);
+  }
+  return id;
+}
+
+// V's blended coefficients on node id, advancing the cursors that list it; `listed` when one
+// does.
+vec3 take_v_detail(WaveletPass& p, uint32_t id, bool& listed) {
+  vec3 G(0.0f);
+  listed = false;
+  for (int i = 0; i < p.tx.count; ++i) {
+    vec3 c;
+    if (v_take(p.V, p.vc[i], id, p.vs[i].y, c)) {
+      G = G + c * p.tx.weight[i];
+      listed = true;
+    }
+  }
+  return G;
+}
+
+// rho's blended coefficients on node id, advancing the cursors that list it.
+void take_rho_detail(WaveletPass& p, uint32_t id, vec3& h0, vec3& h1, vec3& h2) {
+  const uint32_t rho_nodes = p.k.frame->words_a.rho_nodes;
+  h0 = h1 = h2 = vec3(0.0f);
+  for (int j = 0; j < p.rb.count; ++j) {
+    RhoCursor& c = p.rc[j];
+    if (c.pos >= c.end || p.k.words[rho_nodes + c.pos] != id) continue;
+    const uint32_t at = c.coeffs + 3u * (c.pos - c.first);
+    h0 = h0 + c.weight * gpu::uintBitsToFloat(p.k.words[at]);
+    h1 = h1 + c.weight * gpu::uintBitsToFloat(p.k.words[at + 1u]);
+    h2 = h2 + c.weight * gpu::uintBitsToFloat(p.k.words[at + 2u]);
+    c.pos += 1u;
+  }
+}
+
+// Pops the stack down to node id's nearest listed ancestor.
+void pop_to_ancestor(WaveletPass& p, uint32_t id) {
+  while (p.top > 0 && !(id - p.st[p.top - 1].id < 4u * p.st[p.top - 1].span + 1u)) --p.top;
+}
+
+// V's and rho's means on node id: its root's, or its nearest listed ancestor's child mean.
+void node_means(const WaveletPass& p, uint32_t id, float& gm, vec3& hm) {
+  if (p.top == 0) {
+    const uint32_t r = id / p.bt.info.wavelet_root_span;
+    const float inv = p.bt.roots[r].inv_sqrt_area;
+    gm = v_root(p, r) * inv;
+    hm = rho_root(p, r) * inv;
+  } else {
+    const StackEntry& a = p.st[p.top - 1];
+    const uint32_t c = (id - a.id - 1u) / a.span;
+    const vec4 psi = p.bt.nodes[a.id].psi[c];
+    gm = a.gm + a.g.x * psi.x + a.g.y * psi.y + a.g.z * psi.z;
+    hm = a.hm + a.h0 * psi.x + a.h1 * psi.y + a.h2 * psi.z;
+  }
+}
+
+// In occlusion form, node id's subtree adds nothing beyond its ancestors' terms when V lists
+// nothing in it and O is gm throughout: with gm 0 it adds nothing, and deep enough (span below
+// mean_spans, TRILLIUM_MEAN_PRODUCT_DEPTH) it adds O L rho from the means alone. Then rho's
+// entries in it are skipped and this returns true.
+bool skip_subtree(WaveletPass& p, uint32_t id, uint32_t span, bool v_listed, float gm,
+                  uint32_t mean_spans) {
+  if (!(p.occlusion && !v_listed &&
+        (std::abs(1.0f - gm) <= TRILLIUM_OCCLUSION_EPSILON || span < mean_spans))) {
+    return false;
+  }
+  const uint32_t last = id + 4u * span;
+  bool below = false;
+  for (int i = 0; i < p.tx.count; ++i) below = below || v_head(p.vc[i]) <= last;
+  if (below) return false;
+  const uint32_t rho_nodes = p.k.frame->words_a.rho_nodes;
+  for (int j = 0; j < p.rb.count; ++j) {
+    while (p.rc[j].pos < p.rc[j].end && p.k.words[rho_nodes + p.rc[j].pos] <= last)
+      p.rc[j].pos += 1u;
+  }
+  return true;
+}
+
+// L's mean on node id and its coefficients f0..f2: the root's mean, or the nearest listed
+// ancestor's child mean, then down through the unlisted nodes between (table: with their
+// coefficients; lookup: each a mass-conserving split of its mean).
+vec3 light_on_node(const WaveletPass& p, uint32_t id, vec3& f0, vec3& f1, vec3& f2) {
+  const gpu::BasisTables& bt = p.bt;
+  const uint32_t root_span = bt.info.wavelet_root_span;
+  vec3 lm(0.0f);
+  uint32_t at;
+  if (p.top == 0) {
+    const uint32_t r = id / root_span;
+    at = r * root_span;
+    lm = p.table ? table_value(p.k, p.tb, 3u * r) * bt.roots[r].inv_sqrt_area : p.root_lm[r];
+  } else {
+    const StackEntry& a = p.st[p.top - 1];
+    const uint32_t c = (id - a.id - 1u) / a.span;
+    const vec4 psi = bt.nodes[a.id].psi[c];
+    lm = a.lm + a.f0 * psi.x + a.f1 * psi.y + a.f2 * psi.z;
+    at = a.id + 1u + c * a.span;
+  }
+  if (p.table) {
+    table_coeffs(p.k, p.tb, id, f0, f1, f2);
+    while (at != id) {
+      const uint32_t ns = bt.nodes[at].child_span;
+      const uint32_t c = (id - at - 1u) / ns;
+      vec3 a0, a1, a2;
+      table_coeffs(p.k, p.tb, at, a0, a1, a2);
+      const vec4 psi = bt.nodes[at].psi[c];
+      lm = lm + a0 * psi.x + a1 * psi.y + a2 * psi.z;
+      at = at + 1u + c * ns;
+    }
+    return lm;
+  }
+  while (at != id) {
+    const uint32_t ns = bt.nodes[at].child_span;
+    const uint32_t c = (id - at - 1u) / ns;
+    lm = node_light(p.k.lookup_light, p.s.rotation, at, lm, c).picked;
+    at = at + 1u + c * ns;
+  }
+  const NodeLight nl = node_light(p.k.lookup_light, p.s.rotation, id, lm, 0u);
+  f0 = nl.f0;
+  f1 = nl.f1;
+  f2 = nl.f2;
+  return lm;
+}
+
+// The sources' leaves below node id take its V and rho detail on their child.
+void add_source_detail(WaveletPass& p, uint32_t id, uint32_t span, const vec3& G, const vec3& H0,
+                       const vec3& H1, const vec3& H2) {
+  SourceLeaves& src = p.src;
+  for (int u = 0; u < src.count; ++u) {
+    const uint32_t rel = src.node[u] - id;
+    if (!(rel < 4u * span + 1u)) continue;
+    const uint32_t c = rel == 0u ? src.child[u] : (rel - 1u) / span;
+    const vec4 psi = p.bt.nodes[id].psi[c];
+    src.v[u] = src.v[u] + (G.x * psi.x + G.y * psi.y + G.z * psi.z);
+    src.h[u] = src.h[u] + H0 * psi.x + H1 * psi.y + H2 * psi.z;
+  }
+}
+
+// The terms of every node either stream lists, in one depth-first pass over their merged ids.
+void add_node_terms(WaveletPass& p, vec3& sum) {
+  // Lookup mode only: its L there is the split's remainder, whose contrast the split caps (the
+  // sources, evaluated at their leaves, hold the rest). A table's L keeps a sun's peak, whose
+  // covariance with the cosine inside a triangle is not small (sphere-sun: -1.8 dB).
+  const uint32_t mean_spans = p.table ? 0u : mean_product_spans(p.bt.info.level);
+  for (;;) {
+    const uint32_t id = next_node(p);
+    if (id == kEnd) break;
+    bool v_listed;
+    const vec3 G = take_v_detail(p, id, v_listed);
+    vec3 H0, H1, H2;
+    take_rho_detail(p, id, H0, H1, H2);
+    pop_to_ancestor(p, id);
+    float gm;
+    vec3 hm;
+    node_means(p, id, gm, hm);
+    const gpu::TrilliumHaarNode& node = p.bt.nodes[id];
+    const uint32_t span = node.child_span;
+    if (skip_subtree(p, id, span, v_listed, gm, mean_spans)) continue;
+    vec3 F0, F1, F2;
+    const vec3 lm = light_on_node(p, id, F0, F1, F2);
+    if (!p.table) add_source_detail(p, id, span, G, H0, H1, H2);
+    sum = sum +
+          node_term(node, F0, F1, F2, lm, p.occlusion ? -G : G, occluded(p, gm), H0, H1, H2, hm);
+    if (p.top < TRILLIUM_TRAVERSAL_STACK) {
+      StackEntry& e = p.st[p.top++];
+      e.id = id;
+      e.span = span;
+      e.g = G;
+      e.gm = gm;
+      e.h0 = H0, e.h1 = H1, e.h2 = H2, e.hm = hm;
+      e.f0 = F0, e.f1 = F1, e.f2 = F2, e.lm = lm;
+    }
+  }
+}
+
+// The compact sources' terms at their leaves. A source is a point: rho is exact there in
+// occlusion form (the Lambert cosine that E(n) used, and each other lobe at its own direction,
+// as U used them), else rho's leaf mean.
+void add_source_terms(const WaveletPass& p, vec3& sum) {
+  const SourceLeaves& src = p.src;
+  vec3 exact[TRILLIUM_MAX_LIGHT_SOURCES];
+  for (int u = 0; u < src.count; ++u) exact[u] = p.rb.lambert_weight * src.lambert[u];
+  if (!p.table) {
+    for (int i = 0; i < p.sources; ++i)
+      exact[src.leaf[i]] = exact[src.leaf[i]] + p.glossy_source[i];
+  }
+  for (int u = 0; u < src.count; ++u) {
+    const vec3 received = p.occlusion ? exact[u] : src.power[u] * src.h[u];
+    sum = sum + received * occluded(p, src.v[u]);
+  }
+}
 
 }  // namespace
 
@@ -510,237 +851,29 @@ RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s) {
 vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend& tx,
                    const RhoBlend& rb) {
   const gpu::RenderFrame& f = *k.frame;
-  const bool table = f.mode.shading == TRILLIUM_MODE_WAVELET_TABLE;
-  const gpu::SparseSetLayout& V = *k.visibility[s.atlas];
-  const gpu::BasisTables& bt = *k.basis;
-  VCursor vc[TRILLIUM_MAX_TEXELS];
-  vec2 vs[TRILLIUM_MAX_TEXELS];
-  for (int i = 0; i < tx.count; ++i) {
-    vs[i] = set_scales(V, tx.item[i]);
-    v_cursor_init(V, tx.item[i], f.budget.band_limit, f.budget.node_cap, vc[i]);
-  }
-  RhoCursor rc[TRILLIUM_MAX_RHO_STREAMS];
-  for (int j = 0; j < rb.count; ++j) {
-    const gpu::RhoItemRecord rec =
-        gpu::trillium_rho_item_record(k.records[f.records_b.rho_items + rb.item[j]]);
-    rc[j].roots = rec.roots;
-    rc[j].first = rec.first_entry;
-    rc[j].pos = rec.first_entry;
-    rc[j].end = rec.first_entry + rec.entry_count;
-    rc[j].coeffs = rec.coefficients;
-    rc[j].weight = rb.weight[j];
-  }
-  auto v_root = [&](uint32_t r) {
-    float g = 0.0f;
-    for (int i = 0; i < tx.count; ++i) g = g + set_root(V, tx.item[i], r, vs[i].x) * tx.weight[i];
-    return g;
-  };
-  auto rho_root = [&](uint32_t r) {
-    vec3 h(0.0f);
-    for (int j = 0; j < rb.count; ++j) h = h + rc[j].weight * bits_float(k.words[rc[j].roots + r]);
-    return h;
-  };
+  WaveletPass p{k, s, tx, rb, *k.visibility[s.atlas], *k.basis};
+  p.table = f.mode.shading == TRILLIUM_MODE_WAVELET_TABLE;
+  open_streams(p);
   // Occlusion form (every lobe Lambert or analytic, and a prefiltered map to take the exact
-  // unoccluded light from): the sample receives what its lobes receive unoccluded (Lambert: the
-  // irradiance; the others: glossy.h) minus the triple product of L, O = 1 - V and rho, which is
-  // 0 wherever nothing occludes; `occluded` turns V's means into O's (its coefficients change
-  // sign). Both wavelet modes use it: they differ only in where L's coefficients come from.
-  const bool occlusion = f.light.z > 0.0f && rb.analytic && rb.count > 0;
-  auto occluded = [&](float v) { return occlusion ? 1.0f - v : v; };
+  // unoccluded light from): the sample receives what its lobes receive unoccluded minus the
+  // triple product of L, O = 1 - V and rho, which is 0 wherever nothing occludes. Both wavelet
+  // modes use it: they differ only in where L's coefficients come from.
+  p.occlusion = f.light.z > 0.0f && rb.analytic && rb.count > 0;
+  p.sources = p.occlusion && rb.glossy > 0
+                  ? std::min(int(k.lookup_light.sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES)
+                  : 0;
   vec3 unoccluded(0.0f);
-  // What the glossy lobes receive from each source, once: U adds them all, and in lookup mode
-  // each source's leaf takes its own back where O occludes it.
-  vec3 glossy_source[TRILLIUM_MAX_LIGHT_SOURCES];
-  const int sources = occlusion && rb.glossy > 0
-                          ? std::min(int(k.lookup_light.sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES)
-                          : 0;
-  if (occlusion) {
-    unoccluded =
-        rb.lambert_weight * (unoccluded_irradiance(k.lookup_light, s.rotation) * f.light.z);
-    const vec3 wo = lobe_view(s.view);
-    for (int i = 0; i < sources; ++i) glossy_source[i] = vec3(0.0f);
-    for (int g = 0; g < rb.glossy; ++g) {
-      const LobeShape p = lobe_shape(k.records, f.words_a.lobe_models, rb.glossy_lobe[g]);
-      const vec3 u = lobe_remainder(k.lookup_light, s.rotation, p, wo, s.footprint);
-      unoccluded = unoccluded + rb.glossy_weight[g] * (u * f.light.z);
-      for (int i = 0; i < sources; ++i) {
-        glossy_source[i] =
-            glossy_source[i] +
-            rb.glossy_weight[g] *
-                lobe_from_source(p, s.rotation, wo, k.lookup_light.sources[size_t(1 + 2 * i)],
-                                 vec3(k.lookup_light.sources[size_t(2 + 2 * i)]), s.footprint);
-      }
-    }
-    for (int i = 0; i < sources; ++i) unoccluded = unoccluded + glossy_source[i] * f.light.z;
-    // Without a V coefficient and with every root's mean 1, O is 0 everywhere.
-    bool any = false;
-    for (int i = 0; i < tx.count; ++i) any = any || v_head(vc[i]) != kEnd;
-    for (uint32_t r = 0; r < 20u && !any; ++r) {
-      any = std::abs(1.0f - v_root(r) * bt.roots[r].inv_sqrt_area) > TRILLIUM_OCCLUSION_EPSILON;
-    }
-    if (!any) return unoccluded;
+  if (p.occlusion) {
+    unoccluded = unoccluded_light(p);
+    if (!occludes(p)) return unoccluded;
   }
-  TableBlend tb;
-  if (table) tb = table_blend(k, s.rotation);
-  vec3 root_lm[20];
-  SourceLeaves src;
-  if (!table) {
-    root_light_means(k.lookup_light, s.rotation, root_lm);
-    src = locate_sources(k.lookup_light, s.rotation);
-  }
+  locate_light(p);
   vec3 sum(0.0f);
-  for (uint32_t r = 0; r < 20u; ++r) {
-    const float g = v_root(r);
-    const vec3 h = rho_root(r);
-    const float inv = bt.roots[r].inv_sqrt_area;
-    if (table) {
-      sum = sum + table_value(k, tb, 3u * r) * (occluded(g * inv) * h);
-    } else {
-      const vec4 ca = bt.roots[r].centre_area;
-      sum = sum + root_lm[r] * (ca.w * occluded(g * inv) * (h * inv));
-    }
-  }
-  // Each source leaf starts from V's and rho's root means (the traversal adds their detail).
-  for (int u = 0; u < src.count; ++u) {
-    const float inv = bt.roots[src.root[u]].inv_sqrt_area;
-    src.v[u] = v_root(src.root[u]) * inv;
-    src.h[u] = rho_root(src.root[u]) * inv;
-  }
-  StackEntry st[TRILLIUM_TRAVERSAL_STACK];
-  int top = 0;
-  const uint32_t root_span = bt.info.wavelet_root_span;
-  // Lookup mode only: its L there is the split's remainder, whose contrast the split caps (the
-  // sources, evaluated at their leaves, hold the rest). A table's L keeps a sun's peak, whose
-  // covariance with the cosine inside a triangle is not small (sphere-sun: -1.8 dB).
-  const uint32_t mean_spans = table ? 0u : mean_product_spans(bt.info.level);
-  for (;;) {
-    uint32_t id = kEnd;
-    for (int i = 0; i < tx.count; ++i) id = std::min(id, v_head(vc[i]));
-    for (int j = 0; j < rb.count; ++j) {
-      if (rc[j].pos < rc[j].end) id = std::min(id, k.words[f.words_a.rho_nodes + rc[j].pos]);
-    }
-    if (id == kEnd) break;
-    vec3 G(0.0f);
-    bool v_listed = false;
-    for (int i = 0; i < tx.count; ++i) {
-      vec3 c;
-      if (v_take(V, vc[i], id, vs[i].y, c)) {
-        G = G + c * tx.weight[i];
-        v_listed = true;
-      }
-    }
-    vec3 H0(0.0f), H1(0.0f), H2(0.0f);
-    for (int j = 0; j < rb.count; ++j) {
-      if (rc[j].pos >= rc[j].end || k.words[f.words_a.rho_nodes + rc[j].pos] != id) continue;
-      const uint32_t c = rc[j].coeffs + 3u * (rc[j].pos - rc[j].first);
-      H0 = H0 + rc[j].weight * bits_float(k.words[c]);
-      H1 = H1 + rc[j].weight * bits_float(k.words[c + 1u]);
-      H2 = H2 + rc[j].weight * bits_float(k.words[c + 2u]);
-      rc[j].pos += 1u;
-    }
-    while (top > 0 && !(id - st[top - 1].id < 4u * st[top - 1].span + 1u)) --top;
-    float gm;
-    vec3 hm;
-    if (top == 0) {
-      const uint32_t r = id / root_span;
-      const float inv = bt.roots[r].inv_sqrt_area;
-      gm = v_root(r) * inv;
-      hm = rho_root(r) * inv;
-    } else {
-      const StackEntry& a = st[top - 1];
-      const uint32_t c = (id - a.id - 1u) / a.span;
-      const vec4 p = bt.nodes[a.id].psi[c];
-      gm = a.gm + a.g.x * p.x + a.g.y * p.y + a.g.z * p.z;
-      hm = a.hm + a.h0 * p.x + a.h1 * p.y + a.h2 * p.z;
-    }
-    const gpu::TrilliumHaarNode& node = bt.nodes[id];
-    const uint32_t span = node.child_span;
-    if (occlusion && !v_listed &&
-        (std::abs(1.0f - gm) <= TRILLIUM_OCCLUSION_EPSILON || span < mean_spans)) {
-      // Unless V has a coefficient below, O is gm over the subtree: with gm 0 it adds nothing,
-      // and deep enough (TRILLIUM_MEAN_PRODUCT_DEPTH) it adds O L rho from the means alone.
-      const uint32_t last = id + 4u * span;
-      bool below = false;
-      for (int i = 0; i < tx.count; ++i) below = below || v_head(vc[i]) <= last;
-      if (!below) {
-        for (int j = 0; j < rb.count; ++j) {
-          while (rc[j].pos < rc[j].end && k.words[f.words_a.rho_nodes + rc[j].pos] <= last)
-            rc[j].pos += 1u;
-        }
-        continue;
-      }
-    }
-    vec3 F0, F1, F2, lm(0.0f);
-    // L's mean on the node: the root's, or the nearest listed ancestor's child mean, then down
-    // through the unlisted nodes between (table: with their coefficients; lookup: each a
-    // mass-conserving split of its mean).
-    uint32_t at;
-    if (top == 0) {
-      const uint32_t r = id / root_span;
-      at = r * root_span;
-      lm = table ? table_value(k, tb, 3u * r) * bt.roots[r].inv_sqrt_area : root_lm[r];
-    } else {
-      const StackEntry& a = st[top - 1];
-      const uint32_t c = (id - a.id - 1u) / a.span;
-      const vec4 p = bt.nodes[a.id].psi[c];
-      lm = a.lm + a.f0 * p.x + a.f1 * p.y + a.f2 * p.z;
-      at = a.id + 1u + c * a.span;
-    }
-    if (table) {
-      table_coeffs(k, tb, id, F0, F1, F2);
-      while (at != id) {
-        const uint32_t ns = bt.nodes[at].child_span;
-        const uint32_t c = (id - at - 1u) / ns;
-        vec3 a0, a1, a2;
-        table_coeffs(k, tb, at, a0, a1, a2);
-        const vec4 p = bt.nodes[at].psi[c];
-        lm = lm + a0 * p.x + a1 * p.y + a2 * p.z;
-        at = at + 1u + c * ns;
-      }
-    } else {
-      while (at != id) {
-        const uint32_t ns = bt.nodes[at].child_span;
-        const uint32_t c = (id - at - 1u) / ns;
-        lm = node_light(k.lookup_light, s.rotation, at, lm, c).picked;
-        at = at + 1u + c * ns;
-      }
-      const NodeLight nl = node_light(k.lookup_light, s.rotation, id, lm, 0u);
-      F0 = nl.f0;
-      F1 = nl.f1;
-      F2 = nl.f2;
-      // The sources' leaves below this node take its V and rho detail on their child.
-      for (int u = 0; u < src.count; ++u) {
-        const uint32_t rel = src.node[u] - id;
-        if (!(rel < 4u * span + 1u)) continue;
-        const uint32_t c = rel == 0u ? src.child[u] : (rel - 1u) / span;
-        const vec4 p = node.psi[c];
-        src.v[u] = src.v[u] + (G.x * p.x + G.y * p.y + G.z * p.z);
-        src.h[u] = src.h[u] + H0 * p.x + H1 * p.y + H2 * p.z;
-      }
-    }
-    sum = sum + node_term(node, F0, F1, F2, lm, occlusion ? -G : G, occluded(gm), H0, H1, H2, hm);
-    if (top < TRILLIUM_TRAVERSAL_STACK) {
-      StackEntry& e = st[top++];
-      e.id = id;
-      e.span = span;
-      e.g = G;
-      e.gm = gm;
-      e.h0 = H0, e.h1 = H1, e.h2 = H2, e.hm = hm;
-      e.f0 = F0, e.f1 = F1, e.f2 = F2, e.lm = lm;
-    }
-  }
-  // A source is a point: rho is exact there in occlusion form (the Lambert cosine that E(n) used,
-  // and each other lobe at its own direction, as U used them), else rho's leaf mean.
-  vec3 exact[TRILLIUM_MAX_LIGHT_SOURCES];
-  for (int u = 0; u < src.count; ++u) exact[u] = rb.lambert_weight * src.lambert[u];
-  if (!table) {
-    for (int i = 0; i < sources; ++i) exact[src.leaf[i]] = exact[src.leaf[i]] + glossy_source[i];
-  }
-  for (int u = 0; u < src.count; ++u) {
-    const vec3 received = occlusion ? exact[u] : src.power[u] * src.h[u];
-    sum = sum + received * occluded(src.v[u]);
-  }
-  return occlusion ? unoccluded - sum : sum;
+  add_root_terms(p, sum);
+  seed_source_leaves(p);
+  add_node_terms(p, sum);
+  add_source_terms(p, sum);
+  return p.occlusion ? unoccluded - sum : sum;
 }
 
 vec3 shade_paper(const KernelData& k, const SurfaceSample& s, const TexelBlend& tx,

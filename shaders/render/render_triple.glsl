@@ -131,270 +131,432 @@ struct TrilliumFusedEntry {
   vec3 f0, f1, f2, lm;
 };
 
-// V's mean as the sum reads it: V's, or in occlusion form O's = 1 - V's.
-float trillium_occluded(bool occlusion, float v) { return occlusion ? 1.0 - v : v; }
-
 struct TrilliumRhoCursor {
   uint pos, end_, first, coeffs, roots;
   vec3 weight;
 };
 
 #if TRILLIUM_RENDER_MODE != TRILLIUM_MODE_PAPER
-vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb) {
-  const bool table = TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_TABLE;
-  g_trillium_rotation = s.rotation;
+// The fused traversal of one sample (trillium_shade_wavelet) in steps, those of
+// runtime/cpu/triple_kernel.cpp.
+
+// L from the blended table entries, else the lookup mode's split light.
+const bool trillium_table_mode = TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_TABLE;
+
+// What the traversal of one sample reads and advances (triple_kernel.cpp WaveletPass), in one
+// global: GLSL has no references, and passing its arrays to every step would copy them in and
+// out.
+struct TrilliumWaveletPass {
+  TrilliumTexels tx;
+  TrilliumRho rb;
+  bool occlusion;  // the sum is the occlusion form's O L rho (see trillium_shade_wavelet)
+  // The sorted streams the traversal merges: V per texel, rho per slice.
   TrilliumCursor vc[TRILLIUM_MAX_TEXELS];
   vec2 vs[TRILLIUM_MAX_TEXELS];
-  for (int i = 0; i < tx.count; ++i) {
-    vs[i] = trillium_set_scales(TRILLIUM_SET_V, tx.item[i]);
-    trillium_v_cursor_init(tx.item[i], vc[i]);
-  }
   TrilliumRhoCursor rc[TRILLIUM_MAX_RHO_STREAMS];
-  for (int j = 0; j < rb.count; ++j) {
-    RhoItemRecord rec = trillium_rho_item_record(records[frame.records_b.rho_items + rb.item[j]]);
-    rc[j].roots = rec.roots;
-    rc[j].first = rec.first_entry;
-    rc[j].pos = rec.first_entry;
-    rc[j].end_ = rec.first_entry + rec.entry_count;
-    rc[j].coeffs = rec.coefficients;
-    rc[j].weight = rb.weight[j];
-  }
+  // L: the table entries, or the split light's root means and its sources' leaves.
   TrilliumTableBlend tb;
-  tb.count = 0;
-  if (table) tb = trillium_table_blend(s.rotation);
-  // Occlusion form (every lobe Lambert or analytic, and a prefiltered map to take the exact
-  // unoccluded light from): the sample receives what its lobes receive unoccluded (Lambert: the
-  // irradiance; the others: render_glossy.glsl) minus the triple product of L, O = 1 - V and
-  // rho, which is 0 wherever nothing occludes. Both wavelet modes use it: they differ only in
-  // where L's coefficients come from.
-  bool occlusion = frame.light.z > 0.0 && rb.analytic && rb.count > 0;
-  vec3 unoccluded = vec3(0.0);
-  // What the glossy lobes receive from each source, once: U adds them all, and in lookup mode
-  // each source's leaf takes its own back where O occludes it.
-  vec3 glossy_source[TRILLIUM_MAX_LIGHT_SOURCES];
-  int sources = occlusion && rb.glossy > 0 ? min(int(light_sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES)
-                                           : 0;
-  if (occlusion) {
-    unoccluded = rb.lambert_weight * (trillium_unoccluded_irradiance(s.rotation) * frame.light.z);
-    vec3 wo = trillium_lobe_view(s.view);
-    for (int i = 0; i < sources; ++i) glossy_source[i] = vec3(0.0);
-    for (int g = 0; g < rb.glossy; ++g) {
-      TrilliumLobeShape p = trillium_lobe_shape(rb.glossy_lobe[g]);
-      vec3 u = trillium_lobe_remainder(s.rotation, p, wo, s.footprint);
-      unoccluded = unoccluded + rb.glossy_weight[g] * (u * frame.light.z);
-      for (int i = 0; i < sources; ++i) {
-        glossy_source[i] = glossy_source[i] +
-                           rb.glossy_weight[g] * trillium_lobe_from_source(p, s.rotation, wo,
-                                                                           light_sources[1 + 2 * i],
-                                                                           light_sources[2 + 2 * i].xyz,
-                                                                           s.footprint);
-      }
-    }
-    for (int i = 0; i < sources; ++i) unoccluded = unoccluded + glossy_source[i] * frame.light.z;
-    // Without a V coefficient and with every root's mean 1, O is 0 everywhere.
-    bool any = false;
-    for (int i = 0; i < tx.count; ++i) any = any || trillium_cursor_head(vc[i]) != TRILLIUM_END_OF_LIST;
-    for (uint r = 0u; r < 20u && !any; ++r) {
-      float g = 0.0;
-      for (int i = 0; i < tx.count; ++i) {
-        g = g + trillium_set_root(TRILLIUM_SET_V, tx.item[i], r, vs[i].x) * tx.weight[i];
-      }
-      any = abs(1.0 - g * trillium_basis_roots[r].inv_sqrt_area) > TRILLIUM_OCCLUSION_EPSILON;
-    }
-    if (!any) return unoccluded;
-  }
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
   vec3 root_lm[20];
-  trillium_root_light_means(root_lm);
   TrilliumSourceLeaves src;
-  trillium_locate_sources(s.rotation, src);
 #endif
-  vec3 sum = vec3(0.0);
-  for (uint r = 0u; r < 20u; ++r) {
-    float g = 0.0;
-    for (int i = 0; i < tx.count; ++i) {
-      g = g + trillium_set_root(TRILLIUM_SET_V, tx.item[i], r, vs[i].x) * tx.weight[i];
+  // What the glossy lobes receive from each of the first `sources` sources (occlusion form).
+  int sources;
+  vec3 glossy_source[TRILLIUM_MAX_LIGHT_SOURCES];
+  // The listed ancestors of the current node, nearest last.
+  TrilliumFusedEntry st[TRILLIUM_TRAVERSAL_STACK];
+  int top;
+};
+TrilliumWaveletPass g_trillium_pass;
+
+// V's cursors per texel and rho's per slice, at their first entries.
+void trillium_open_streams() {
+  for (int i = 0; i < g_trillium_pass.tx.count; ++i) {
+    g_trillium_pass.vs[i] = trillium_set_scales(TRILLIUM_SET_V, g_trillium_pass.tx.item[i]);
+    trillium_v_cursor_init(g_trillium_pass.tx.item[i], g_trillium_pass.vc[i]);
+  }
+  for (int j = 0; j < g_trillium_pass.rb.count; ++j) {
+    RhoItemRecord rec =
+        trillium_rho_item_record(records[frame.records_b.rho_items + g_trillium_pass.rb.item[j]]);
+    g_trillium_pass.rc[j].roots = rec.roots;
+    g_trillium_pass.rc[j].first = rec.first_entry;
+    g_trillium_pass.rc[j].pos = rec.first_entry;
+    g_trillium_pass.rc[j].end_ = rec.first_entry + rec.entry_count;
+    g_trillium_pass.rc[j].coeffs = rec.coefficients;
+    g_trillium_pass.rc[j].weight = g_trillium_pass.rb.weight[j];
+  }
+}
+
+// The blend's V and rho scaling coefficients on root r.
+float trillium_v_root(uint r) {
+  float g = 0.0;
+  for (int i = 0; i < g_trillium_pass.tx.count; ++i) {
+    g = g + trillium_set_root(TRILLIUM_SET_V, g_trillium_pass.tx.item[i], r,
+                              g_trillium_pass.vs[i].x) * g_trillium_pass.tx.weight[i];
+  }
+  return g;
+}
+vec3 trillium_rho_root(uint r) {
+  vec3 h = vec3(0.0);
+  for (int j = 0; j < g_trillium_pass.rb.count; ++j) {
+    h = h + g_trillium_pass.rc[j].weight * trillium_word_float(g_trillium_pass.rc[j].roots + r);
+  }
+  return h;
+}
+
+// V's mean as the sum reads it: V's, or in occlusion form O's = 1 - V's.
+float trillium_occluded(float v) { return g_trillium_pass.occlusion ? 1.0 - v : v; }
+
+// What the sample's lobes receive unoccluded, in the surface factor's units (Lambert: the
+// irradiance; the others: render_glossy.glsl), and in glossy_source what the glossy lobes receive
+// from each source (U adds them all; in lookup mode each source's leaf takes its own back where
+// O occludes it).
+vec3 trillium_unoccluded_light(TrilliumSurface s) {
+  int sources = g_trillium_pass.sources;
+  float irradiance_factor = frame.light.z;
+  vec3 unoccluded = g_trillium_pass.rb.lambert_weight *
+                    (trillium_unoccluded_irradiance(s.rotation) * irradiance_factor);
+  vec3 wo = trillium_lobe_view(s.view);
+  for (int i = 0; i < sources; ++i) g_trillium_pass.glossy_source[i] = vec3(0.0);
+  for (int g = 0; g < g_trillium_pass.rb.glossy; ++g) {
+    TrilliumLobeShape shape = trillium_lobe_shape(g_trillium_pass.rb.glossy_lobe[g]);
+    vec3 u = trillium_lobe_remainder(s.rotation, shape, wo, s.footprint);
+    unoccluded = unoccluded + g_trillium_pass.rb.glossy_weight[g] * (u * irradiance_factor);
+    for (int i = 0; i < sources; ++i) {
+      g_trillium_pass.glossy_source[i] =
+          g_trillium_pass.glossy_source[i] +
+          g_trillium_pass.rb.glossy_weight[g] *
+              trillium_lobe_from_source(shape, s.rotation, wo, light_sources[1 + 2 * i],
+                                        light_sources[2 + 2 * i].xyz, s.footprint);
     }
-    vec3 h = vec3(0.0);
-    for (int j = 0; j < rb.count; ++j) h = h + rc[j].weight * trillium_word_float(rc[j].roots + r);
+  }
+  for (int i = 0; i < sources; ++i) {
+    unoccluded = unoccluded + g_trillium_pass.glossy_source[i] * irradiance_factor;
+  }
+  return unoccluded;
+}
+
+// Whether O = 1 - V is anywhere nonzero: V has a coefficient, or a root's mean is not 1.
+bool trillium_occludes() {
+  bool any = false;
+  for (int i = 0; i < g_trillium_pass.tx.count; ++i) {
+    any = any || trillium_cursor_head(g_trillium_pass.vc[i]) != TRILLIUM_END_OF_LIST;
+  }
+  for (uint r = 0u; r < 20u && !any; ++r) {
+    any = abs(1.0 - trillium_v_root(r) * trillium_basis_roots[r].inv_sqrt_area) >
+          TRILLIUM_OCCLUSION_EPSILON;
+  }
+  return any;
+}
+
+// L at the sample's rotation: the blended table entries, or the split light's root means and
+// the leaves holding its compact sources.
+void trillium_locate_light(TrilliumSurface s) {
+  g_trillium_pass.tb.count = 0;
+#if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_TABLE
+  g_trillium_pass.tb = trillium_table_blend(s.rotation);
+#else
+  trillium_root_light_means(g_trillium_pass.root_lm);
+  trillium_locate_sources(s.rotation, g_trillium_pass.src);
+#endif
+}
+
+// The 20 roots' terms: L's, V's (or O's) and rho's means times the root's area.
+void trillium_add_root_terms(inout vec3 sum) {
+  for (uint r = 0u; r < 20u; ++r) {
+    float g = trillium_v_root(r);
+    vec3 h = trillium_rho_root(r);
     float inv = trillium_basis_roots[r].inv_sqrt_area;
-    if (table) {
-      sum = sum + trillium_table_value(tb, 3u * r) * (trillium_occluded(occlusion, g * inv) * h);
+    if (trillium_table_mode) {
+      vec3 l = trillium_table_value(g_trillium_pass.tb, 3u * r);
+      sum = sum + l * (trillium_occluded(g * inv) * h);
     } else {
       vec4 ca = trillium_basis_roots[r].centre_area;
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
-      sum = sum + root_lm[r] * (ca.w * trillium_occluded(occlusion, g * inv) * (h * inv));
+      sum = sum + g_trillium_pass.root_lm[r] * (ca.w * trillium_occluded(g * inv) * (h * inv));
 #endif
     }
   }
+}
+
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
-  // Each source leaf starts from V's and rho's root means (the traversal adds their detail).
-  for (int u = 0; u < src.count; ++u) {
-    uint r = src.root[u];
+// Each source leaf starts from V's and rho's root means (the traversal adds their detail).
+void trillium_seed_source_leaves() {
+  for (int u = 0; u < g_trillium_pass.src.count; ++u) {
+    uint r = g_trillium_pass.src.root[u];
     float inv = trillium_basis_roots[r].inv_sqrt_area;
-    float g = 0.0;
-    for (int i = 0; i < tx.count; ++i) {
-      g = g + trillium_set_root(TRILLIUM_SET_V, tx.item[i], r, vs[i].x) * tx.weight[i];
-    }
-    vec3 h = vec3(0.0);
-    for (int j = 0; j < rb.count; ++j) h = h + rc[j].weight * trillium_word_float(rc[j].roots + r);
-    src.v[u] = g * inv;
-    src.h[u] = h * inv;
+    g_trillium_pass.src.v[u] = trillium_v_root(r) * inv;
+    g_trillium_pass.src.h[u] = trillium_rho_root(r) * inv;
   }
+}
 #endif
-  TrilliumFusedEntry st[TRILLIUM_TRAVERSAL_STACK];
-  int top = 0;
+
+// The smallest node id either stream still lists (TRILLIUM_END_OF_LIST: both are exhausted).
+uint trillium_next_node() {
+  uint rho_nodes = frame.words_a.rho_nodes;
+  uint id = TRILLIUM_END_OF_LIST;
+  for (int i = 0; i < g_trillium_pass.tx.count; ++i) {
+    id = min(id, trillium_cursor_head(g_trillium_pass.vc[i]));
+  }
+  for (int j = 0; j < g_trillium_pass.rb.count; ++j) {
+    if (g_trillium_pass.rc[j].pos < g_trillium_pass.rc[j].end_) {
+      id = min(id, words[rho_nodes + g_trillium_pass.rc[j].pos]);
+    }
+  }
+  return id;
+}
+
+// V's blended coefficients on node id, advancing the cursors that list it; `listed` when one
+// does.
+vec3 trillium_take_v_detail(uint id, out bool listed) {
+  vec3 G = vec3(0.0);
+  listed = false;
+  for (int i = 0; i < g_trillium_pass.tx.count; ++i) {
+    vec3 c;
+    if (trillium_cursor_take(TRILLIUM_SET_V, g_trillium_pass.vc[i], id, g_trillium_pass.vs[i].y,
+                             c)) {
+      G = G + c * g_trillium_pass.tx.weight[i];
+      listed = true;
+    }
+  }
+  return G;
+}
+
+// rho's blended coefficients on node id, advancing the cursors that list it.
+void trillium_take_rho_detail(uint id, out vec3 h0, out vec3 h1, out vec3 h2) {
+  uint rho_nodes = frame.words_a.rho_nodes;
+  h0 = vec3(0.0);
+  h1 = vec3(0.0);
+  h2 = vec3(0.0);
+  for (int j = 0; j < g_trillium_pass.rb.count; ++j) {
+    if (g_trillium_pass.rc[j].pos >= g_trillium_pass.rc[j].end_ ||
+        words[rho_nodes + g_trillium_pass.rc[j].pos] != id) {
+      continue;
+    }
+    uint at = g_trillium_pass.rc[j].coeffs +
+              3u * (g_trillium_pass.rc[j].pos - g_trillium_pass.rc[j].first);
+    vec3 weight = g_trillium_pass.rc[j].weight;
+    h0 = h0 + weight * trillium_word_float(at);
+    h1 = h1 + weight * trillium_word_float(at + 1u);
+    h2 = h2 + weight * trillium_word_float(at + 2u);
+    g_trillium_pass.rc[j].pos += 1u;
+  }
+}
+
+// Pops the stack down to node id's nearest listed ancestor.
+void trillium_pop_to_ancestor(uint id) {
+  while (g_trillium_pass.top > 0 &&
+         !(id - g_trillium_pass.st[g_trillium_pass.top - 1].id <
+           4u * g_trillium_pass.st[g_trillium_pass.top - 1].span + 1u)) {
+    --g_trillium_pass.top;
+  }
+}
+
+// V's and rho's means on node id: its root's, or its nearest listed ancestor's child mean.
+void trillium_node_means(uint id, out float gm, out vec3 hm) {
+  if (g_trillium_pass.top == 0) {
+    uint r = id / trillium_basis_info.wavelet_root_span;
+    float inv = trillium_basis_roots[r].inv_sqrt_area;
+    gm = trillium_v_root(r) * inv;
+    hm = trillium_rho_root(r) * inv;
+  } else {
+    int a = g_trillium_pass.top - 1;
+    uint c = (id - g_trillium_pass.st[a].id - 1u) / g_trillium_pass.st[a].span;
+    vec4 psi = trillium_haar_nodes[g_trillium_pass.st[a].id].psi[c];
+    gm = g_trillium_pass.st[a].gm + g_trillium_pass.st[a].g.x * psi.x +
+         g_trillium_pass.st[a].g.y * psi.y + g_trillium_pass.st[a].g.z * psi.z;
+    hm = g_trillium_pass.st[a].hm + g_trillium_pass.st[a].h0 * psi.x +
+         g_trillium_pass.st[a].h1 * psi.y + g_trillium_pass.st[a].h2 * psi.z;
+  }
+}
+
+// In occlusion form, node id's subtree adds nothing beyond its ancestors' terms when V lists
+// nothing in it and O is gm throughout: with gm 0 it adds nothing, and deep enough (span below
+// mean_spans, TRILLIUM_MEAN_PRODUCT_DEPTH) it adds O L rho from the means alone. Then rho's
+// entries in it are skipped and this returns true.
+bool trillium_skip_subtree(uint id, uint span, bool v_listed, float gm, uint mean_spans) {
+  if (!(g_trillium_pass.occlusion && !v_listed &&
+        (abs(1.0 - gm) <= TRILLIUM_OCCLUSION_EPSILON || span < mean_spans))) {
+    return false;
+  }
+  uint last = id + 4u * span;
+  bool below = false;
+  for (int i = 0; i < g_trillium_pass.tx.count; ++i) {
+    below = below || trillium_cursor_head(g_trillium_pass.vc[i]) <= last;
+  }
+  if (below) return false;
+  uint rho_nodes = frame.words_a.rho_nodes;
+  for (int j = 0; j < g_trillium_pass.rb.count; ++j) {
+    while (g_trillium_pass.rc[j].pos < g_trillium_pass.rc[j].end_ &&
+           words[rho_nodes + g_trillium_pass.rc[j].pos] <= last) {
+      g_trillium_pass.rc[j].pos += 1u;
+    }
+  }
+  return true;
+}
+
+// L's mean on node id and its coefficients f0..f2: the root's mean, or the nearest listed
+// ancestor's child mean, then down through the unlisted nodes between (table: with their
+// coefficients; lookup: each a mass-conserving split of its mean).
+vec3 trillium_light_on_node(uint id, out vec3 f0, out vec3 f1, out vec3 f2) {
   uint root_span = trillium_basis_info.wavelet_root_span;
+  vec3 lm = vec3(0.0);
+  uint at;
+  if (g_trillium_pass.top == 0) {
+    uint r = id / root_span;
+    at = r * root_span;
+#if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
+    lm = g_trillium_pass.root_lm[r];
+#else
+    lm = trillium_table_value(g_trillium_pass.tb, 3u * r) * trillium_basis_roots[r].inv_sqrt_area;
+#endif
+  } else {
+    int a = g_trillium_pass.top - 1;
+    uint c = (id - g_trillium_pass.st[a].id - 1u) / g_trillium_pass.st[a].span;
+    vec4 psi = trillium_haar_nodes[g_trillium_pass.st[a].id].psi[c];
+    lm = g_trillium_pass.st[a].lm + g_trillium_pass.st[a].f0 * psi.x +
+         g_trillium_pass.st[a].f1 * psi.y + g_trillium_pass.st[a].f2 * psi.z;
+    at = g_trillium_pass.st[a].id + 1u + c * g_trillium_pass.st[a].span;
+  }
+#if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_TABLE
+  trillium_table_coeffs(g_trillium_pass.tb, id, f0, f1, f2);
+  while (at != id) {
+    uint ns = trillium_haar_nodes[at].child_span;
+    uint c = (id - at - 1u) / ns;
+    vec3 a0, a1, a2;
+    trillium_table_coeffs(g_trillium_pass.tb, at, a0, a1, a2);
+    vec4 psi = trillium_haar_nodes[at].psi[c];
+    lm = lm + a0 * psi.x + a1 * psi.y + a2 * psi.z;
+    at = at + 1u + c * ns;
+  }
+#else
+  vec3 d0, d1, d2;
+  while (at != id) {
+    uint ns = trillium_haar_nodes[at].child_span;
+    uint c = (id - at - 1u) / ns;
+    vec3 picked;
+    trillium_node_light(at, lm, c, d0, d1, d2, picked);
+    lm = picked;
+    at = at + 1u + c * ns;
+  }
+  vec3 unused;
+  trillium_node_light(id, lm, 0u, f0, f1, f2, unused);
+#endif
+  return lm;
+}
+
+#if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
+// The sources' leaves below node id take its V and rho detail on their child.
+void trillium_add_source_detail(uint id, uint span, vec3 G, vec3 H0, vec3 H1, vec3 H2) {
+  for (int u = 0; u < g_trillium_pass.src.count; ++u) {
+    uint rel = g_trillium_pass.src.node[u] - id;
+    if (!(rel < 4u * span + 1u)) continue;
+    uint c = rel == 0u ? g_trillium_pass.src.child[u] : (rel - 1u) / span;
+    vec4 psi = trillium_haar_nodes[id].psi[c];
+    g_trillium_pass.src.v[u] =
+        g_trillium_pass.src.v[u] + (G.x * psi.x + G.y * psi.y + G.z * psi.z);
+    g_trillium_pass.src.h[u] = g_trillium_pass.src.h[u] + H0 * psi.x + H1 * psi.y + H2 * psi.z;
+  }
+}
+#endif
+
+// The terms of every node either stream lists, in one depth-first pass over their merged ids.
+void trillium_add_node_terms(inout vec3 sum) {
   // Lookup mode only: its L there is the split's remainder, whose contrast the split caps (the
   // sources, evaluated at their leaves, hold the rest). A table's L keeps a sun's peak.
-  uint mean_spans = table ? 0u : trillium_mean_product_spans(trillium_basis_info.level);
-  uint rho_nodes = frame.words_a.rho_nodes;
+  uint mean_spans =
+      trillium_table_mode ? 0u : trillium_mean_product_spans(trillium_basis_info.level);
   for (;;) {
-    uint id = TRILLIUM_END_OF_LIST;
-    for (int i = 0; i < tx.count; ++i) id = min(id, trillium_cursor_head(vc[i]));
-    for (int j = 0; j < rb.count; ++j) {
-      if (rc[j].pos < rc[j].end_) id = min(id, words[rho_nodes + rc[j].pos]);
-    }
+    uint id = trillium_next_node();
     if (id == TRILLIUM_END_OF_LIST) break;
-    vec3 G = vec3(0.0);
-    bool v_listed = false;
-    for (int i = 0; i < tx.count; ++i) {
-      vec3 c;
-      if (trillium_cursor_take(TRILLIUM_SET_V, vc[i], id, vs[i].y, c)) {
-        G = G + c * tx.weight[i];
-        v_listed = true;
-      }
-    }
-    vec3 H0 = vec3(0.0), H1 = vec3(0.0), H2 = vec3(0.0);
-    for (int j = 0; j < rb.count; ++j) {
-      if (rc[j].pos >= rc[j].end_ || words[rho_nodes + rc[j].pos] != id) continue;
-      uint c = rc[j].coeffs + 3u * (rc[j].pos - rc[j].first);
-      H0 = H0 + rc[j].weight * trillium_word_float(c);
-      H1 = H1 + rc[j].weight * trillium_word_float(c + 1u);
-      H2 = H2 + rc[j].weight * trillium_word_float(c + 2u);
-      rc[j].pos += 1u;
-    }
-    while (top > 0 && !(id - st[top - 1].id < 4u * st[top - 1].span + 1u)) --top;
+    bool v_listed;
+    vec3 G = trillium_take_v_detail(id, v_listed);
+    vec3 H0, H1, H2;
+    trillium_take_rho_detail(id, H0, H1, H2);
+    trillium_pop_to_ancestor(id);
     float gm;
     vec3 hm;
-    if (top == 0) {
-      uint r = id / root_span;
-      float inv = trillium_basis_roots[r].inv_sqrt_area;
-      float g = 0.0;
-      for (int i = 0; i < tx.count; ++i) {
-        g = g + trillium_set_root(TRILLIUM_SET_V, tx.item[i], r, vs[i].x) * tx.weight[i];
-      }
-      vec3 h = vec3(0.0);
-      for (int j = 0; j < rb.count; ++j) h = h + rc[j].weight * trillium_word_float(rc[j].roots + r);
-      gm = g * inv;
-      hm = h * inv;
-    } else {
-      int a = top - 1;
-      uint c = (id - st[a].id - 1u) / st[a].span;
-      vec4 p = trillium_haar_nodes[st[a].id].psi[c];
-      gm = st[a].gm + st[a].g.x * p.x + st[a].g.y * p.y + st[a].g.z * p.z;
-      hm = st[a].hm + st[a].h0 * p.x + st[a].h1 * p.y + st[a].h2 * p.z;
-    }
+    trillium_node_means(id, gm, hm);
     uint span = trillium_haar_nodes[id].child_span;
-    if (occlusion && !v_listed &&
-        (abs(1.0 - gm) <= TRILLIUM_OCCLUSION_EPSILON || span < mean_spans)) {
-      // Unless V has a coefficient below, O is gm over the subtree: with gm 0 it adds nothing,
-      // and deep enough (TRILLIUM_MEAN_PRODUCT_DEPTH) it adds O L rho from the means alone.
-      uint last = id + 4u * span;
-      bool below = false;
-      for (int i = 0; i < tx.count; ++i) below = below || trillium_cursor_head(vc[i]) <= last;
-      if (!below) {
-        for (int j = 0; j < rb.count; ++j) {
-          while (rc[j].pos < rc[j].end_ && words[rho_nodes + rc[j].pos] <= last) rc[j].pos += 1u;
-        }
-        continue;
-      }
-    }
-    vec3 F0, F1, F2, lm = vec3(0.0);
-    // L's mean on the node: the root's, or the nearest listed ancestor's child mean, then down
-    // through the unlisted nodes between (table: with their coefficients; lookup: each a
-    // mass-conserving split of its mean).
-    uint at;
-    if (top == 0) {
-      uint r = id / root_span;
-      at = r * root_span;
+    if (trillium_skip_subtree(id, span, v_listed, gm, mean_spans)) continue;
+    vec3 F0, F1, F2;
+    vec3 lm = trillium_light_on_node(id, F0, F1, F2);
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
-      lm = root_lm[r];
-#else
-      lm = trillium_table_value(tb, 3u * r) * trillium_basis_roots[r].inv_sqrt_area;
+    trillium_add_source_detail(id, span, G, H0, H1, H2);
 #endif
-    } else {
-      int a = top - 1;
-      uint c = (id - st[a].id - 1u) / st[a].span;
-      vec4 p = trillium_haar_nodes[st[a].id].psi[c];
-      lm = st[a].lm + st[a].f0 * p.x + st[a].f1 * p.y + st[a].f2 * p.z;
-      at = st[a].id + 1u + c * st[a].span;
-    }
-    if (table) {
-      trillium_table_coeffs(tb, id, F0, F1, F2);
-      while (at != id) {
-        uint ns = trillium_haar_nodes[at].child_span;
-        uint c = (id - at - 1u) / ns;
-        vec3 a0, a1, a2;
-        trillium_table_coeffs(tb, at, a0, a1, a2);
-        vec4 p = trillium_haar_nodes[at].psi[c];
-        lm = lm + a0 * p.x + a1 * p.y + a2 * p.z;
-        at = at + 1u + c * ns;
-      }
-    } else {
-#if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
-      vec3 d0, d1, d2;
-      while (at != id) {
-        uint ns = trillium_haar_nodes[at].child_span;
-        uint c = (id - at - 1u) / ns;
-        vec3 picked;
-        trillium_node_light(at, lm, c, d0, d1, d2, picked);
-        lm = picked;
-        at = at + 1u + c * ns;
-      }
-      vec3 unused;
-      trillium_node_light(id, lm, 0u, F0, F1, F2, unused);
-      // The sources' leaves below this node take its V and rho detail on their child.
-      for (int u = 0; u < src.count; ++u) {
-        uint rel = src.node[u] - id;
-        if (!(rel < 4u * span + 1u)) continue;
-        uint c = rel == 0u ? src.child[u] : (rel - 1u) / span;
-        vec4 p = trillium_haar_nodes[id].psi[c];
-        src.v[u] = src.v[u] + (G.x * p.x + G.y * p.y + G.z * p.z);
-        src.h[u] = src.h[u] + H0 * p.x + H1 * p.y + H2 * p.z;
-      }
-#endif
-    }
-    sum = sum + trillium_node_term_rgb(id, F0, F1, F2, lm, occlusion ? -G : G,
-                                       trillium_occluded(occlusion, gm), H0, H1, H2, hm);
+    sum = sum + trillium_node_term_rgb(id, F0, F1, F2, lm, g_trillium_pass.occlusion ? -G : G,
+                                       trillium_occluded(gm), H0, H1, H2, hm);
+    int top = g_trillium_pass.top;
     if (top < TRILLIUM_TRAVERSAL_STACK) {
-      st[top].id = id;
-      st[top].span = span;
-      st[top].g = G;
-      st[top].gm = gm;
-      st[top].h0 = H0;
-      st[top].h1 = H1;
-      st[top].h2 = H2;
-      st[top].hm = hm;
-      st[top].f0 = F0;
-      st[top].f1 = F1;
-      st[top].f2 = F2;
-      st[top].lm = lm;
-      ++top;
+      g_trillium_pass.st[top].id = id;
+      g_trillium_pass.st[top].span = span;
+      g_trillium_pass.st[top].g = G;
+      g_trillium_pass.st[top].gm = gm;
+      g_trillium_pass.st[top].h0 = H0;
+      g_trillium_pass.st[top].h1 = H1;
+      g_trillium_pass.st[top].h2 = H2;
+      g_trillium_pass.st[top].hm = hm;
+      g_trillium_pass.st[top].f0 = F0;
+      g_trillium_pass.st[top].f1 = F1;
+      g_trillium_pass.st[top].f2 = F2;
+      g_trillium_pass.st[top].lm = lm;
+      g_trillium_pass.top = top + 1;
     }
   }
+}
+
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
-  // A source is a point: rho is exact there in occlusion form (the Lambert cosine that E(n) used,
-  // and each other lobe at its own direction, as U used them), else rho's leaf mean.
+// The compact sources' terms at their leaves. A source is a point: rho is exact there in
+// occlusion form (the Lambert cosine that E(n) used, and each other lobe at its own direction,
+// as U used them), else rho's leaf mean.
+void trillium_add_source_terms(inout vec3 sum) {
   vec3 exact[TRILLIUM_MAX_LIGHT_SOURCES];
-  for (int u = 0; u < src.count; ++u) exact[u] = rb.lambert_weight * src.lambert[u];
-  for (int i = 0; i < sources; ++i) exact[src.leaf[i]] = exact[src.leaf[i]] + glossy_source[i];
-  for (int u = 0; u < src.count; ++u) {
-    vec3 received = occlusion ? exact[u] : src.power[u] * src.h[u];
-    sum = sum + received * trillium_occluded(occlusion, src.v[u]);
+  for (int u = 0; u < g_trillium_pass.src.count; ++u) {
+    exact[u] = g_trillium_pass.rb.lambert_weight * g_trillium_pass.src.lambert[u];
   }
+  for (int i = 0; i < g_trillium_pass.sources; ++i) {
+    int leaf = g_trillium_pass.src.leaf[i];
+    exact[leaf] = exact[leaf] + g_trillium_pass.glossy_source[i];
+  }
+  for (int u = 0; u < g_trillium_pass.src.count; ++u) {
+    vec3 received = g_trillium_pass.occlusion
+                        ? exact[u]
+                        : g_trillium_pass.src.power[u] * g_trillium_pass.src.h[u];
+    sum = sum + received * trillium_occluded(g_trillium_pass.src.v[u]);
+  }
+}
 #endif
-  return occlusion ? unoccluded - sum : sum;
+
+vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb) {
+  g_trillium_rotation = s.rotation;
+  g_trillium_pass.tx = tx;
+  g_trillium_pass.rb = rb;
+  g_trillium_pass.top = 0;
+  trillium_open_streams();
+  // Occlusion form (every lobe Lambert or analytic, and a prefiltered map to take the exact
+  // unoccluded light from): the sample receives what its lobes receive unoccluded minus the
+  // triple product of L, O = 1 - V and rho, which is 0 wherever nothing occludes. Both wavelet
+  // modes use it: they differ only in where L's coefficients come from.
+  g_trillium_pass.occlusion = frame.light.z > 0.0 && rb.analytic && rb.count > 0;
+  g_trillium_pass.sources = g_trillium_pass.occlusion && rb.glossy > 0
+                                ? min(int(light_sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES)
+                                : 0;
+  vec3 unoccluded = vec3(0.0);
+  if (g_trillium_pass.occlusion) {
+    unoccluded = trillium_unoccluded_light(s);
+    if (!trillium_occludes()) return unoccluded;
+  }
+  trillium_locate_light(s);
+  vec3 sum = vec3(0.0);
+  trillium_add_root_terms(sum);
+#if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
+  trillium_seed_source_leaves();
+#endif
+  trillium_add_node_terms(sum);
+#if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
+  trillium_add_source_terms(sum);
+#endif
+  return g_trillium_pass.occlusion ? unoccluded - sum : sum;
 }
 #endif
 
