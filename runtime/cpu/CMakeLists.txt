@@ -7,6 +7,8 @@ trillium_library(trillium_runtime_cpu
     light_tree.cpp
     rasterizer.cpp
     shading_kernel.cpp
+    surface_kernel.cpp
+    triple_kernel.cpp
   PUBLIC trillium::runtime_scene trillium::gpu
   PRIVATE TBB::tbb)
 add_library(trillium::runtime_cpu ALIAS trillium_runtime_cpu)

@@ -44,7 +44,7 @@ glm::vec3 lobe_view(const glm::vec3& view);
 
 // P(wi; wo) = f cos(theta_i) in the local frame (unit vectors, wo from lobe_view). `spread` widens
 // the GGX distribution, alpha^2 -> alpha^2 + spread, to what a light of that extent sees, and
-// `footprint` (slope covariance xx, xy, yy; shading_kernel.h footprint_covariance) to what the
+// `footprint` (slope covariance xx, xy, yy; surface_kernel.h footprint_covariance) to what the
 // sample's footprint sees: D's slope covariance alpha^2 I becomes (alpha^2 + spread) I + it.
 // Masking widens by the footprint's mean slope variance, (xx + yy) / 2, and keeps alpha for the
 // spread: a wide footprint otherwise gains energy at grazing directions.

@@ -239,7 +239,7 @@ LightProjection project_light(const LightView& l, const basis::HaarBasis& hb,
     for (uint32_t c = 0; c < 4u; ++c) {
       const uint32_t child = tree.child(it.node, int(c));
       mean[child] = node_light(l, rotation, it.wavelet, mean[it.node], c).picked;
-      // The traversal's test (shading_kernel.cpp): a source leaf lies in child c of this node.
+      // The traversal's test (triple_kernel.cpp): a source leaf lies in child c of this node.
       for (int u = 0; u < src.count; ++u) {
         const uint32_t rel = src.node[u] - it.wavelet;
         if (!(rel < 4u * span + 1u)) continue;

@@ -1,7 +1,7 @@
 // The lookup mode's lighting in a sample's local frame, mirrored line by line by
 // shaders/render/render_light.glsl (same float operations, same order). The light is the split
 // of runtime/lighting/light_split.h: a remainder R read from its prefiltered chain and compact
-// sources. What the traversal of shading_kernel.cpp sees of it is exact by construction:
+// sources. What the traversal of triple_kernel.cpp sees of it is exact by construction:
 //
 //   roots      the 20 roots' means of R: each root's four child lookups (area-weighted), then
 //              one factor per channel so that sum_r A_r mean_r = the integral of R;
@@ -75,7 +75,7 @@ NodeLight node_light(const LightView& l, const glm::mat3& rotation, uint32_t w,
 // root alone places it. `lambert` is what a Lambert lobe of unit weight receives from the
 // leaf's sources, exactly: the sum of power x max(n . d, 0) / pi, as unoccluded_irradiance()
 // adds it (the occlusion form takes the same sum away where O is 1). v and h accumulate
-// V's and rho's values on the leaf during the traversal (shading_kernel.cpp).
+// V's and rho's values on the leaf during the traversal (triple_kernel.cpp).
 struct SourceLeaves {
   int count = 0;
   uint32_t root[TRILLIUM_MAX_LIGHT_SOURCES] = {};

@@ -102,8 +102,8 @@ using uvec4 = glm::uvec4;
 // The view a lobe is evaluated at is lifted to at most 89.9 degrees from the normal, like the
 // bake's horizon slices (format/conventions/view_grid.h): cos(89.9 degrees).
 #define TRILLIUM_MIN_VIEW_COS 0.00174532837f
-// The most a sample's footprint widens a lobe by (alpha^2 + variance; shading_kernel.h
-// footprint_variance): a normal spread of about 18 degrees, where the footprint leaves the
+// The most a sample's footprint widens a lobe by (alpha^2 + variance; runtime/cpu/surface_kernel.h
+// footprint_covariance): a normal spread of about 18 degrees, where the footprint leaves the
 // triangle's plane (a silhouette) and its extrapolated normals mean nothing.
 #define TRILLIUM_MAX_NORMAL_VARIANCE 0.1f
 

@@ -1,4 +1,4 @@
-// Float helpers mirrored by runtime/scene/float_math.h and runtime/cpu/shading_kernel.cpp:
+// Float helpers mirrored by runtime/scene/float_math.h and runtime/cpu/surface_kernel.cpp:
 // the same operations in the same order, so CPU and GL agree to rounding whatever the driver's
 // transcendental functions. Uses trillium_atan2_positive of octahedral_map.glsl.
 #ifndef TRILLIUM_RENDER_MATH_GLSL

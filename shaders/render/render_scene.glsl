@@ -1,4 +1,5 @@
-// The packed scene and the frame block of render_layout.h, as the shading passes read them.
+// The packed scene and the frame block of render_layout.h, as the shading passes read them
+// (runtime/cpu/kernel_data.h holds the same arrays for the CPU evaluator).
 #ifndef TRILLIUM_RENDER_SCENE_GLSL
 #define TRILLIUM_RENDER_SCENE_GLSL
 

@@ -1,5 +1,5 @@
 // The surface a sample sees, the texels and lobe slices it blends: mirrored line by line by
-// runtime/cpu/shading_kernel.cpp (see its header for the contract).
+// runtime/cpu/surface_kernel.cpp (runtime/cpu/shading_kernel.h gives the contract of a sample).
 #ifndef TRILLIUM_RENDER_SURFACE_GLSL
 #define TRILLIUM_RENDER_SURFACE_GLSL
 
@@ -207,7 +207,7 @@ TrilliumSurface trillium_surface(uint tri, vec3 dir) {
 }
 
 // How the interpolated normal spreads over the sample's footprint, as the slope covariance
-// (xx, xy, yy) in tbn's (t, b) (runtime/cpu/shading_kernel.h footprint_covariance).
+// (xx, xy, yy) in tbn's (t, b) (runtime/cpu/surface_kernel.h footprint_covariance).
 vec3 trillium_footprint(uint tri, mat3 tbn, vec3 dir, vec3 dx, vec3 dy) {
   uvec4 t = triangles[tri];
   vec3 origin = frame.camera_position.xyz;
@@ -268,7 +268,7 @@ float trillium_albedo_position(vec3 view) {
 }
 
 // E(theta_view) / sum_j beta_j E_j for a lobe record with albedo samples, else 1
-// (format/conventions/view_grid.h energy correction; runtime/cpu/shading_kernel.cpp).
+// (format/conventions/view_grid.h energy correction; runtime/cpu/surface_kernel.cpp).
 // `position` is trillium_albedo_position(view).
 float trillium_energy_correction(LobeRecord lobe, uint slice[4], float beta[4], float position) {
   uint m = lobe.albedo_samples;

@@ -1,4 +1,4 @@
-// The shading integrals of one sample, mirrored line by line by runtime/cpu/shading_kernel.cpp:
+// The shading integrals of one sample, mirrored line by line by runtime/cpu/triple_kernel.cpp:
 //
 //   trillium_shade_wavelet  the sparse triple product of ../shared/DESIGN.md section 3 fused over
 //                           the sample's blends: V = sum_i w_i V_texel_i (up to 4 texels, scalar
@@ -116,7 +116,7 @@ vec3 trillium_node_term_rgb(uint node, vec3 f0, vec3 f1, vec3 f2, vec3 fm, vec3 
 }
 
 // One more than the largest child span whose V-constant subtrees the occlusion form takes as the
-// product of their means (0: none); runtime/cpu/shading_kernel.cpp's mean_product_spans().
+// product of their means (0: none); runtime/cpu/triple_kernel.cpp's mean_product_spans().
 uint trillium_mean_product_spans(uint level) {
   uint d = max(TRILLIUM_MEAN_PRODUCT_DEPTH, level >= 2u ? level - 2u : 0u);
   if (d + 1u > level) return 0u;

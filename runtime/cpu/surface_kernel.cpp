@@ -1,0 +1,334 @@
+// Mirrors shaders/render/render_surface.glsl: keep the two in step (same operations, same order;
+// explicit square roots instead of normalize()).
+#include "runtime/cpu/surface_kernel.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <glm/packing.hpp>
+
+namespace trillium::cpu {
+namespace {
+
+using glm::uvec4;
+using glm::vec2;
+using glm::vec3;
+using glm::vec4;
+
+constexpr uint32_t kNone = TRILLIUM_RENDER_NONE;
+constexpr uint32_t kUv0AndTangents = TRILLIUM_PRIMITIVE_HAS_UV0 | TRILLIUM_PRIMITIVE_HAS_TANGENTS;
+
+vec3 unit(const vec3& v) {
+  return v / std::sqrt(glm::dot(v, v));
+}
+
+vec3 any_perpendicular(const vec3& n) {
+  const float s = std::copysign(1.0f, n.z);
+  const float a = -1.0f / (s + n.z);
+  const float b = n.x * n.y * a;
+  return {1.0f + s * n.x * n.x * a, s * b, -s * n.x};
+}
+
+template <class T>
+T interp(const vec3& w, const T& a0, const T& a1, const T& a2) {
+  return w.x * a0 + w.y * a1 + w.z * a2;
+}
+
+vec3 rgb8(uint32_t w) {
+  return vec3(float(w & 255u) / 255.0f, float((w >> 8) & 255u) / 255.0f,
+              float((w >> 16) & 255u) / 255.0f);
+}
+
+int wrap(int i, int n) {
+  return ((i % n) + n) % n;
+}
+
+// Bilinear RGB8 with repeat wrapping (glTF's default sampler), texel centres at (i + 0.5) / n.
+vec3 normal_texel(const KernelData& k, const gpu::NormalMapRecord& rec, vec2 uv) {
+  const int w = int(rec.width), h = int(rec.height);
+  const float x = uv.x * float(w) - 0.5f, y = uv.y * float(h) - 0.5f;
+  const float fx0 = std::floor(x), fy0 = std::floor(y);
+  const float fx = x - fx0, fy = y - fy0;
+  const int i0 = wrap(int(fx0), w), i1 = wrap(int(fx0) + 1, w);
+  const int j0 = wrap(int(fy0), h), j1 = wrap(int(fy0) + 1, h);
+  const vec3 t00 = rgb8(k.words[rec.texels + uint32_t(j0 * w + i0)]);
+  const vec3 t10 = rgb8(k.words[rec.texels + uint32_t(j0 * w + i1)]);
+  const vec3 t01 = rgb8(k.words[rec.texels + uint32_t(j1 * w + i0)]);
+  const vec3 t11 = rgb8(k.words[rec.texels + uint32_t(j1 * w + i1)]);
+  const vec3 row0 = t00 * (1.0f - fx) + t10 * fx;
+  const vec3 row1 = t01 * (1.0f - fx) + t11 * fx;
+  return row0 * (1.0f - fy) + row1 * fy;
+}
+
+// Texel coordinates of an atlas lookup: the four texels around uv with bilinear weights, or the
+// texel holding uv (weight 1). Returns the count (4 or 1).
+int atlas_texels(uint32_t w, uint32_t h, vec2 uv, bool bilinear, int* ti, int* tj, float* tw) {
+  if (!bilinear) {
+    ti[0] = std::clamp(int(std::floor(uv.x * float(w))), 0, int(w) - 1);
+    tj[0] = std::clamp(int(std::floor(uv.y * float(h))), 0, int(h) - 1);
+    tw[0] = 1.0f;
+    return 1;
+  }
+  const float x = uv.x * float(w) - 0.5f, y = uv.y * float(h) - 0.5f;
+  const float fx0 = std::floor(x), fy0 = std::floor(y);
+  const float fx = x - fx0, fy = y - fy0;
+  const int i0 = int(fx0), j0 = int(fy0);
+  const int i[2] = {std::clamp(i0, 0, int(w) - 1), std::clamp(i0 + 1, 0, int(w) - 1)};
+  const int j[2] = {std::clamp(j0, 0, int(h) - 1), std::clamp(j0 + 1, 0, int(h) - 1)};
+  ti[0] = i[0], tj[0] = j[0], tw[0] = (1.0f - fx) * (1.0f - fy);
+  ti[1] = i[1], tj[1] = j[0], tw[1] = fx * (1.0f - fy);
+  ti[2] = i[0], tj[2] = j[1], tw[2] = (1.0f - fx) * fy;
+  ti[3] = i[1], tj[3] = j[1], tw[3] = fx * fy;
+  return 4;
+}
+
+vec3 weight_value(const KernelData& k, uint32_t texture, uint32_t lobe, vec2 uv) {
+  const gpu::WeightTextureRecord rec =
+      gpu::trillium_weight_texture_record(k.records[k.frame->records_b.weight_textures + texture]);
+  int ti[4], tj[4];
+  float tw[4];
+  const int n =
+      atlas_texels(rec.width, rec.height, uv, k.frame->mode.texel_bilinear != 0u, ti, tj, tw);
+  vec3 sum(0.0f);
+  for (int q = 0; q < n; ++q) {
+    const uint32_t at =
+        rec.texels + 2u * ((lobe * rec.height + uint32_t(tj[q])) * rec.width + uint32_t(ti[q]));
+    const vec2 rg = glm::unpackHalf2x16(k.words[at]);
+    const vec2 ba = glm::unpackHalf2x16(k.words[at + 1u]);
+    sum = sum + vec3(rg.x, rg.y, ba.x) * tw[q];
+  }
+  return sum;
+}
+
+// hemi-octahedral (u, v) of a local view (format/conventions/view_grid.h hemi_oct_coords).
+vec2 hemi_oct_coords(vec3 w) {
+  w.z = std::max(w.z, 0.0f);
+  const float s = std::fabs(w.x) + std::fabs(w.y) + w.z;
+  if (s == 0.0f) return vec2(0.5f);
+  const float x = w.x / s, y = w.y / s;
+  return {std::clamp((x - y + 1.0f) / 2.0f, 0.0f, 1.0f),
+          std::clamp((x + y + 1.0f) / 2.0f, 0.0f, 1.0f)};
+}
+
+// theta_view / 90 degrees, in [0, 1]: where the view falls on a lobe's albedo samples.
+float albedo_position(const vec3& view) {
+  const float z = std::clamp(view.z / glm::length(view), 0.0f, 1.0f);
+  return std::acos(z) * (2.0f / 3.14159265f);
+}
+
+// E(theta_view) / sum_j beta_j E_j for a lobe record with albedo samples, else 1
+// (format/conventions/view_grid.h energy correction; render_surface.glsl, same order of sums).
+// `position` is albedo_position(view).
+float energy_correction(const KernelData& k, const gpu::LobeRecord& lobe, const uint32_t slice[4],
+                        const float beta[4], float position) {
+  const uint32_t m = lobe.albedo_samples;
+  if (m < 2u) return 1.0f;
+  float blended = 0.0f;
+  for (int j = 0; j < 4; ++j)
+    blended = blended + beta[j] * gpu::uintBitsToFloat(k.words[lobe.energy_base + slice[j]]);
+  if (!(blended > 0.0f)) return 1.0f;
+  const uint32_t at = lobe.energy_base + lobe.view_resolution * lobe.view_resolution;
+  const float t = position * float(m - 1u);
+  const uint32_t i = std::min(static_cast<uint32_t>(t), m - 2u);
+  const float f = std::clamp(t - float(i), 0.0f, 1.0f);
+  const float e = (1.0f - f) * word_float(k, at + i) + f * word_float(k, at + i + 1u);
+  return e / blended;
+}
+
+// (w1, w2) of the ray's hit on the triangle's plane, unclamped; `ok` false when the ray runs
+// along the plane.
+vec2 plane_barycentrics(const KernelData& k, uint32_t triangle, const vec3& origin, const vec3& dir,
+                        bool& ok) {
+  const uvec4 t = k.triangles[triangle];
+  const vec3 p0 = vec3(k.vertices[t.x].position), p1 = vec3(k.vertices[t.y].position),
+             p2 = vec3(k.vertices[t.z].position);
+  const vec3 e1 = p1 - p0, e2 = p2 - p0;
+  const vec3 pv = glm::cross(dir, e2);
+  const float det = glm::dot(e1, pv);
+  ok = det != 0.0f;
+  if (!ok) return vec2(1.0f / 3.0f);
+  const vec3 tv = origin - p0;
+  const vec3 qv = glm::cross(tv, e1);
+  return vec2(glm::dot(tv, pv) / det, glm::dot(dir, qv) / det);
+}
+
+}  // namespace
+
+vec3 camera_ray(const gpu::RenderFrame& f, float px, float py) {
+  const float sx = (2.0f * px / f.image.z - 1.0f) * f.image.x;
+  const float sy = (1.0f - 2.0f * py / f.image.w) * f.image.y;
+  const vec3 d = vec3(f.camera_forward) + sx * vec3(f.camera_right) + sy * vec3(f.camera_up);
+  return unit(d);
+}
+
+vec3 hit_barycentrics(const KernelData& k, uint32_t triangle, const vec3& origin, const vec3& dir) {
+  bool ok;
+  const vec2 h = plane_barycentrics(k, triangle, origin, dir, ok);
+  if (!ok) return vec3(1.0f / 3.0f);
+  float u = h.x, v = h.y;
+  u = std::clamp(u, 0.0f, 1.0f);
+  v = std::clamp(v, 0.0f, 1.0f);
+  if (u + v > 1.0f) {
+    const float s = u + v;
+    u = u / s;
+    v = v / s;
+  }
+  return vec3(1.0f - u - v, u, v);
+}
+
+vec3 footprint_covariance(const KernelData& k, uint32_t triangle, const glm::mat3& tbn,
+                          const vec3& dir, const vec3& dx, const vec3& dy) {
+  const uvec4 t = k.triangles[triangle];
+  const vec3 origin = vec3(k.frame->camera_position);
+  const vec3 na = vec3(k.vertices[t.x].normal), nb = vec3(k.vertices[t.y].normal),
+             nc = vec3(k.vertices[t.z].normal);
+  // A ray along the plane, or normals that cancel: the widest footprint, isotropic.
+  const vec3 widest(0.5f * TRILLIUM_MAX_NORMAL_VARIANCE, 0.0f, 0.5f * TRILLIUM_MAX_NORMAL_VARIANCE);
+  const vec3 rays[3] = {dir, dx, dy};
+  vec3 n[3];
+  for (int i = 0; i < 3; ++i) {
+    bool ok;
+    const vec2 h = plane_barycentrics(k, triangle, origin, rays[i], ok);
+    const vec3 m = na * (1.0f - h.x - h.y) + nb * h.x + nc * h.y;
+    const float len2 = glm::dot(m, m);
+    if (!ok || !(len2 > 0.0f)) return widest;
+    n[i] = m / std::sqrt(len2);
+  }
+  const vec3 ex = n[1] - n[0], ey = n[2] - n[0];
+  const vec2 a(glm::dot(ex, tbn[0]), glm::dot(ex, tbn[1]));
+  const vec2 b(glm::dot(ey, tbn[0]), glm::dot(ey, tbn[1]));
+  const vec3 c = vec3(a.x * a.x + b.x * b.x, a.x * a.y + b.x * b.y, a.y * a.y + b.y * b.y) / 12.0f;
+  const float trace = c.x + c.z;
+  return trace > TRILLIUM_MAX_NORMAL_VARIANCE ? c * (TRILLIUM_MAX_NORMAL_VARIANCE / trace) : c;
+}
+
+SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const vec3& dir) {
+  const gpu::RenderFrame& f = *k.frame;
+  SurfaceSample s;
+  const uvec4 t = k.triangles[triangle];
+  const vec3 w = hit_barycentrics(k, triangle, vec3(f.camera_position), dir);
+  const gpu::RenderVertex &a = k.vertices[t.x], &b = k.vertices[t.y], &c = k.vertices[t.z];
+  const gpu::PrimitiveRecord prim =
+      gpu::trillium_primitive_record(k.records[f.records_a.primitives + t.w]);
+  s.primitive = t.w;
+  s.material = prim.material;
+  s.atlas = prim.atlas;
+  const vec3 n = interp(w, vec3(a.normal), vec3(b.normal), vec3(c.normal));
+  const vec3 tf = interp(w, vec3(a.frame_tangent), vec3(b.frame_tangent), vec3(c.frame_tangent));
+  const vec4 uv = interp(w, a.uv, b.uv, c.uv);
+  s.atlas_uv = vec2(uv.x, uv.y);
+  vec3 N = unit(n);
+  const vec3 tt = tf - glm::dot(tf, N) * N;
+  const float len = std::sqrt(glm::dot(tt, tt));
+  vec3 T = len > 1e-6f ? tt / len : any_perpendicular(N);
+  vec3 B = glm::cross(N, T);
+  // Normal map: rotate the frame by the rotation taking N to the perturbed normal.
+  if (f.target.normal_maps != 0u && prim.normal_map != kNone &&
+      (prim.flags & kUv0AndTangents) == kUv0AndTangents) {
+    const gpu::NormalMapRecord rec =
+        gpu::trillium_normal_map_record(k.records[f.records_b.normal_maps + prim.normal_map]);
+    const float scale = rec.scale;
+    const vec3 c8 = normal_texel(k, rec, vec2(uv.z, uv.w));
+    const vec3 nts((2.0f * c8.x - 1.0f) * scale, (2.0f * c8.y - 1.0f) * scale, 2.0f * c8.z - 1.0f);
+    const vec4 tg = interp(w, a.tangent, b.tangent, c.tangent);
+    const vec3 tgx = vec3(tg) - glm::dot(vec3(tg), N) * N;
+    const float tl = std::sqrt(glm::dot(tgx, tgx));
+    if (tl > 1e-6f) {
+      const vec3 Tg = tgx / tl;
+      const vec3 Bg = (tg.w < 0.0f ? -1.0f : 1.0f) * glm::cross(N, Tg);
+      const vec3 np = unit(nts.x * Tg + nts.y * Bg + nts.z * N);
+      const float cosang = glm::dot(N, np);
+      if (cosang > -0.999f) {
+        const vec3 ax = glm::cross(N, np);
+        const float inv = 1.0f / (1.0f + cosang);
+        T = T * cosang + glm::cross(ax, T) + ax * (glm::dot(ax, T) * inv);
+        B = B * cosang + glm::cross(ax, B) + ax * (glm::dot(ax, B) * inv);
+        N = np;
+      }
+    }
+  }
+  s.t = T;
+  s.b = B;
+  s.n = N;
+  const vec3 wo = -dir;
+  s.view = vec3(glm::dot(wo, T), glm::dot(wo, B), glm::dot(wo, N));
+  const vec3 r0 = vec3(f.env_rotation0), r1 = vec3(f.env_rotation1), r2 = vec3(f.env_rotation2);
+  s.rotation[0] = r0 * T.x + r1 * T.y + r2 * T.z;
+  s.rotation[1] = r0 * B.x + r1 * B.y + r2 * B.z;
+  s.rotation[2] = r0 * N.x + r1 * N.y + r2 * N.z;
+  return s;
+}
+
+TexelBlend texel_blend(const KernelData& k, const SurfaceSample& s) {
+  const gpu::AtlasRecord rec =
+      gpu::trillium_atlas_record(k.records[k.frame->records_b.atlases + s.atlas]);
+  int ti[4], tj[4];
+  float tw[4];
+  const int n = atlas_texels(rec.width, rec.height, s.atlas_uv, k.frame->mode.texel_bilinear != 0u,
+                             ti, tj, tw);
+  TexelBlend t;
+  for (int q = 0; q < n; ++q) {
+    if (tw[q] == 0.0f) continue;
+    const uint32_t item = k.words[rec.item_map + uint32_t(tj[q]) * rec.width + uint32_t(ti[q])];
+    bool merged = false;
+    for (int p = 0; p < t.count; ++p) {
+      if (t.item[p] == item) {
+        t.weight[p] = t.weight[p] + tw[q];
+        merged = true;
+      }
+    }
+    if (merged) continue;
+    t.item[t.count] = item;
+    t.weight[t.count++] = tw[q];
+  }
+  return t;
+}
+
+RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s) {
+  const gpu::RenderFrame& f = *k.frame;
+  const gpu::MaterialRecord mat =
+      gpu::trillium_material_record(k.records[f.records_a.materials + s.material]);
+  // The view's place on the view grids and on the albedo samples: the same for every lobe.
+  const vec2 uv = hemi_oct_coords(s.view);
+  const float position = albedo_position(s.view);
+  RhoBlend r;
+  for (uint32_t q = 0; q < mat.lobe_count; ++q) {
+    const gpu::MaterialLobeRecord ml = gpu::trillium_material_lobe_record(
+        k.records[f.records_a.material_lobes + mat.first_lobe + q]);
+    const vec3 w = mat.weight_texture == kNone ? ml.weight
+                                               : weight_value(k, mat.weight_texture, q, s.atlas_uv);
+    if (w == vec3(0.0f)) continue;
+    const gpu::LobeRecord lobe = gpu::trillium_lobe_record(k.records[f.records_a.lobes + ml.lobe]);
+    if (lobe.energy_base == TRILLIUM_LOBE_LAMBERT) {
+      r.lambert_weight = r.lambert_weight + w;
+    } else {
+      r.analytic = r.analytic && f.words_a.exact_lobes != 0u &&
+                   gpu::trillium_lobe_model_known(k.records[f.words_a.lobe_models + 2u * ml.lobe]);
+      r.glossy_lobe[r.glossy] = ml.lobe;
+      r.glossy_weight[r.glossy++] = w;
+    }
+    if (lobe.view_resolution == 1u) {
+      r.item[r.count] = lobe.first_rho_item;
+      r.weight[r.count++] = w;
+      continue;
+    }
+    const uint32_t res = lobe.view_resolution;
+    const float x = uv.x * float(res - 1u), y = uv.y * float(res - 1u);
+    const uint32_t i0 = std::min(static_cast<uint32_t>(x), res - 2u);
+    const uint32_t j0 = std::min(static_cast<uint32_t>(y), res - 2u);
+    const float fx = std::clamp(x - float(i0), 0.0f, 1.0f),
+                fy = std::clamp(y - float(j0), 0.0f, 1.0f);
+    const uint32_t slice[4] = {j0 * res + i0, j0 * res + i0 + 1u, (j0 + 1u) * res + i0,
+                               (j0 + 1u) * res + i0 + 1u};
+    const float beta[4] = {(1.0f - fx) * (1.0f - fy), fx * (1.0f - fy), (1.0f - fx) * fy, fx * fy};
+    const float c = energy_correction(k, lobe, slice, beta, position);
+    for (int j = 0; j < 4; ++j) {
+      if (beta[j] == 0.0f) continue;
+      r.item[r.count] = lobe.first_rho_item + slice[j];
+      r.weight[r.count++] = w * (beta[j] * c);
+    }
+  }
+  return r;
+}
+}  // namespace trillium::cpu

@@ -1,0 +1,68 @@
+// The surface a sample sees and the texels and lobe slices it blends, on the CPU: the same
+// functions as shaders/render/render_surface.glsl, with the same float operations in the same
+// order (shading_kernel.h gives the contract of a sample).
+#pragma once
+
+#include <cstdint>
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "runtime/cpu/kernel_data.h"
+
+namespace trillium::cpu {
+
+// The surface seen by one sample.
+struct SurfaceSample {
+  uint32_t primitive = 0, material = 0, atlas = 0;
+  glm::vec3 t{1, 0, 0}, b{0, 1, 0}, n{0, 0, 1};  // local frame (after the normal map)
+  glm::vec3 view{0, 0, 1};                       // direction to the camera, local coordinates
+  glm::vec2 atlas_uv{0.0f};
+  glm::mat3 rotation{1.0f};  // local -> map frame: R_y(phi) (t, b, n)
+  // How the interpolated normal spreads over the sample's footprint, as a covariance of slopes
+  // (xx, xy, yy) in (t, b) (footprint_covariance): what the analytic lobes widen by.
+  glm::vec3 footprint{0.0f};
+};
+
+struct TexelBlend {
+  int count = 0;
+  uint32_t item[TRILLIUM_MAX_TEXELS] = {};
+  float weight[TRILLIUM_MAX_TEXELS] = {};
+};
+
+struct RhoBlend {
+  int count = 0;
+  uint32_t item[TRILLIUM_MAX_RHO_STREAMS] = {};
+  glm::vec3 weight[TRILLIUM_MAX_RHO_STREAMS] = {};
+  // The occlusion form's exact side (glossy.h): the blend's Lambert lobes' summed weight, and
+  // its other lobes with their weights; `analytic` when every lobe is Lambert or has an
+  // analytic form (render_layout.h lobe model records).
+  bool analytic = true;
+  glm::vec3 lambert_weight{0.0f};
+  int glossy = 0;
+  uint32_t glossy_lobe[TRILLIUM_MAX_RHO_STREAMS] = {};
+  glm::vec3 glossy_weight[TRILLIUM_MAX_RHO_STREAMS] = {};
+};
+
+// The unit ray through continuous image point (px, py) (output pixels, y down).
+glm::vec3 camera_ray(const gpu::RenderFrame& f, float px, float py);
+// (w0, w1, w2) of the ray's hit on the triangle's plane, clamped to the triangle.
+glm::vec3 hit_barycentrics(const KernelData& k, uint32_t triangle, const glm::vec3& origin,
+                           const glm::vec3& dir);
+SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const glm::vec3& dir);
+// How the interpolated normal spreads over a target sample's footprint. The sample's ray (dir)
+// and the next samples' rays across (dx) and down (dy) meet the triangle's plane, where the
+// vertex normals interpolate (unclamped: a GPU derivative's view) to N, N_x and N_y. Their
+// differences' slopes in tbn's (t, b) span a box filter's footprint, whose covariance is
+// (e_x e_x^T + e_y e_y^T) / 12, returned as (xx, xy, yy), its trace capped at
+// TRILLIUM_MAX_NORMAL_VARIANCE. A GGX lobe whose slope covariance alpha^2 I grows by it stands
+// for its footprint's mean rather than one point of it (specular antialiasing, after Kaplanyan et
+// al. 2016): across one sample of a 256^2 bunny the normal turns further than a roughness-0.1
+// lobe is wide, and 2 x 2 samples otherwise alias its highlights (docs/glossy.md).
+glm::vec3 footprint_covariance(const KernelData& k, uint32_t triangle, const glm::mat3& tbn,
+                               const glm::vec3& dir, const glm::vec3& dx, const glm::vec3& dy);
+TexelBlend texel_blend(const KernelData& k, const SurfaceSample& s);
+RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s);
+
+}  // namespace trillium::cpu
