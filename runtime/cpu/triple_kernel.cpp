@@ -495,13 +495,7 @@ void add_node_terms(WaveletPass& p, vec3& sum) {
     sum = sum +
           node_term(node, F0, F1, F2, lm, p.occlusion ? -G : G, occluded(p, gm), H0, H1, H2, hm);
     if (p.top < TRILLIUM_TRAVERSAL_STACK) {
-      StackEntry& e = p.st[p.top++];
-      e.id = id;
-      e.span = span;
-      e.g = G;
-      e.gm = gm;
-      e.h0 = H0, e.h1 = H1, e.h2 = H2, e.hm = hm;
-      e.f0 = F0, e.f1 = F1, e.f2 = F2, e.lm = lm;
+      p.st[p.top++] = StackEntry{id, span, G, gm, H0, H1, H2, hm, F0, F1, F2, lm};
     }
   }
 }

@@ -315,17 +315,25 @@ ResidentScene make_resident_scene(format::ObjectArchive object,
                                       std::move(source), shapes, std::move(names));
 }
 
-ResidentScene detail::build_resident_scene(format::ObjectArchive object,
-                                           std::vector<format::LightArchive> lights,
-                                           const SceneOptions& options, int resident_bands,
-                                           std::shared_ptr<const BandSource> source,
-                                           const std::vector<std::vector<BandShape>>& shapes,
-                                           std::vector<std::string> light_names) {
-  ResidentScene s;
-  s.name = "object archive";
-  check_basis("object archive", object.basis);
-  s.level = object.basis.level;
-  s.band_source = std::move(source);
+namespace {
+
+// The packed record tables (render_layout.h) as they are built, appended to the scene's records
+// table by table at the end (append_records).
+struct RecordTables {
+  std::vector<gpu::PrimitiveRecord> primitives;
+  std::vector<gpu::MaterialRecord> materials;
+  std::vector<gpu::MaterialLobeRecord> material_lobes;
+  std::vector<gpu::LobeRecord> lobes;
+  std::vector<gpu::AtlasRecord> atlases;
+  std::vector<gpu::WeightTextureRecord> weight_textures;
+  std::vector<gpu::NormalMapRecord> normal_maps;
+  std::vector<gpu::RhoItemRecord> rho_items;
+};
+
+// Every light archive's basis is the object's (and this build's).
+void check_light_bases(const format::ObjectArchive& object,
+                       const std::vector<format::LightArchive>& lights,
+                       const std::vector<std::string>& light_names) {
   for (size_t i = 0; i < lights.size(); ++i) {
     const format::BasisId& b = lights[i].basis;
     const std::string what = light_names[i];
@@ -336,45 +344,56 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
     }
     check_basis(what, b);
   }
-  if (object.primitives.empty()) throw ResidentSceneError("object archive: no primitives");
-  // The budget, from the counts, before the arrays below are allocated.
-  s.budget = options.budget;
-  {
-    uint64_t rho_words = 0, texels = 0;
-    for (const format::VisibilityTexture& t : object.visibility)
-      texels += uint64_t(t.width) * t.height;
-    check_plan(planned_memory(object, lights, shapes, options), options.budget,
-               planned_packed_words(object, options, &rho_words), texels);
-  }
+}
 
-  // Geometry.
-  std::vector<glm::uvec4> prim_records;
+// The budget, from the counts, before any array is allocated.
+void check_scene_budget(const format::ObjectArchive& object,
+                        const std::vector<format::LightArchive>& lights,
+                        const std::vector<std::vector<BandShape>>& shapes,
+                        const SceneOptions& options) {
+  uint64_t rho_words = 0, texels = 0;
+  for (const format::VisibilityTexture& t : object.visibility)
+    texels += uint64_t(t.width) * t.height;
+  check_plan(planned_memory(object, lights, shapes, options), options.budget,
+             planned_packed_words(object, options, &rho_words), texels);
+}
+
+// A primitive's arrays agree in length and name a material and a visibility texture.
+void check_primitive(const format::ObjectArchive& object, const format::Primitive& prim,
+                     const std::string& where) {
+  const size_t n = prim.positions.size();
+  if (prim.normals.size() != n || prim.atlas_uv.size() != n || prim.frame_tangent.size() != n) {
+    throw ResidentSceneError(
+        fmt::format("{}: {} positions but {} normals, {} atlas uvs, {} frame tangents", where, n,
+                    prim.normals.size(), prim.atlas_uv.size(), prim.frame_tangent.size()));
+  }
+  if (prim.indices.size() % 3 != 0) {
+    throw ResidentSceneError(fmt::format("{}: {} indices is not a whole number of triangles", where,
+                                         prim.indices.size()));
+  }
+  if (prim.material < 0 || size_t(prim.material) >= object.materials.size()) {
+    throw ResidentSceneError(
+        fmt::format("{}: material {} of {}", where, prim.material, object.materials.size()));
+  }
+  if (prim.visibility < 0 || size_t(prim.visibility) >= object.visibility.size()) {
+    throw ResidentSceneError(
+        fmt::format("{}: visibility texture {} of {} (every primitive needs one)", where,
+                    prim.visibility, object.visibility.size()));
+  }
+}
+
+// Geometry: every primitive's vertices and triangles (global vertex indices), its record, and
+// the scene's bounds.
+void pack_geometry(const format::ObjectArchive& object, ResidentScene& s, RecordTables& r) {
   s.bounds_min = glm::vec3(INFINITY);
   s.bounds_max = glm::vec3(-INFINITY);
   for (size_t p = 0; p < object.primitives.size(); ++p) {
     const format::Primitive& prim = object.primitives[p];
     const std::string where = fmt::format("object archive: primitive {} ('{}')", p, prim.name);
+    check_primitive(object, prim, where);
     const size_t n = prim.positions.size();
-    if (prim.normals.size() != n || prim.atlas_uv.size() != n || prim.frame_tangent.size() != n) {
-      throw ResidentSceneError(
-          fmt::format("{}: {} positions but {} normals, {} atlas uvs, {} frame tangents", where, n,
-                      prim.normals.size(), prim.atlas_uv.size(), prim.frame_tangent.size()));
-    }
     const bool has_uv0 = prim.uv0.size() == n && n > 0;
     const bool has_tangents = prim.tangents.size() == n && n > 0;
-    if (prim.indices.size() % 3 != 0) {
-      throw ResidentSceneError(fmt::format("{}: {} indices is not a whole number of triangles",
-                                           where, prim.indices.size()));
-    }
-    if (prim.material < 0 || size_t(prim.material) >= object.materials.size()) {
-      throw ResidentSceneError(
-          fmt::format("{}: material {} of {}", where, prim.material, object.materials.size()));
-    }
-    if (prim.visibility < 0 || size_t(prim.visibility) >= object.visibility.size()) {
-      throw ResidentSceneError(
-          fmt::format("{}: visibility texture {} of {} (every primitive needs one)", where,
-                      prim.visibility, object.visibility.size()));
-    }
     const uint32_t base = static_cast<uint32_t>(s.vertices.size());
     for (size_t v = 0; v < n; ++v) {
       gpu::RenderVertex rv;
@@ -400,48 +419,105 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
       }
       s.triangles.push_back(tri);
     }
-    uint32_t flags = (has_uv0 ? 1u : 0u) | (has_tangents ? 2u : 0u);
-    prim_records.push_back({static_cast<uint32_t>(prim.material),
-                            static_cast<uint32_t>(prim.visibility), flags, TRILLIUM_RENDER_NONE});
+    gpu::PrimitiveRecord rec;
+    rec.material = static_cast<uint32_t>(prim.material);
+    rec.atlas = static_cast<uint32_t>(prim.visibility);
+    rec.flags = (has_uv0 ? TRILLIUM_PRIMITIVE_HAS_UV0 : 0u) |
+                (has_tangents ? TRILLIUM_PRIMITIVE_HAS_TANGENTS : 0u);
+    rec.normal_map = TRILLIUM_RENDER_NONE;  // pack_normal_maps() names it
+    r.primitives.push_back(rec);
     s.primitive_visibility.push_back(prim.visibility);
   }
   if (s.triangles.empty()) throw ResidentSceneError("object archive: no triangles");
+}
 
-  // Visibility textures.
-  std::vector<glm::uvec4> atlas_records;
-  for (size_t t = 0; t < object.visibility.size(); ++t) {
-    format::VisibilityTexture& tex = object.visibility[t];
-    const std::string where = fmt::format("object archive: visibility texture {}", t);
-    if (tex.width == 0 || tex.height == 0 ||
-        tex.coverage.size() != (size_t(tex.width) * tex.height + 7) / 8) {
-      throw ResidentSceneError(fmt::format("{}: {} x {} texels with {} coverage bytes", where,
-                                           tex.width, tex.height, tex.coverage.size()));
-    }
-    VisibilityData v;
-    v.width = tex.width;
-    v.height = tex.height;
-    v.item_map = dilated_item_map(tex, &v.items);
-    const CoefficientSet& set = tex.coefficients;
-    if (set.level != s.level) {
-      throw ResidentSceneError(
-          fmt::format("{}: coefficients at level {}, the object's basis is level {}", where,
-                      set.level, s.level));
-    }
-    if (set.item_count != v.items) {
-      throw ResidentSceneError(fmt::format("{}: {} coefficient items for {} covered texels", where,
-                                           set.item_count, v.items));
-    }
-    if (v.items == 0) throw ResidentSceneError(fmt::format("{}: no covered texel", where));
-    v.bands = shapes.at(t);
-    v.encoding = set.encoding;
-    v.dense = set.dense;
-    v.layout = plan_sparse_set(set, v.bands);
-    s.visibility.push_back(std::move(v));
-    atlas_records.push_back({tex.width, tex.height, 0u, s.visibility.back().items});
+// One visibility texture, checked against the object's level: its dilated item map and the plan
+// of its set's GPU layout (the bands arrive later, ensure_bands()).
+VisibilityData visibility_data(const format::VisibilityTexture& tex, const std::string& where,
+                               const std::vector<BandShape>& bands, int level) {
+  if (tex.width == 0 || tex.height == 0 ||
+      tex.coverage.size() != (size_t(tex.width) * tex.height + 7) / 8) {
+    throw ResidentSceneError(fmt::format("{}: {} x {} texels with {} coverage bytes", where,
+                                         tex.width, tex.height, tex.coverage.size()));
   }
+  VisibilityData v;
+  v.width = tex.width;
+  v.height = tex.height;
+  v.item_map = dilated_item_map(tex, &v.items);
+  const CoefficientSet& set = tex.coefficients;
+  if (set.level != level) {
+    throw ResidentSceneError(fmt::format(
+        "{}: coefficients at level {}, the object's basis is level {}", where, set.level, level));
+  }
+  if (set.item_count != v.items) {
+    throw ResidentSceneError(fmt::format("{}: {} coefficient items for {} covered texels", where,
+                                         set.item_count, v.items));
+  }
+  if (v.items == 0) throw ResidentSceneError(fmt::format("{}: no covered texel", where));
+  v.bands = bands;
+  v.encoding = set.encoding;
+  v.dense = set.dense;
+  v.layout = plan_sparse_set(set, v.bands);
+  return v;
+}
 
-  // BRDF lobes: every slice decoded and merged into one sparse float function (rho item).
-  std::vector<glm::uvec4> lobe_records;
+// Visibility textures and their atlas records (the item maps' words: pack_item_maps()).
+void pack_visibility(const format::ObjectArchive& object,
+                     const std::vector<std::vector<BandShape>>& shapes, ResidentScene& s,
+                     RecordTables& r) {
+  for (size_t t = 0; t < object.visibility.size(); ++t) {
+    const format::VisibilityTexture& tex = object.visibility[t];
+    const std::string where = fmt::format("object archive: visibility texture {}", t);
+    s.visibility.push_back(visibility_data(tex, where, shapes.at(t), s.level));
+    gpu::AtlasRecord rec;
+    rec.width = tex.width;
+    rec.height = tex.height;
+    rec.item_map = 0u;
+    rec.items = s.visibility.back().items;
+    r.atlases.push_back(rec);
+  }
+}
+
+// A lobe's view grid resolution (1: constant).
+uint32_t view_resolution(const format::BrdfLobe& lobe, const std::string& where) {
+  if (lobe.views.kind == "constant") return 1;
+  if (lobe.views.kind == "octahedral-hemisphere") {
+    if (lobe.views.resolution < 2) {
+      throw ResidentSceneError(
+          fmt::format("{}: octahedral-hemisphere view grid of resolution {} (>= 2)", where,
+                      lobe.views.resolution));
+    }
+    return lobe.views.resolution;
+  }
+  throw ResidentSceneError(fmt::format(
+      "{}: unknown view grid '{}' (constant, octahedral-hemisphere)", where, lobe.views.kind));
+}
+
+// Energy correction: a view-dependent lobe's albedo samples and each slice's energy, its
+// integral sum over the 20 roots of c_r sqrt(a_r) (haar_basis.h).
+void add_slice_energies(const format::BrdfLobe& lobe, const std::string& where,
+                        const std::vector<basis::SparseWaveletsF>& rho, LobeData& d) {
+  if (d.view_resolution == 1 || lobe.albedo.empty()) return;
+  if (lobe.albedo.size() < 2) {
+    throw ResidentSceneError(
+        fmt::format("{}: {} albedo sample (at least 2)", where, lobe.albedo.size()));
+  }
+  d.albedo = lobe.albedo;
+  const basis::GeodesicTree& tree = basis::GeodesicTree::at_level(0);
+  for (uint32_t i = 0; i < lobe.slices.item_count; ++i) {
+    double e = 0;
+    for (int r = 0; r < basis::kRootCount; ++r) {
+      e += double(rho[d.first_item + i].roots[size_t(r)]) *
+           std::sqrt(tree.area(tree.shape().root_id(r)));
+    }
+    d.slice_energy.push_back(static_cast<float>(e));
+  }
+}
+
+// BRDF lobes: every slice decoded and merged into one sparse float function (rho item),
+// returned by rho item; the lobe records (energy words: pack_rho()).
+std::vector<basis::SparseWaveletsF> pack_lobes(const format::ObjectArchive& object,
+                                               ResidentScene& s, RecordTables& r) {
   std::vector<basis::SparseWaveletsF> rho;
   for (size_t k = 0; k < object.lobes.size(); ++k) {
     const format::BrdfLobe& lobe = object.lobes[k];
@@ -449,19 +525,7 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
     LobeData d;
     d.kind = lobe.kind;
     d.roughness = lobe.roughness;
-    if (lobe.views.kind == "constant") {
-      d.view_resolution = 1;
-    } else if (lobe.views.kind == "octahedral-hemisphere") {
-      if (lobe.views.resolution < 2) {
-        throw ResidentSceneError(
-            fmt::format("{}: octahedral-hemisphere view grid of resolution {} (>= 2)", where,
-                        lobe.views.resolution));
-      }
-      d.view_resolution = lobe.views.resolution;
-    } else {
-      throw ResidentSceneError(fmt::format(
-          "{}: unknown view grid '{}' (constant, octahedral-hemisphere)", where, lobe.views.kind));
-    }
+    d.view_resolution = view_resolution(lobe, where);
     if (lobe.slices.level != s.level) {
       throw ResidentSceneError(fmt::format("{}: slices at level {}, the object's basis is level {}",
                                            where, lobe.slices.level, s.level));
@@ -472,80 +536,86 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
     }
     d.first_item = static_cast<uint32_t>(rho.size());
     for (uint32_t i = 0; i < lobe.slices.item_count; ++i) rho.push_back(lobe.slices.decode(i));
-    if (d.view_resolution > 1 && !lobe.albedo.empty()) {
-      if (lobe.albedo.size() < 2) {
-        throw ResidentSceneError(
-            fmt::format("{}: {} albedo sample (at least 2)", where, lobe.albedo.size()));
-      }
-      d.albedo = lobe.albedo;
-      // A slice's energy is its integral: sum over the 20 roots of c_r sqrt(a_r) (haar_basis.h).
-      const basis::GeodesicTree& tree = basis::GeodesicTree::at_level(0);
-      for (uint32_t i = 0; i < lobe.slices.item_count; ++i) {
-        double e = 0;
-        for (int r = 0; r < basis::kRootCount; ++r) {
-          e += double(rho[d.first_item + i].roots[size_t(r)]) *
-               std::sqrt(tree.area(tree.shape().root_id(r)));
-        }
-        d.slice_energy.push_back(static_cast<float>(e));
-      }
-    }
+    add_slice_energies(lobe, where, rho, d);
     // A Lambert lobe's constant slice is 1/pi cos: the lookup mode shades it in occlusion form
     // (render_layout.h, TRILLIUM_LOBE_LAMBERT).
     const bool lambert = d.kind == "lambert" && d.view_resolution == 1;
-    lobe_records.push_back({d.first_item, d.view_resolution, lambert ? TRILLIUM_LOBE_LAMBERT : 0u,
-                            static_cast<uint32_t>(d.albedo.size())});
+    gpu::LobeRecord rec;
+    rec.first_rho_item = d.first_item;
+    rec.view_resolution = d.view_resolution;
+    rec.energy_base = lambert ? TRILLIUM_LOBE_LAMBERT : 0u;
+    rec.albedo_samples = static_cast<uint32_t>(d.albedo.size());
+    r.lobes.push_back(rec);
     s.lobes.push_back(std::move(d));
   }
+  return rho;
+}
 
-  // Materials.
-  std::vector<glm::uvec4> material_records, material_lobe_records;
+// A material's lobes exist, blend at most TRILLIUM_MAX_RHO_STREAMS slices, and have a weight
+// each (a weight texture of as many lobes, or constants).
+void check_material(const format::ObjectArchive& object, const format::Material& mat,
+                    const std::string& where, const std::vector<LobeData>& lobes) {
+  int streams = 0;
+  for (int k : mat.lobes) {
+    if (k < 0 || size_t(k) >= lobes.size()) {
+      throw ResidentSceneError(fmt::format("{}: lobe {} of {}", where, k, lobes.size()));
+    }
+    streams += lobes[size_t(k)].view_resolution == 1 ? 1 : 4;
+  }
+  if (streams > TRILLIUM_MAX_RHO_STREAMS) {
+    throw ResidentSceneError(fmt::format("{}: {} lobe slices blended per pixel, at most {}", where,
+                                         streams, TRILLIUM_MAX_RHO_STREAMS));
+  }
+  if (mat.weight_texture >= 0) {
+    if (size_t(mat.weight_texture) >= object.weights.size()) {
+      throw ResidentSceneError(fmt::format("{}: weight texture {} of {}", where, mat.weight_texture,
+                                           object.weights.size()));
+    }
+    if (object.weights[size_t(mat.weight_texture)].lobe_count != mat.lobes.size()) {
+      throw ResidentSceneError(
+          fmt::format("{}: weight texture has {} lobes, the material {}", where,
+                      object.weights[size_t(mat.weight_texture)].lobe_count, mat.lobes.size()));
+    }
+  } else if (mat.lobe_weights.size() != mat.lobes.size()) {
+    throw ResidentSceneError(fmt::format("{}: {} lobe weights for {} lobes", where,
+                                         mat.lobe_weights.size(), mat.lobes.size()));
+  }
+}
+
+// Materials: their records and material-lobe records (constant weights, or 0 beside a weight
+// texture), and their names.
+void pack_materials(const format::ObjectArchive& object, ResidentScene& s, RecordTables& r) {
   for (size_t m = 0; m < object.materials.size(); ++m) {
     const format::Material& mat = object.materials[m];
     const std::string where = fmt::format("object archive: material {} ('{}')", m, mat.name);
-    int streams = 0;
-    for (int k : mat.lobes) {
-      if (k < 0 || size_t(k) >= s.lobes.size()) {
-        throw ResidentSceneError(fmt::format("{}: lobe {} of {}", where, k, s.lobes.size()));
-      }
-      streams += s.lobes[size_t(k)].view_resolution == 1 ? 1 : 4;
-    }
-    if (streams > TRILLIUM_MAX_RHO_STREAMS) {
-      throw ResidentSceneError(fmt::format("{}: {} lobe slices blended per pixel, at most {}",
-                                           where, streams, TRILLIUM_MAX_RHO_STREAMS));
-    }
-    if (mat.weight_texture >= 0) {
-      if (size_t(mat.weight_texture) >= object.weights.size()) {
-        throw ResidentSceneError(fmt::format("{}: weight texture {} of {}", where,
-                                             mat.weight_texture, object.weights.size()));
-      }
-      if (object.weights[size_t(mat.weight_texture)].lobe_count != mat.lobes.size()) {
-        throw ResidentSceneError(
-            fmt::format("{}: weight texture has {} lobes, the material {}", where,
-                        object.weights[size_t(mat.weight_texture)].lobe_count, mat.lobes.size()));
-      }
-    } else if (mat.lobe_weights.size() != mat.lobes.size()) {
-      throw ResidentSceneError(fmt::format("{}: {} lobe weights for {} lobes", where,
-                                           mat.lobe_weights.size(), mat.lobes.size()));
-    }
-    material_records.push_back(
-        {static_cast<uint32_t>(material_lobe_records.size()),
-         static_cast<uint32_t>(mat.lobes.size()),
-         mat.weight_texture >= 0 ? uint32_t(mat.weight_texture) : TRILLIUM_RENDER_NONE, 0u});
+    check_material(object, mat, where, s.lobes);
+    gpu::MaterialRecord rec;
+    rec.first_lobe = static_cast<uint32_t>(r.material_lobes.size());
+    rec.lobe_count = static_cast<uint32_t>(mat.lobes.size());
+    rec.weight_texture =
+        mat.weight_texture >= 0 ? uint32_t(mat.weight_texture) : TRILLIUM_RENDER_NONE;
+    r.materials.push_back(rec);
     for (size_t k = 0; k < mat.lobes.size(); ++k) {
-      const glm::vec3 w = mat.weight_texture >= 0 ? glm::vec3(0.0f) : mat.lobe_weights[k];
-      material_lobe_records.push_back(
-          {static_cast<uint32_t>(mat.lobes[k]), float_bits(w.r), float_bits(w.g), float_bits(w.b)});
+      gpu::MaterialLobeRecord ml;
+      ml.lobe = static_cast<uint32_t>(mat.lobes[k]);
+      ml.weight = mat.weight_texture >= 0 ? glm::vec3(0.0f) : mat.lobe_weights[k];
+      r.material_lobes.push_back(ml);
     }
     s.material_names.push_back(mat.name);
   }
+}
 
-  // Words: item maps, weight textures, normal maps, rho nodes and floats.
-  auto& words = s.words;
+// Words: each visibility texture's item map.
+void pack_item_maps(ResidentScene& s, RecordTables& r) {
   for (size_t t = 0; t < s.visibility.size(); ++t) {
-    atlas_records[t].z = word_offset(words.size(), "packed words");
-    words.insert(words.end(), s.visibility[t].item_map.begin(), s.visibility[t].item_map.end());
+    r.atlases[t].item_map = word_offset(s.words.size(), "packed words");
+    s.words.insert(s.words.end(), s.visibility[t].item_map.begin(), s.visibility[t].item_map.end());
   }
-  std::vector<glm::uvec4> weight_records;
+}
+
+// Words: each weight texture's texels, 2 words of packed halves per texel and lobe.
+void pack_weight_textures(const format::ObjectArchive& object, ResidentScene& s, RecordTables& r) {
+  auto& words = s.words;
   for (size_t w = 0; w < object.weights.size(); ++w) {
     const format::WeightTexture& wt = object.weights[w];
     const size_t texels = size_t(wt.width) * wt.height;
@@ -554,14 +624,21 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
           fmt::format("object archive: weight texture {}: {} halves for {} x {} x {} lobes", w,
                       wt.texels.size(), wt.width, wt.height, wt.lobe_count));
     }
-    weight_records.push_back(
-        {wt.width, wt.height, wt.lobe_count, word_offset(words.size(), "packed words")});
+    gpu::WeightTextureRecord rec;
+    rec.width = wt.width;
+    rec.height = wt.height;
+    rec.lobe_count = wt.lobe_count;
+    rec.texels = word_offset(words.size(), "packed words");
+    r.weight_textures.push_back(rec);
     for (size_t i = 0; i < texels * wt.lobe_count; ++i) {
       words.push_back(uint32_t(wt.texels[4 * i]) | (uint32_t(wt.texels[4 * i + 1]) << 16));
       words.push_back(uint32_t(wt.texels[4 * i + 2]) | (uint32_t(wt.texels[4 * i + 3]) << 16));
     }
   }
-  std::vector<glm::uvec4> normal_records;
+}
+
+// Words: each normal map's texels (RGBA8), named by the primitives of its material.
+void pack_normal_maps(const SceneOptions& options, ResidentScene& s, RecordTables& r) {
   for (const NormalMapSource& nm : options.normal_maps) {
     const auto it = std::find(s.material_names.begin(), s.material_names.end(), nm.material);
     if (it == s.material_names.end()) {
@@ -573,9 +650,13 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
       throw ResidentSceneError(
           fmt::format("normal map for material '{}': expected an RGB image", nm.material));
     }
-    const uint32_t index = static_cast<uint32_t>(normal_records.size());
-    normal_records.push_back({uint32_t(nm.image->width), uint32_t(nm.image->height),
-                              word_offset(words.size(), "packed words"), float_bits(nm.scale)});
+    const uint32_t index = static_cast<uint32_t>(r.normal_maps.size());
+    gpu::NormalMapRecord rec;
+    rec.width = uint32_t(nm.image->width);
+    rec.height = uint32_t(nm.image->height);
+    rec.texels = word_offset(s.words.size(), "packed words");
+    rec.scale = nm.scale;
+    r.normal_maps.push_back(rec);
     const image::Image& img = *nm.image;
     for (int y = 0; y < img.height; ++y) {
       for (int x = 0; x < img.width; ++x) {
@@ -584,117 +665,169 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
           const float v = std::clamp(img.at(x, y, c), 0.0f, 1.0f);
           word |= uint32_t(std::lround(v * 255.0f)) << (8 * c);
         }
-        words.push_back(word | (255u << 24));
+        s.words.push_back(word | (255u << 24));
       }
     }
     const uint32_t material = static_cast<uint32_t>(it - s.material_names.begin());
-    for (glm::uvec4& pr : prim_records) {
-      if (pr.x == material) pr.w = index;
+    for (gpu::PrimitiveRecord& pr : r.primitives) {
+      if (pr.material == material) pr.normal_map = index;
     }
   }
+}
+
+// Words: the rho items' node ids (all items' entries in one list), then each item's roots and
+// coefficients (float bits), then the lobes' slice energies and albedo samples.
+void pack_rho(const std::vector<basis::SparseWaveletsF>& rho, ResidentScene& s, RecordTables& r) {
+  auto& words = s.words;
   s.words_a.rho_nodes = word_offset(words.size(), "packed words");
-  s.words_a.atlas_count = static_cast<uint32_t>(s.visibility.size());
-  std::vector<glm::uvec4> rho_records;
-  {
-    uint32_t entry = 0;
-    for (const basis::SparseWaveletsF& f : rho) {
-      rho_records.push_back({0u, entry, static_cast<uint32_t>(f.nodes.size()), 0u});
-      words.insert(words.end(), f.nodes.begin(), f.nodes.end());
-      entry = word_offset(uint64_t{entry} + f.nodes.size(), "rho entries");
-    }
-    for (size_t i = 0; i < rho.size(); ++i) {
-      rho_records[i].x = word_offset(words.size(), "packed words");
-      for (float r : rho[i].roots) words.push_back(float_bits(r));
-      rho_records[i].w = word_offset(words.size(), "packed words");
-      for (const auto& d : rho[i].details) {
-        for (float c : d) words.push_back(float_bits(c));
-      }
-    }
-    for (size_t k = 0; k < s.lobes.size(); ++k) {
-      if (s.lobes[k].albedo.empty()) continue;
-      lobe_records[k].z = word_offset(words.size(), "packed words");
-      for (float e : s.lobes[k].slice_energy) words.push_back(float_bits(e));
-      for (float a : s.lobes[k].albedo) words.push_back(float_bits(a));
+  uint32_t entry = 0;
+  for (const basis::SparseWaveletsF& f : rho) {
+    gpu::RhoItemRecord rec;
+    rec.roots = 0u;
+    rec.first_entry = entry;
+    rec.entry_count = static_cast<uint32_t>(f.nodes.size());
+    rec.coefficients = 0u;
+    r.rho_items.push_back(rec);
+    words.insert(words.end(), f.nodes.begin(), f.nodes.end());
+    entry = word_offset(uint64_t{entry} + f.nodes.size(), "rho entries");
+  }
+  for (size_t i = 0; i < rho.size(); ++i) {
+    r.rho_items[i].roots = word_offset(words.size(), "packed words");
+    for (float c : rho[i].roots) words.push_back(float_bits(c));
+    r.rho_items[i].coefficients = word_offset(words.size(), "packed words");
+    for (const auto& d : rho[i].details) {
+      for (float c : d) words.push_back(float_bits(c));
     }
   }
-  // Records, table by table.
-  auto append = [&](const std::vector<glm::uvec4>& table) {
+  for (size_t k = 0; k < s.lobes.size(); ++k) {
+    if (s.lobes[k].albedo.empty()) continue;
+    r.lobes[k].energy_base = word_offset(words.size(), "packed words");
+    for (float e : s.lobes[k].slice_energy) words.push_back(float_bits(e));
+    for (float a : s.lobes[k].albedo) words.push_back(float_bits(a));
+  }
+}
+
+// Records, table by table, at the offsets of RenderFrame.records_a / _b and words_a.lobe_models.
+void append_records(const format::ObjectArchive& object, const RecordTables& r, ResidentScene& s) {
+  auto append = [&](const auto& table) {
     const uint32_t at = word_offset(s.records.size(), "records");
-    s.records.insert(s.records.end(), table.begin(), table.end());
+    for (const auto& rec : table) s.records.push_back(gpu::pack_record(rec));
     return at;
   };
-  s.records_a.primitives = append(prim_records);
-  s.records_a.materials = append(material_records);
-  s.records_a.material_lobes = append(material_lobe_records);
-  s.records_a.lobes = append(lobe_records);
-  s.records_b.atlases = append(atlas_records);
-  s.records_b.weight_textures = append(weight_records);
-  s.records_b.normal_maps = append(normal_records);
-  s.records_b.rho_items = append(rho_records);
-  s.words_a.lobe_models = append(lobe_model_table(object));
+  s.records_a.primitives = append(r.primitives);
+  s.records_a.materials = append(r.materials);
+  s.records_a.material_lobes = append(r.material_lobes);
+  s.records_a.lobes = append(r.lobes);
+  s.records_b.atlases = append(r.atlases);
+  s.records_b.weight_textures = append(r.weight_textures);
+  s.records_b.normal_maps = append(r.normal_maps);
+  s.records_b.rho_items = append(r.rho_items);
+  const std::vector<glm::uvec4> models = lobe_model_table(object);
+  s.words_a.lobe_models = word_offset(s.records.size(), "records");
+  s.records.insert(s.records.end(), models.begin(), models.end());
+}
+
+// A light's prefiltered map, checked: its float chain, the lookup mode's split of it and the
+// remainder's irradiance map.
+void load_prefiltered(const format::PrefilteredEnvironment& pe, const std::string& where,
+                      const SceneOptions& options, LightData& d) {
+  if (pe.mapping != conventions::kOctahedralMappingName) {
+    throw ResidentSceneError(fmt::format("{}: prefiltered mapping '{}' (expected '{}')", where,
+                                         pe.mapping, conventions::kOctahedralMappingName));
+  }
+  if (pe.base_size == 0 || (pe.base_size & (pe.base_size - 1)) != 0 || pe.mip_count == 0 ||
+      pe.texels.size() != pe.texel_value_count()) {
+    throw ResidentSceneError(
+        fmt::format("{}: prefiltered environment of base {} with {} mips and {} values", where,
+                    pe.base_size, pe.mip_count, pe.texels.size()));
+  }
+  if (!(std::isfinite(pe.scale) && pe.scale > 0.0f)) {
+    throw ResidentSceneError(
+        fmt::format("{}: prefiltered scale {} (finite and > 0)", where, pe.scale));
+  }
+  d.has_prefiltered = true;
+  d.prefiltered_scale = pe.scale;
+  d.base_size = static_cast<int>(pe.base_size);
+  d.mip_count = static_cast<int>(pe.mip_count);
+  d.prefiltered = pe.texels;
+  d.chain = lighting::OctahedralMipChain::from_half(d.base_size, d.mip_count, d.prefiltered);
+  d.split = lighting::split_environment(d.chain, options.light_split);
+  d.split_sources = d.split.packed();
+  d.irradiance = lighting::remainder_irradiance(d.split);
+  d.irradiance_chain =
+      lighting::OctahedralMipChain::from_half(lighting::kIrradianceSize, 1, d.irradiance);
+}
+
+// A light's rotation table, checked: its grid's lookup tables and the dense set (decoded to
+// floats on demand, wavelet_table() and paper_table()).
+void load_rotation_table(const format::RotationTable& rt, const std::string& where, LightData& d) {
+  conventions::RotationGrid grid = conventions::RotationGrid::euler(1, 2, 1);
+  try {
+    grid = conventions::RotationGrid::from_name(rt.grid, rt.dims);
+  } catch (const std::invalid_argument& e) {
+    throw ResidentSceneError(fmt::format("{}: rotation table: {}", where, e.what()));
+  }
+  const CoefficientSet& set = rt.coefficients;
+  if (!set.dense || set.item_count != 3u * grid.size()) {
+    throw ResidentSceneError(
+        fmt::format("{}: rotation table needs a dense set of 3 x {} items, has {}{}", where,
+                    grid.size(), set.item_count, set.dense ? "" : " (sparse)"));
+  }
+  d.has_table = true;
+  d.table_level = set.level;
+  d.rotations = build_rotation_tables(grid);
+  d.table_set = set;
+}
+
+// One light archive: a prefiltered map, a rotation table or both.
+LightData load_light(const format::LightArchive& la, const std::string& where,
+                     const SceneOptions& options) {
+  LightData d;
+  d.name = where;
+  d.default_intensity = la.intensity;
+  d.default_rotation_deg = la.rotation_deg;
+  if (la.prefiltered) load_prefiltered(*la.prefiltered, where, options, d);
+  if (la.table) load_rotation_table(*la.table, where, d);
+  if (!d.has_prefiltered && !d.has_table) {
+    throw ResidentSceneError(
+        fmt::format("{}: neither a prefiltered environment nor a rotation table", where));
+  }
+  return d;
+}
+
+}  // namespace
+
+ResidentScene detail::build_resident_scene(format::ObjectArchive object,
+                                           std::vector<format::LightArchive> lights,
+                                           const SceneOptions& options, int resident_bands,
+                                           std::shared_ptr<const BandSource> source,
+                                           const std::vector<std::vector<BandShape>>& shapes,
+                                           std::vector<std::string> light_names) {
+  ResidentScene s;
+  s.name = "object archive";
+  check_basis("object archive", object.basis);
+  s.level = object.basis.level;
+  s.band_source = std::move(source);
+  check_light_bases(object, lights, light_names);
+  if (object.primitives.empty()) throw ResidentSceneError("object archive: no primitives");
+  s.budget = options.budget;
+  check_scene_budget(object, lights, shapes, options);
+
+  RecordTables records;
+  pack_geometry(object, s, records);
+  pack_visibility(object, shapes, s, records);
+  std::vector<basis::SparseWaveletsF> rho = pack_lobes(object, s, records);
+  pack_materials(object, s, records);
+  pack_item_maps(s, records);
+  pack_weight_textures(object, s, records);
+  pack_normal_maps(options, s, records);
+  s.words_a.atlas_count = static_cast<uint32_t>(s.visibility.size());
+  pack_rho(rho, s, records);
+  append_records(object, records, s);
   s.rho_functions = std::move(rho);
 
-  // Lights.
-  for (size_t i = 0; i < lights.size(); ++i) {
-    format::LightArchive& la = lights[i];
-    const std::string where = light_names[i];
-    LightData d;
-    d.name = where;
-    d.default_intensity = la.intensity;
-    d.default_rotation_deg = la.rotation_deg;
-    if (la.prefiltered) {
-      const format::PrefilteredEnvironment& pe = *la.prefiltered;
-      if (pe.mapping != conventions::kOctahedralMappingName) {
-        throw ResidentSceneError(fmt::format("{}: prefiltered mapping '{}' (expected '{}')", where,
-                                             pe.mapping, conventions::kOctahedralMappingName));
-      }
-      if (pe.base_size == 0 || (pe.base_size & (pe.base_size - 1)) != 0 || pe.mip_count == 0 ||
-          pe.texels.size() != pe.texel_value_count()) {
-        throw ResidentSceneError(
-            fmt::format("{}: prefiltered environment of base {} with {} mips and {} values", where,
-                        pe.base_size, pe.mip_count, pe.texels.size()));
-      }
-      if (!(std::isfinite(pe.scale) && pe.scale > 0.0f)) {
-        throw ResidentSceneError(
-            fmt::format("{}: prefiltered scale {} (finite and > 0)", where, pe.scale));
-      }
-      d.has_prefiltered = true;
-      d.prefiltered_scale = pe.scale;
-      d.base_size = static_cast<int>(pe.base_size);
-      d.mip_count = static_cast<int>(pe.mip_count);
-      d.prefiltered = pe.texels;
-      d.chain = lighting::OctahedralMipChain::from_half(d.base_size, d.mip_count, d.prefiltered);
-      d.split = lighting::split_environment(d.chain, options.light_split);
-      d.split_sources = d.split.packed();
-      d.irradiance = lighting::remainder_irradiance(d.split);
-      d.irradiance_chain =
-          lighting::OctahedralMipChain::from_half(lighting::kIrradianceSize, 1, d.irradiance);
-    }
-    if (la.table) {
-      const format::RotationTable& rt = *la.table;
-      conventions::RotationGrid grid = conventions::RotationGrid::euler(1, 2, 1);
-      try {
-        grid = conventions::RotationGrid::from_name(rt.grid, rt.dims);
-      } catch (const std::invalid_argument& e) {
-        throw ResidentSceneError(fmt::format("{}: rotation table: {}", where, e.what()));
-      }
-      const CoefficientSet& set = rt.coefficients;
-      if (!set.dense || set.item_count != 3u * grid.size()) {
-        throw ResidentSceneError(
-            fmt::format("{}: rotation table needs a dense set of 3 x {} items, has {}{}", where,
-                        grid.size(), set.item_count, set.dense ? "" : " (sparse)"));
-      }
-      d.has_table = true;
-      d.table_level = set.level;
-      d.rotations = build_rotation_tables(grid);
-      d.table_set = set;
-    }
-    if (!d.has_prefiltered && !d.has_table) {
-      throw ResidentSceneError(
-          fmt::format("{}: neither a prefiltered environment nor a rotation table", where));
-    }
-    s.lights.push_back(std::move(d));
-  }
+  for (size_t i = 0; i < lights.size(); ++i)
+    s.lights.push_back(load_light(lights[i], light_names[i], options));
   if (s.lights.empty()) throw ResidentSceneError("no light archive");
 
   const int resident = resident_bands < 0 ? TRILLIUM_MAX_BANDS : resident_bands;

@@ -31,7 +31,7 @@
 //                   cos(theta_i) [lambert / pi
 //                   + diffuse (1 - F_d) / pi + D Vis (c0 + c1 F_s)], F_s = (1 - |wo.h|)^5,
 //                   F_d = 0.04 + 0.96 F_s, D Vis the height-correlated GGX term at alpha
-//   atlas t         (width, height, item-map word base, paper V word base)
+//   atlas t         (width, height, item-map word base, covered texels (items))
 //   weight texture  (width, height, lobe count, word base): per texel and lobe 2 words of packed
 //                   half floats (r | g << 16, b | a << 16), lobe-major as format's WeightTexture
 //   normal map      (width, height, word base, scale bits): 1 word RGBA8 per texel, row 0 = v 0
@@ -273,7 +273,7 @@ struct LobeRecord {
 struct AtlasRecord {
   uint width, height;
   uint item_map;  // word base
-  uint paper_v;   // word base of the paper mode's V
+  uint items;     // covered texels (the visibility set's items)
 };
 struct WeightTextureRecord {
   uint width, height, lobe_count;
@@ -325,7 +325,7 @@ TRILLIUM_LAYOUT_FUNCTION AtlasRecord trillium_atlas_record(uvec4 r) {
   a.width = r.x;
   a.height = r.y;
   a.item_map = r.z;
-  a.paper_v = r.w;
+  a.items = r.w;
   return a;
 }
 TRILLIUM_LAYOUT_FUNCTION WeightTextureRecord trillium_weight_texture_record(uvec4 r) {
@@ -391,7 +391,7 @@ inline uvec4 pack_record(const LobeRecord& l) {
   return {l.first_rho_item, l.view_resolution, l.energy_base, l.albedo_samples};
 }
 inline uvec4 pack_record(const AtlasRecord& a) {
-  return {a.width, a.height, a.item_map, a.paper_v};
+  return {a.width, a.height, a.item_map, a.items};
 }
 inline uvec4 pack_record(const WeightTextureRecord& w) {
   return {w.width, w.height, w.lobe_count, w.texels};

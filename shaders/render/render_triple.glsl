@@ -486,21 +486,9 @@ void trillium_add_node_terms(inout vec3 sum) {
 #endif
     sum = sum + trillium_node_term_rgb(id, F0, F1, F2, lm, g_trillium_pass.occlusion ? -G : G,
                                        trillium_occluded(gm), H0, H1, H2, hm);
-    int top = g_trillium_pass.top;
-    if (top < TRILLIUM_TRAVERSAL_STACK) {
-      g_trillium_pass.st[top].id = id;
-      g_trillium_pass.st[top].span = span;
-      g_trillium_pass.st[top].g = G;
-      g_trillium_pass.st[top].gm = gm;
-      g_trillium_pass.st[top].h0 = H0;
-      g_trillium_pass.st[top].h1 = H1;
-      g_trillium_pass.st[top].h2 = H2;
-      g_trillium_pass.st[top].hm = hm;
-      g_trillium_pass.st[top].f0 = F0;
-      g_trillium_pass.st[top].f1 = F1;
-      g_trillium_pass.st[top].f2 = F2;
-      g_trillium_pass.st[top].lm = lm;
-      g_trillium_pass.top = top + 1;
+    if (g_trillium_pass.top < TRILLIUM_TRAVERSAL_STACK) {
+      g_trillium_pass.st[g_trillium_pass.top++] =
+          TrilliumFusedEntry(id, span, G, gm, H0, H1, H2, hm, F0, F1, F2, lm);
     }
   }
 }

@@ -127,7 +127,7 @@ TEST_F(GlTest, GlslReadsTheRenderFrameAndRecordsByTheCppNames) {
   const gpu::LobeRecord l = gpu::trillium_lobe_record(records[3]);
   for (uint v : {l.first_rho_item, l.view_resolution, l.energy_base, l.albedo_samples}) put(v);
   const gpu::AtlasRecord a = gpu::trillium_atlas_record(records[4]);
-  for (uint v : {a.width, a.height, a.item_map, a.paper_v}) put(v);
+  for (uint v : {a.width, a.height, a.item_map, a.items}) put(v);
   const gpu::WeightTextureRecord w = gpu::trillium_weight_texture_record(records[5]);
   for (uint v : {w.width, w.height, w.lobe_count, w.texels}) put(v);
   const gpu::NormalMapRecord n = gpu::trillium_normal_map_record(records[6]);

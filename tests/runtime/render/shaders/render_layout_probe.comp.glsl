@@ -87,7 +87,7 @@ void main() {
   put(a.width);
   put(a.height);
   put(a.item_map);
-  put(a.paper_v);
+  put(a.items);
   WeightTextureRecord w = trillium_weight_texture_record(records[5]);
   put(w.width);
   put(w.height);
