@@ -24,7 +24,8 @@ namespace trillium::format {
 
 inline constexpr const char* kExtensionName = "TRILLIUM_prt_relighting";
 inline constexpr int kFormatMajor = 1;
-inline constexpr int kFormatMinor = 2;  // 1.1: prefiltered.scale; 1.2: lobe albedo
+// 1.1: prefiltered.scale; 1.2: lobe albedo; 1.3: weight textures over the material coordinates
+inline constexpr int kFormatMinor = 3;
 
 // Names the basis a coefficient refers to; object and light archives must agree on all of it.
 struct BasisId {
@@ -102,13 +103,19 @@ struct Material {
   float metallic = 0.0f, roughness = 0.5f;
   std::vector<int> lobes;               // indices into ObjectArchive::lobes
   std::vector<glm::vec3> lobe_weights;  // constant weights (used when weight_texture < 0)
-  int weight_texture = -1;              // per-texel weights over the atlas, or -1
+  int weight_texture = -1;              // per-texel weights (WeightTexture), or -1
   bool operator==(const Material&) const = default;
 };
 
-// Per-texel RGB weights of a material's lobes over a primitive's atlas (float16 RGBA, lobe-major).
+// Where a weight texture lies: over a primitive's atlas (one texel per visibility texel, read at
+// the atlas texcoord) or over the material's own texture coordinates (Primitive::uv0, repeating
+// like glTF's default sampler, at the resolution of the material's textures; since 1.3).
+enum class WeightCoordinates : uint32_t { kAtlas = 0, kMaterial = 1 };
+
+// Per-texel RGB weights of a material's lobes (float16 RGBA, lobe-major, rows from the top).
 struct WeightTexture {
   uint32_t width = 0, height = 0, lobe_count = 0;
+  WeightCoordinates coordinates = WeightCoordinates::kAtlas;
   std::vector<uint16_t> texels;  // lobe_count * height * width * 4 half floats
   bool operator==(const WeightTexture&) const = default;
 };

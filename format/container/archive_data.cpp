@@ -342,6 +342,7 @@ bool ArchiveParser::load_weights(size_t index, WeightTexture* out, Diagnostics& 
   out->width = w.width;
   out->height = w.height;
   out->lobe_count = w.lobe_count;
+  out->coordinates = w.coordinates;
   out->texels = from_bytes<uint16_t>(*bytes);
   const bool finite = check_halves(p_, out->texels, w.view, w.pointer + "/bufferView", diag);
   return check_weight_signs(p_, out->texels, w.view, w.pointer + "/bufferView", diag) && finite;

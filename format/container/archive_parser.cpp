@@ -1244,6 +1244,9 @@ void ArchiveParser::cross_check(Diagnostics& diag) {
       read_integer(f, w, "height", info.pointer, true, 1, limits::kMaxTextureSide, &info.height);
       read_integer(f, w, "lobeCount", info.pointer, true, 1, int64_t{limits::kMaxLobesPerMaterial},
                    &info.lobe_count);
+      // The schema allows "atlas" and "material" alone (since 1.3; absent: the atlas).
+      if (w.value("coordinates", std::string("atlas")) == "material")
+        info.coordinates = WeightCoordinates::kMaterial;
       read_id(f, w, "bufferView", info.pointer, true, &info.view);
       check_view_ref(info.view, uint64_t{info.lobe_count} * info.height * info.width * 4 * 2,
                      info.pointer + "/bufferView", "weights", diag);
@@ -1415,7 +1418,14 @@ void ArchiveParser::cross_check(Diagnostics& diag) {
       const VisibilityInfo& v = p_.visibility[prim.visibility];
       if (mat.weight_texture >= 0 && static_cast<size_t>(mat.weight_texture) < p_.weights.size()) {
         const WeightInfo& w = p_.weights[mat.weight_texture];
-        if (w.width != v.width || w.height != v.height) {
+        if (w.coordinates == WeightCoordinates::kMaterial) {
+          // Read at the material's texcoords, which must exist apart from the atlas's.
+          if (!prim.attributes.count("TEXCOORD_0") || prim.atlas_texcoord == 0) {
+            diag.report("TRL_REFERENCE", eptr,
+                        "the material's weight texture lies over the material's texture "
+                        "coordinates (TEXCOORD_0), which the primitive does not have");
+          }
+        } else if (w.width != v.width || w.height != v.height) {
           diag.report("TRL_COUNT_MISMATCH", eptr,
                       "the material's weight texture is " + std::to_string(w.width) + "x" +
                           std::to_string(w.height) + ", the visibility texture " +

@@ -110,6 +110,7 @@ struct LobeInfo {
 struct WeightInfo {
   std::string pointer;
   uint32_t width = 0, height = 0, lobe_count = 0;
+  WeightCoordinates coordinates = WeightCoordinates::kAtlas;
   int64_t view = -1;
 };
 

@@ -325,6 +325,8 @@ void build_object(const ObjectArchive& a, const WriteOptions& o, Document& doc) 
   json weights = json::array();
   for (const WeightTexture& w : a.weights) {
     json j = {{"width", w.width}, {"height", w.height}, {"lobeCount", w.lobe_count}};
+    // Omitted for the atlas (the default), so that such archives keep their 1.2 bytes.
+    if (w.coordinates == WeightCoordinates::kMaterial) j["coordinates"] = "material";
     const int64_t view = doc.bin.add(as_bytes(w.texels), 2, "weights");
     if (view >= 0) j["bufferView"] = view;
     weights.push_back(std::move(j));

@@ -144,6 +144,40 @@ format::WeightTexture make_weights(const parameterize::Atlas& atlas,
   return w;
 }
 
+// The weights of a textured material over its own texture coordinates, at its textures'
+// resolution: texel (x, y) holds the weights at its centre, where the bilinear sampling of the
+// source textures (pipeline/reference/texture.h) reads the source texel itself, so the weights
+// keep the textures' detail wherever the atlas is (the ground's textured square covers only the
+// objects' surroundings) and whatever its resolution.
+format::WeightTexture make_material_weights(const ResolvedMaterial& material,
+                                            const MaterialPlan& plan) {
+  int width = 1, height = 1;
+  for (const auto* t : {material.base_color.get(), material.metallic_roughness.get()}) {
+    if (!t) continue;
+    width = std::max(width, t->width);
+    height = std::max(height, t->height);
+  }
+  format::WeightTexture w;
+  w.width = static_cast<uint32_t>(width);
+  w.height = static_cast<uint32_t>(height);
+  w.lobe_count = static_cast<uint32_t>(plan.lobes.size());
+  w.coordinates = format::WeightCoordinates::kMaterial;
+  const size_t texels = size_t(w.width) * w.height;
+  w.texels.resize(texels * 4 * w.lobe_count);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const glm::dvec2 uv((x + 0.5) / width, (y + 0.5) / height);
+      const std::vector<glm::vec3> p = texel_weights(material, plan, uv, true);
+      for (uint32_t k = 0; k < w.lobe_count; ++k) {
+        uint16_t* px = &w.texels[(size_t(k) * texels + size_t(y) * width + x) * 4];
+        for (int c = 0; c < 3; ++c) px[c] = glm::packHalf1x16(p[k][c]);
+        px[3] = glm::packHalf1x16(1.0f);
+      }
+    }
+  }
+  return w;
+}
+
 }  // namespace
 
 format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings& s,
@@ -345,9 +379,12 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
   }
   rep.seconds_brdf = since(t0);
 
-  // Primitives and materials: a uniform material is one record; a spatially varying one gets a
-  // record and a weight texture per primitive using it (the weights live on that atlas).
+  // Primitives and materials: a uniform material is one record. A spatially varying one read
+  // through texture coordinates is one record and one weight texture over those coordinates;
+  // without texture coordinates it gets a record and a weight texture per primitive using it,
+  // over that primitive's atlas.
   std::vector<int> uniform_record(plans.materials.size(), -1);
+  std::vector<int> textured_record(plans.materials.size(), -1);
   for (size_t a = 0; a < atlases.size(); ++a) {
     format::Primitive p = make_primitive(atlases[a], scene.file);
     p.visibility = static_cast<int>(a);
@@ -372,6 +409,15 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
         archive.materials.push_back(record());
       }
       p.material = uniform_record[mi];
+    } else if (!atlases[a].mesh.uvs.empty()) {
+      if (textured_record[mi] < 0) {
+        format::Material m = record();
+        m.weight_texture = static_cast<int>(archive.weights.size());
+        archive.weights.push_back(make_material_weights(loaded.materials[mi], plan));
+        textured_record[mi] = static_cast<int>(archive.materials.size());
+        archive.materials.push_back(std::move(m));
+      }
+      p.material = textured_record[mi];
     } else {
       format::Material m = record();
       m.weight_texture = static_cast<int>(archive.weights.size());

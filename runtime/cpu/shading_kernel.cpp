@@ -91,20 +91,90 @@ int atlas_texels(uint32_t w, uint32_t h, vec2 uv, bool bilinear, int* ti, int* t
   return 4;
 }
 
-vec3 weight_value(const KernelData& k, uint32_t texture, uint32_t lobe, vec2 uv) {
-  const uvec4 rec = k.records[k.frame->records_b.y + texture];
-  int ti[4], tj[4];
-  float tw[4];
-  const int n = atlas_texels(rec.x, rec.y, uv, k.frame->mode.z != 0u, ti, tj, tw);
+vec3 weight_texel(const KernelData& k, uint32_t at) {
+  const vec2 rg = glm::unpackHalf2x16(k.words[at]);
+  const vec2 ba = glm::unpackHalf2x16(k.words[at + 1u]);
+  return vec3(rg.x, rg.y, ba.x);
+}
+
+// Bilinear with wrapping on one level (w x h texels of `lobes` lobes from word `base`).
+vec3 weight_bilinear(const KernelData& k, uint32_t base, int w, int h, uint32_t lobe, vec2 uv) {
+  const float x = (uv.x - std::floor(uv.x)) * float(w) - 0.5f;
+  const float y = (uv.y - std::floor(uv.y)) * float(h) - 0.5f;
+  const float fx0 = std::floor(x), fy0 = std::floor(y);
+  const float fx = x - fx0, fy = y - fy0;
+  const int i0 = wrap(int(fx0), w), i1 = wrap(int(fx0) + 1, w);
+  const int j0 = wrap(int(fy0), h), j1 = wrap(int(fy0) + 1, h);
+  const uint32_t row0 = base + 2u * uint32_t((int(lobe) * h + j0) * w);
+  const uint32_t row1 = base + 2u * uint32_t((int(lobe) * h + j1) * w);
+  const vec3 t00 = weight_texel(k, row0 + 2u * uint32_t(i0)),
+             t10 = weight_texel(k, row0 + 2u * uint32_t(i1));
+  const vec3 t01 = weight_texel(k, row1 + 2u * uint32_t(i0)),
+             t11 = weight_texel(k, row1 + 2u * uint32_t(i1));
+  return (t00 * (1.0f - fx) + t10 * fx) * (1.0f - fy) + (t01 * (1.0f - fx) + t11 * fx) * fy;
+}
+
+// One trilinear read of every level up to l1 (levels l0 and l1 blended by t) at uv.
+vec3 weight_trilinear(const KernelData& k, const uvec4& rec, uint32_t lobe, vec2 uv, uint32_t l0,
+                      uint32_t l1, float t) {
+  uint32_t base = rec.w;
   vec3 sum(0.0f);
-  for (int q = 0; q < n; ++q) {
-    const uint32_t at = rec.w + 2u * ((lobe * rec.y + uint32_t(tj[q])) * rec.x + uint32_t(ti[q]));
-    const vec2 rg = glm::unpackHalf2x16(k.words[at]);
-    const vec2 ba = glm::unpackHalf2x16(k.words[at + 1u]);
-    sum = sum + vec3(rg.x, rg.y, ba.x) * tw[q];
+  for (uint32_t l = 0; l <= l1; ++l) {
+    const int lw = std::max(1, int(rec.x >> l)), lh = std::max(1, int(rec.y >> l));
+    if (l == l0) sum = sum + weight_bilinear(k, base, lw, lh, lobe, uv) * (1.0f - t);
+    if (l == l1 && t > 0.0f) sum = sum + weight_bilinear(k, base, lw, lh, lobe, uv) * t;
+    base += 2u * uint32_t(lw * lh) * rec.z;
   }
   return sum;
 }
+
+// The mean weight over the sample's footprint, the parallelogram the texcoords' steps to the
+// next samples span: up to TRILLIUM_WEIGHT_TAPS trilinear taps spread along its longer side, each
+// at the level whose filter has the second moment of a box as wide as the footprint's shorter
+// side (a trilinear read at texel size h filters with variance h^2 / 4, a box of width F with
+// F^2 / 12: h = F / sqrt(3), TRILLIUM_WEIGHT_LOD_BIAS).
+vec3 material_weight(const KernelData& k, const uvec4& rec, uint32_t levels, uint32_t lobe,
+                     const SurfaceSample& s) {
+  const vec2 size(float(rec.x), float(rec.y));
+  vec2 ax = vec2(s.uv0_gradient.x, s.uv0_gradient.y) * size;
+  vec2 ay = vec2(s.uv0_gradient.z, s.uv0_gradient.w) * size;
+  if (glm::dot(ay, ay) > glm::dot(ax, ax)) std::swap(ax, ay);
+  const float major = std::sqrt(glm::dot(ax, ax));
+  const float minor_from_area = major > 0.0f ? std::fabs(ax.x * ay.y - ax.y * ay.x) / major : 0.0f;
+  const int taps =
+      std::clamp(int(std::ceil(major / std::max(minor_from_area, 1e-6f))), 1, TRILLIUM_WEIGHT_TAPS);
+  const float minor = std::max(minor_from_area, major / float(taps));
+  const float lod = std::clamp(std::log2(std::max(minor, 1e-6f)) + TRILLIUM_WEIGHT_LOD_BIAS, 0.0f,
+                               float(levels - 1u));
+  const uint32_t l0 = uint32_t(lod), l1 = std::min(l0 + 1u, levels - 1u);
+  const float t = lod - float(l0);
+  const vec2 step = ax / size / float(taps);
+  vec3 sum(0.0f);
+  for (int i = 0; i < taps; ++i) {
+    const vec2 uv = s.uv0 + step * (float(i) + 0.5f - 0.5f * float(taps));
+    sum = sum + weight_trilinear(k, rec, lobe, uv, l0, l1, t);
+  }
+  return sum / float(taps);
+}
+
+}  // namespace
+
+vec3 weight_value(const KernelData& k, uint32_t texture, uint32_t lobe, const SurfaceSample& s) {
+  const uvec4 rec = k.records[k.frame->records_b.y + 2u * texture];
+  const uvec4 info = k.records[k.frame->records_b.y + 2u * texture + 1u];
+  if (info.x != 0u) return material_weight(k, rec, info.y, lobe, s);
+  int ti[4], tj[4];
+  float tw[4];
+  const int n = atlas_texels(rec.x, rec.y, s.atlas_uv, k.frame->mode.z != 0u, ti, tj, tw);
+  vec3 sum(0.0f);
+  for (int q = 0; q < n; ++q) {
+    const uint32_t at = rec.w + 2u * ((lobe * rec.y + uint32_t(tj[q])) * rec.x + uint32_t(ti[q]));
+    sum = sum + weight_texel(k, at) * tw[q];
+  }
+  return sum;
+}
+
+namespace {
 
 // hemi-octahedral (u, v) of a local view (format/conventions/view_grid.h hemi_oct_coords).
 vec2 hemi_oct_coords(vec3 w) {
@@ -373,6 +443,23 @@ vec3 footprint_covariance(const KernelData& k, uint32_t triangle, const glm::mat
   return trace > TRILLIUM_MAX_NORMAL_VARIANCE ? c * (TRILLIUM_MAX_NORMAL_VARIANCE / trace) : c;
 }
 
+vec4 uv0_gradient(const KernelData& k, uint32_t triangle, const vec2& uv0, const vec3& dx,
+                  const vec3& dy) {
+  const uvec4 t = k.triangles[triangle];
+  const vec3 origin = vec3(k.frame->camera_position);
+  const vec4 ua = k.vertices[t.x].uv, ub = k.vertices[t.y].uv, uc = k.vertices[t.z].uv;
+  const vec3 rays[2] = {dx, dy};
+  vec2 d[2];
+  for (int i = 0; i < 2; ++i) {
+    bool ok;
+    const vec2 h = plane_barycentrics(k, triangle, origin, rays[i], ok);
+    if (!ok) return vec4(0.0f);
+    const vec4 m = ua * (1.0f - h.x - h.y) + ub * h.x + uc * h.y;
+    d[i] = vec2(m.z, m.w) - uv0;
+  }
+  return vec4(d[0], d[1]);
+}
+
 SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const vec3& dir) {
   const gpu::RenderFrame& f = *k.frame;
   SurfaceSample s;
@@ -387,6 +474,7 @@ SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const vec3&
   const vec3 tf = interp(w, vec3(a.frame_tangent), vec3(b.frame_tangent), vec3(c.frame_tangent));
   const vec4 uv = interp(w, a.uv, b.uv, c.uv);
   s.atlas_uv = vec2(uv.x, uv.y);
+  s.uv0 = vec2(uv.z, uv.w);
   vec3 N = unit(n);
   const vec3 tt = tf - glm::dot(tf, N) * N;
   const float len = std::sqrt(glm::dot(tt, tt));
@@ -460,7 +548,7 @@ RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s) {
   for (uint32_t q = 0; q < mat.y; ++q) {
     const uvec4 ml = k.records[f.records_a.z + mat.x + q];
     const vec3 w = mat.z == kNone ? vec3(bits_float(ml.y), bits_float(ml.z), bits_float(ml.w))
-                                  : weight_value(k, mat.z, q, s.atlas_uv);
+                                  : weight_value(k, mat.z, q, s);
     if (w == vec3(0.0f)) continue;
     const uvec4 lobe = k.records[f.records_a.w + ml.x];
     if (lobe.z == TRILLIUM_LOBE_LAMBERT) {
@@ -768,15 +856,18 @@ glm::vec4 shade_sample(const KernelData& k, uint32_t id, uint32_t x, uint32_t y_
     return vec4(k.environment->level(0)[size_t(j) * size_t(size) + size_t(i)] * f.light.y, 0.0f);
   }
   SurfaceSample s = surface_sample(k, id - 1u, dir);
+  const vec3 dx = camera_ray(f, (float(x) + 1.5f) / n, (float(y_down) + 0.5f) / n);
+  const vec3 dy = camera_ray(f, (float(x) + 0.5f) / n, (float(y_down) + 1.5f) / n);
+  // A weight texture over the material's texcoords is filtered over the sample's footprint.
+  const uint32_t weights = k.records[f.records_a.y + s.material].z;
+  if (weights != kNone && k.records[f.records_b.y + 2u * weights + 1u].x != 0u)
+    s.uv0_gradient = uv0_gradient(k, id - 1u, s.uv0, dx, dy);
   const TexelBlend tx = texel_blend(k, s);
   const RhoBlend rb = rho_blend(k, s);
-  // Only the wavelet modes' analytic glossy lobes read the footprint: two more rays and three
-  // plane solves a sample, so the paper mode and Lambert-only samples skip them.
-  if (f.mode.x != TRILLIUM_MODE_PAPER && rb.glossy > 0) {
-    const vec3 dx = camera_ray(f, (float(x) + 1.5f) / n, (float(y_down) + 0.5f) / n);
-    const vec3 dy = camera_ray(f, (float(x) + 0.5f) / n, (float(y_down) + 1.5f) / n);
+  // Only the wavelet modes' analytic glossy lobes read the footprint: three plane solves a
+  // sample, so the paper mode and Lambert-only samples skip them.
+  if (f.mode.x != TRILLIUM_MODE_PAPER && rb.glossy > 0)
     s.footprint = footprint_covariance(k, id - 1u, glm::mat3(s.t, s.b, s.n), dir, dx, dy);
-  }
   const vec3 b =
       f.mode.x == TRILLIUM_MODE_PAPER ? shade_paper(k, s, tx, rb) : shade_wavelet(k, s, tx, rb);
   return vec4(b * f.light.x, 1.0f);

@@ -55,6 +55,10 @@ struct SurfaceSample {
   glm::vec3 t{1, 0, 0}, b{0, 1, 0}, n{0, 0, 1};  // local frame (after the normal map)
   glm::vec3 view{0, 0, 1};                       // direction to the camera, local coordinates
   glm::vec2 atlas_uv{0.0f};
+  // The material's texcoords (TEXCOORD_0) and their change to the next sample across and down
+  // (du/dx, dv/dx, du/dy, dv/dy), which sizes a weight texture's filter (uv0_gradient).
+  glm::vec2 uv0{0.0f};
+  glm::vec4 uv0_gradient{0.0f};
   glm::mat3 rotation{1.0f};  // local -> map frame: R_y(phi) (t, b, n)
   // How the interpolated normal spreads over the sample's footprint, as a covariance of slopes
   // (xx, xy, yy) in (t, b) (footprint_covariance): what the analytic lobes widen by.
@@ -98,6 +102,17 @@ SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const glm::
 // lobe is wide, and 2 x 2 samples otherwise alias its highlights (docs/glossy.md).
 glm::vec3 footprint_covariance(const KernelData& k, uint32_t triangle, const glm::mat3& tbn,
                                const glm::vec3& dir, const glm::vec3& dx, const glm::vec3& dy);
+// The material's texcoords at the next samples' rays across (dx) and down (dy) on the
+// triangle's plane, less the sample's own: the footprint a weight texture over the material's
+// texcoords is filtered over. 0 where a ray runs along the plane.
+glm::vec4 uv0_gradient(const KernelData& k, uint32_t triangle, const glm::vec2& uv0,
+                       const glm::vec3& dx, const glm::vec3& dy);
+// Lobe `lobe`'s weight from weight texture `texture`: over the atlas, the texel (or bilinear
+// blend) the visibility uses; over the material's texcoords, the mean over the sample's
+// footprint (s.uv0_gradient): trilinear taps with wrapping along its longer side, at the mip level
+// of its shorter (runtime/scene/weight_texture.h, TRILLIUM_WEIGHT_TAPS).
+glm::vec3 weight_value(const KernelData& k, uint32_t texture, uint32_t lobe,
+                       const SurfaceSample& s);
 TexelBlend texel_blend(const KernelData& k, const SurfaceSample& s);
 RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s);
 

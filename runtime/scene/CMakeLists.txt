@@ -12,6 +12,7 @@ trillium_library(trillium_runtime_scene
     scene_files.cpp
     set_layout_plan.cpp
     shading_options.cpp
+    weight_texture.cpp
   PUBLIC trillium::gpu trillium::container trillium::conventions trillium::image
          trillium::runtime_lighting nlohmann_json::nlohmann_json fmt::fmt)
 add_library(trillium::runtime_scene ALIAS trillium_runtime_scene)

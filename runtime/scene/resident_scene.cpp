@@ -20,6 +20,7 @@
 #include "runtime/scene/lobe_models.h"
 #include "runtime/scene/scene_build.h"
 #include "runtime/scene/set_layout_plan.h"
+#include "runtime/scene/weight_texture.h"
 
 namespace trillium::runtime {
 namespace {
@@ -158,8 +159,7 @@ uint64_t planned_packed_words(const format::ObjectArchive& object, const SceneOp
   uint64_t words = 0;
   for (const format::VisibilityTexture& t : object.visibility)
     words += uint64_t(t.width) * t.height;
-  for (const format::WeightTexture& w : object.weights)
-    words += 2 * uint64_t(w.width) * w.height * w.lobe_count;
+  for (const format::WeightTexture& w : object.weights) words += weight_texture_words(w);
   for (const NormalMapSource& nm : options.normal_maps) {
     if (nm.image)
       words += uint64_t(std::max(nm.image->width, 0)) * uint64_t(std::max(nm.image->height, 0));
@@ -238,7 +238,7 @@ MemoryReport planned_memory(const format::ObjectArchive& object,
       both("visibility/sets", 4 * planned_set_words(tex.coefficients, shapes[t]));
   }
   for (const format::WeightTexture& w : object.weights)
-    both("weights", 8 * uint64_t(w.width) * w.height * w.lobe_count);
+    both("weights", 4 * weight_texture_words(w));
   for (const NormalMapSource& nm : options.normal_maps) {
     if (nm.image)
       both("normal-maps",
@@ -541,18 +541,12 @@ ResidentScene detail::build_resident_scene(format::ObjectArchive object,
   }
   std::vector<glm::uvec4> weight_records;
   for (size_t w = 0; w < object.weights.size(); ++w) {
-    const format::WeightTexture& wt = object.weights[w];
-    const size_t texels = size_t(wt.width) * wt.height;
-    if (wt.width == 0 || wt.height == 0 || wt.texels.size() != texels * wt.lobe_count * 4) {
-      throw SceneError(
-          fmt::format("object archive: weight texture {}: {} halves for {} x {} x {} lobes", w,
-                      wt.texels.size(), wt.width, wt.height, wt.lobe_count));
-    }
-    weight_records.push_back(
-        {wt.width, wt.height, wt.lobe_count, word_offset(words.size(), "packed words")});
-    for (size_t i = 0; i < texels * wt.lobe_count; ++i) {
-      words.push_back(uint32_t(wt.texels[4 * i]) | (uint32_t(wt.texels[4 * i + 1]) << 16));
-      words.push_back(uint32_t(wt.texels[4 * i + 2]) | (uint32_t(wt.texels[4 * i + 3]) << 16));
+    try {
+      const uint32_t base = word_offset(words.size(), "packed words");
+      for (const glm::uvec4& r : append_weight_texture(object.weights[w], base, words))
+        weight_records.push_back(r);
+    } catch (const std::invalid_argument& e) {
+      throw SceneError(fmt::format("object archive: weight texture {}: {}", w, e.what()));
     }
   }
   std::vector<glm::uvec4> normal_records;
@@ -841,8 +835,7 @@ MemoryReport ResidentScene::packed_parts() const {
   m.add_cpu("geometry", vertices.size() * sizeof(gpu::RenderVertex) + triangles.size() * 16);
   uint64_t item_maps = 0, weights = 0, normals = 0;
   for (const VisibilityData& v : visibility) item_maps += v.item_map.size() * 4;
-  for (uint32_t i = records_b.y; i < records_b.z; ++i)
-    weights += uint64_t(records[i].x) * records[i].y * records[i].z * 8;
+  for (uint32_t i = records_b.y + 1; i < records_b.z; i += 2) weights += uint64_t(records[i].z) * 4;
   for (uint32_t i = records_b.z; i < records_b.w; ++i)
     normals += uint64_t(records[i].x) * records[i].y * 4;
   m.add_cpu("visibility/item-map", item_maps);

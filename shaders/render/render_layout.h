@@ -30,8 +30,12 @@
 //                   + diffuse (1 - F_d) / pi + D Vis (c0 + c1 F_s)], F_s = (1 - |wo.h|)^5,
 //                   F_d = 0.04 + 0.96 F_s, D Vis the height-correlated GGX term at alpha
 //   atlas t         (width, height, item-map word base, paper V word base)
-//   weight texture  (width, height, lobe count, word base): per texel and lobe 2 words of packed
-//                   half floats (r | g << 16, b | a << 16), lobe-major as format's WeightTexture
+//   weight texture  2 records per texture, at RenderFrame.records_b.y + 2 t:
+//                   (width, height, lobe count, word base) and (coordinates (0 atlas, 1 the
+//                   material's texcoords), levels, words, 0): per texel and lobe 2 words of
+//                   packed half floats (r | g << 16, b | a << 16), lobe-major as format's
+//                   WeightTexture, level-major when the material's texcoords carry a mip chain
+//                   (runtime/scene/weight_texture.h)
 //   normal map      (width, height, word base, scale bits): 1 word RGBA8 per texel, row 0 = v 0
 //   rho item i      (root word base, first entry, entry count, coefficient word base): a BRDF
 //                   slice as one merged sparse function in float32 (node ids at RenderFrame
@@ -101,6 +105,12 @@ using uvec4 = glm::uvec4;
 // footprint_variance): a normal spread of about 18 degrees, where the footprint leaves the
 // triangle's plane (a silhouette) and its extrapolated normals mean nothing.
 #define TRILLIUM_MAX_NORMAL_VARIANCE 0.1f
+// A weight texture over the material's texcoords is read over each sample's footprint with up to
+// this many trilinear taps along its longer side (runtime/cpu/shading_kernel.cpp
+// material_weight), each at the level whose filter has a box's second moment across the
+// shorter side: log2(width) + this bias, 0.5 log2(1 / 3).
+#define TRILLIUM_WEIGHT_TAPS 8
+#define TRILLIUM_WEIGHT_LOD_BIAS (-0.79f)
 
 #define TRILLIUM_RENDER_BINDING_VERTICES 5
 #define TRILLIUM_RENDER_BINDING_TRIANGLES 6

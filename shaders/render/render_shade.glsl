@@ -19,17 +19,19 @@ vec4 trillium_shade_sample(uint id, uint x, uint y_down) {
     return vec4(texelFetch(u_environment, ivec2(i, j), 0).rgb * frame.light.y, 0.0);
   }
   TrilliumSurface s = trillium_surface(id - 1u, dir);
+  vec3 dx = trillium_camera_ray((float(x) + 1.5) / n, (float(y_down) + 0.5) / n);
+  vec3 dy = trillium_camera_ray((float(x) + 0.5) / n, (float(y_down) + 1.5) / n);
+  // A weight texture over the material's texcoords is filtered over the sample's footprint.
+  uint weights = records[frame.records_a.y + s.material].z;
+  if (weights != TRILLIUM_RENDER_NONE && records[frame.records_b.y + 2u * weights + 1u].x != 0u)
+    s.uv0_gradient = trillium_uv0_gradient(id - 1u, s.uv0, dx, dy);
   TrilliumTexels tx = trillium_texel_blend(s);
   TrilliumRho rb = trillium_rho_blend(s);
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_PAPER
   vec3 b = trillium_shade_paper(s, tx, rb);
 #else
   // Only the analytic glossy lobes read the footprint (shading_kernel.cpp shade_sample).
-  if (rb.glossy > 0) {
-    vec3 dx = trillium_camera_ray((float(x) + 1.5) / n, (float(y_down) + 0.5) / n);
-    vec3 dy = trillium_camera_ray((float(x) + 0.5) / n, (float(y_down) + 1.5) / n);
-    s.footprint = trillium_footprint(id - 1u, mat3(s.t, s.b, s.n), dir, dx, dy);
-  }
+  if (rb.glossy > 0) s.footprint = trillium_footprint(id - 1u, mat3(s.t, s.b, s.n), dir, dx, dy);
   vec3 b = trillium_shade_wavelet(s, tx, rb);
 #endif
   return vec4(b * frame.light.x, 1.0);

@@ -11,6 +11,8 @@ struct TrilliumSurface {
   vec3 t, b, n;
   vec3 view;
   vec2 atlas_uv;
+  vec2 uv0;           // the material's texcoords (TEXCOORD_0)
+  vec4 uv0_gradient;  // their change to the next samples (trillium_uv0_gradient)
   mat3 rotation;  // local -> map frame
   vec3 footprint;  // the normal's slope covariance over the footprint (trillium_footprint)
 };
@@ -125,17 +127,77 @@ int trillium_atlas_texels(uint w, uint h, vec2 uv, bool bilinear, out ivec2 tx[4
   return 4;
 }
 
-vec3 trillium_weight_value(uint texture_, uint lobe, vec2 uv) {
-  uvec4 rec = records[frame.records_b.y + texture_];
+vec3 trillium_weight_texel(uint at) {
+  vec2 rg = unpackHalf2x16(words[at]);
+  vec2 ba = unpackHalf2x16(words[at + 1u]);
+  return vec3(rg.x, rg.y, ba.x);
+}
+
+vec3 trillium_weight_bilinear(uint base, int w, int h, uint lobe, vec2 uv) {
+  float x = (uv.x - floor(uv.x)) * float(w) - 0.5;
+  float y = (uv.y - floor(uv.y)) * float(h) - 0.5;
+  float fx0 = floor(x), fy0 = floor(y);
+  float fx = x - fx0, fy = y - fy0;
+  int i0 = trillium_wrap(int(fx0), w), i1 = trillium_wrap(int(fx0) + 1, w);
+  int j0 = trillium_wrap(int(fy0), h), j1 = trillium_wrap(int(fy0) + 1, h);
+  uint row0 = base + 2u * uint((int(lobe) * h + j0) * w);
+  uint row1 = base + 2u * uint((int(lobe) * h + j1) * w);
+  vec3 t00 = trillium_weight_texel(row0 + 2u * uint(i0)),
+       t10 = trillium_weight_texel(row0 + 2u * uint(i1));
+  vec3 t01 = trillium_weight_texel(row1 + 2u * uint(i0)),
+       t11 = trillium_weight_texel(row1 + 2u * uint(i1));
+  return (t00 * (1.0 - fx) + t10 * fx) * (1.0 - fy) + (t01 * (1.0 - fx) + t11 * fx) * fy;
+}
+
+vec3 trillium_weight_trilinear(uvec4 rec, uint lobe, vec2 uv, uint l0, uint l1, float t) {
+  uint base = rec.w;
+  vec3 sum = vec3(0.0);
+  for (uint l = 0u; l <= l1; ++l) {
+    int lw = max(1, int(rec.x >> l)), lh = max(1, int(rec.y >> l));
+    if (l == l0) sum = sum + trillium_weight_bilinear(base, lw, lh, lobe, uv) * (1.0 - t);
+    if (l == l1 && t > 0.0) sum = sum + trillium_weight_bilinear(base, lw, lh, lobe, uv) * t;
+    base += 2u * uint(lw * lh) * rec.z;
+  }
+  return sum;
+}
+
+// The mean weight over the sample's footprint (shading_kernel.cpp material_weight).
+vec3 trillium_material_weight(uvec4 rec, uint levels, uint lobe, TrilliumSurface s) {
+  vec2 size = vec2(float(rec.x), float(rec.y));
+  vec2 ax = s.uv0_gradient.xy * size;
+  vec2 ay = s.uv0_gradient.zw * size;
+  if (dot(ay, ay) > dot(ax, ax)) {
+    vec2 swap_ = ax;
+    ax = ay;
+    ay = swap_;
+  }
+  float major = sqrt(dot(ax, ax));
+  float minor_from_area = major > 0.0 ? abs(ax.x * ay.y - ax.y * ay.x) / major : 0.0;
+  int taps = clamp(int(ceil(major / max(minor_from_area, 1e-6))), 1, TRILLIUM_WEIGHT_TAPS);
+  float minor = max(minor_from_area, major / float(taps));
+  float lod = clamp(log2(max(minor, 1e-6)) + TRILLIUM_WEIGHT_LOD_BIAS, 0.0, float(levels - 1u));
+  uint l0 = uint(lod), l1 = min(l0 + 1u, levels - 1u);
+  float t = lod - float(l0);
+  vec2 step_ = ax / size / float(taps);
+  vec3 sum = vec3(0.0);
+  for (int i = 0; i < taps; ++i) {
+    vec2 uv = s.uv0 + step_ * (float(i) + 0.5 - 0.5 * float(taps));
+    sum = sum + trillium_weight_trilinear(rec, lobe, uv, l0, l1, t);
+  }
+  return sum / float(taps);
+}
+
+vec3 trillium_weight_value(uint texture_, uint lobe, TrilliumSurface s) {
+  uvec4 rec = records[frame.records_b.y + 2u * texture_];
+  uvec4 info = records[frame.records_b.y + 2u * texture_ + 1u];
+  if (info.x != 0u) return trillium_material_weight(rec, info.y, lobe, s);
   ivec2 tx[4];
   float tw[4];
-  int n = trillium_atlas_texels(rec.x, rec.y, uv, frame.mode.z != 0u, tx, tw);
+  int n = trillium_atlas_texels(rec.x, rec.y, s.atlas_uv, frame.mode.z != 0u, tx, tw);
   vec3 sum = vec3(0.0);
   for (int q = 0; q < n; ++q) {
     uint at = rec.w + 2u * ((lobe * rec.y + uint(tx[q].y)) * rec.x + uint(tx[q].x));
-    vec2 rg = unpackHalf2x16(words[at]);
-    vec2 ba = unpackHalf2x16(words[at + 1u]);
-    sum = sum + vec3(rg.x, rg.y, ba.x) * tw[q];
+    sum = sum + trillium_weight_texel(at) * tw[q];
   }
   return sum;
 }
@@ -162,6 +224,8 @@ TrilliumSurface trillium_surface(uint tri, vec3 dir) {
             w.z * vertices[t.z].frame_tangent.xyz;
   vec4 uv = w.x * vertices[t.x].uv + w.y * vertices[t.y].uv + w.z * vertices[t.z].uv;
   s.atlas_uv = uv.xy;
+  s.uv0 = uv.zw;
+  s.uv0_gradient = vec4(0.0);
   vec3 N = trillium_unit(n);
   vec3 tt = tf - dot(tf, N) * N;
   float len = sqrt(dot(tt, tt));
@@ -200,6 +264,24 @@ TrilliumSurface trillium_surface(uint tri, vec3 dir) {
   s.rotation[2] = r0 * N.x + r1 * N.y + r2 * N.z;
   s.footprint = vec3(0.0);
   return s;
+}
+
+// The material's texcoords at the next samples, less the sample's (shading_kernel.h
+// uv0_gradient).
+vec4 trillium_uv0_gradient(uint tri, vec2 uv0, vec3 dx, vec3 dy) {
+  uvec4 t = triangles[tri];
+  vec3 origin = frame.camera_position.xyz;
+  vec4 ua = vertices[t.x].uv, ub = vertices[t.y].uv, uc = vertices[t.z].uv;
+  vec3 rays[2] = vec3[2](dx, dy);
+  vec2 d[2];
+  for (int i = 0; i < 2; ++i) {
+    bool ok;
+    vec2 h = trillium_plane_barycentrics(tri, origin, rays[i], ok);
+    if (!ok) return vec4(0.0);
+    vec4 m = ua * (1.0 - h.x - h.y) + ub * h.x + uc * h.y;
+    d[i] = m.zw - uv0;
+  }
+  return vec4(d[0], d[1]);
 }
 
 // How the interpolated normal spreads over the sample's footprint, as the slope covariance
@@ -292,7 +374,7 @@ TrilliumRho trillium_rho_blend(TrilliumSurface s) {
   for (uint q = 0u; q < mat.y; ++q) {
     uvec4 ml = records[frame.records_a.z + mat.x + q];
     vec3 w = mat.z == TRILLIUM_RENDER_NONE ? uintBitsToFloat(ml.yzw)
-                                           : trillium_weight_value(mat.z, q, s.atlas_uv);
+                                           : trillium_weight_value(mat.z, q, s);
     if (w == vec3(0.0)) continue;
     uvec4 lobe = records[frame.records_a.w + ml.x];
     if (lobe.z == TRILLIUM_LOBE_LAMBERT) {

@@ -94,7 +94,7 @@ void write_scene(const fs::path& file, const SceneSpec& s) {
 }
 
 image::Image render_runtime(const fs::path& object, const fs::path& light, const fs::path& scene,
-                            runtime::ShadingMode mode) {
+                            runtime::ShadingMode mode, int ssaa) {
   const scene::Scene sc = scene::load_scene(scene);
   runtime::ResidentScene rs = runtime::load_resident_scene(object.string(), {light.string()});
   cpu::CpuEvaluator eval(rs);
@@ -104,6 +104,7 @@ image::Image render_runtime(const fs::path& object, const fs::path& light, const
   o.env_rotation_deg = sc.environment.rotation_deg;
   o.intensity = sc.environment.intensity;
   runtime::ImageSpec spec;
+  spec.ssaa = ssaa;
   spec.width = sc.width;
   spec.height = sc.height;
   spec.camera.position = sc.camera.position;
@@ -114,7 +115,7 @@ image::Image render_runtime(const fs::path& object, const fs::path& light, const
 }
 
 Outcome bake_light_compare(const TempDir& dir, const fs::path& scene, const std::string& bake_args,
-                           const std::string& light_args, int spp) {
+                           const std::string& light_args, int spp, int ssaa) {
   const fs::path obj = dir / "object.glb", light = dir / "light.glb", ref = dir / "reference.exr";
   // The tolerances here were measured with sparse budgets: without a budget flag, 128 kept nodes
   // (not the bake's default preset, a dense level-1 projection).
@@ -134,7 +135,7 @@ Outcome bake_light_compare(const TempDir& dir, const fs::path& scene, const std:
       throw std::runtime_error(cmd + " failed (" + std::to_string(r.rc) + "): " + r.output);
   }
   Outcome o;
-  o.runtime = render_runtime(obj, light, scene);
+  o.runtime = render_runtime(obj, light, scene, runtime::ShadingMode::kWaveletLookup, ssaa);
   o.reference = image::read_image(ref);
   o.report = metrics::compare(o.runtime, o.reference);
   return o;

@@ -57,9 +57,11 @@ struct SceneSpec {
 void write_scene(const fs::path& file, const SceneSpec& s);
 
 // The runtime's image (CPU evaluator, background black) of an object and a light archive for
-// the scene file's camera, size, environment rotation and intensity.
+// the scene file's camera, size, environment rotation and intensity, at ssaa x ssaa samples a
+// pixel.
 image::Image render_runtime(const fs::path& object, const fs::path& light, const fs::path& scene,
-                            runtime::ShadingMode mode = runtime::ShadingMode::kWaveletLookup);
+                            runtime::ShadingMode mode = runtime::ShadingMode::kWaveletLookup,
+                            int ssaa = 1);
 
 // bake, light and reference through the tools (each must succeed), then the runtime image.
 struct Outcome {
@@ -67,7 +69,7 @@ struct Outcome {
   metrics::Report report;  // runtime against reference, covered pixels
 };
 Outcome bake_light_compare(const TempDir& dir, const fs::path& scene, const std::string& bake_args,
-                           const std::string& light_args, int spp);
+                           const std::string& light_args, int spp, int ssaa = 1);
 
 bool all_finite(const image::Image& img);
 // Mean of channel c over the pixels whose alpha is 1 (fully covered).

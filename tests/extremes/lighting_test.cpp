@@ -121,7 +121,9 @@ TEST(ExtremeLighting, MillionTimesTheSkySunRendersWithinToleranceOfTheReference)
   const Outcome o = bake_light_compare(dir, scene, "--level 5 --atlas-res 8", "--level 5", 64);
   ASSERT_TRUE(all_finite(o.runtime));
   const nlohmann::json pre = glb_json(dir / "light.glb")["extensions"]["TRILLIUM_prt_relighting"];
-  EXPECT_EQ(pre["version"], "1.2");  // the current minor (1.1 introduced scale)
+  // The current minor (1.1 introduced scale).
+  EXPECT_EQ(pre["version"], fmt::format("{}.{}", format::kFormatMajor, format::kFormatMinor));
+  EXPECT_GE(format::kFormatMinor, 1);
   ASSERT_TRUE(pre["lighting"]["prefiltered"].contains("scale"));
   EXPECT_GT(pre["lighting"]["prefiltered"]["scale"].get<double>(), 1.0);
   const Result v = run(tool("trillium-validate") + " " + (dir / "light.glb").string());

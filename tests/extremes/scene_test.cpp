@@ -84,16 +84,15 @@ TEST(ExtremeScenes, GrazingViewAt89point9Degrees) {
   ASSERT_TRUE(all_finite(o.runtime));
   std::cout << "grazing 89.9: " << describe(o.report) << "\n";
   EXPECT_GT(o.report.pixels, 200u);
-  // Measured: mean ratio 1.034, relative MSE 0.047 (the 32-texel atlas across a 16 m floor
-  // blurs the checker, the error is at its edges). Point-sampled weights gave 0.948: the texel
-  // weights are now the mean over the texel (object_bake.cpp make_weights), which keeps the thin
-  // metal grout. With V = 0 below the horizon the ratio was 1.016 (dense or 128 nodes alike):
-  // that V lost the part of each horizon leaf below the plane (V_t = its visible fraction),
-  // about 1.8 % here, which hid as much of a brightness bias of the textured lobe weights. Since
-  // V = 1 below the shading horizon (an unoccluded floor has V = 1 exactly, so B is the blended
-  // slices' albedo), the 3.4 % is that bias alone: a known open defect of textured materials
-  // (issue 16's ground), not of the lighting. Tolerances 4 % on the mean and 0.1 relative MSE.
-  EXPECT_NEAR(o.report.mean_ratio, 1.0, 0.04) << describe(o.report);
+  // Measured at SSAA 2: mean ratio 1.023, relative MSE 0.047. The weights now lie over the
+  // material's texcoords at the textures' resolution and are filtered over each sample's
+  // footprint (format 1.3); over the 32-texel atlas the checker was blurred and the floor beyond
+  // the atlas's square took its edge texels. At one sample a pixel the image measured 1.032
+  // before and 1.040 after that change, and 1.023 at SSAA 2: what is left is not the floor's
+  // weights but the chrome sphere, a few pixels across, whose occluded grazing lobe comes from
+  // its slices (about 20 % bright in its box, the floor round it about 9 % dark at one sample a
+  // pixel): issue 16's open glossy occlusion. Tolerances 3 % on the mean and 0.1 relative MSE.
+  EXPECT_NEAR(o.report.mean_ratio, 1.0, 0.03) << describe(o.report);
   EXPECT_LT(o.report.relmse, 0.1) << describe(o.report);
 }
 
@@ -117,8 +116,10 @@ TEST(ExtremeScenes, TexturedFloorOfTenLobesRendersOnCpuAndGl) {
     j["environment"] = {{"constant", {1, 1, 1}}};
     write_text(dir / "scene.json", j.dump(2));
   }
+  // SSAA 2, the accuracy protocol's: one sample a pixel point-samples the few-pixel chrome
+  // sphere, which the reference integrates over each pixel.
   const Outcome o = bake_light_compare(dir, dir / "scene.json",
-                                       "--level 3 --atlas-res 32 --views 4", "--level 3", 256);
+                                       "--level 3 --atlas-res 32 --views 4", "--level 3", 256, 2);
   const runtime::ResidentScene rs =
       runtime::load_resident_scene((dir / "object.glb").string(), {(dir / "light.glb").string()});
   size_t most = 0;
@@ -126,21 +127,20 @@ TEST(ExtremeScenes, TexturedFloorOfTenLobesRendersOnCpuAndGl) {
   EXPECT_GE(most, 10u);
   ASSERT_TRUE(all_finite(o.runtime));
   std::cout << "textured floor: " << describe(o.report) << "\n";
-  // Measured: mean ratio 1.034, relative MSE 0.047 (the 32-texel atlas across a 16 m floor
-  // blurs the checker, the error is at its edges). Point-sampled weights gave 0.948: the texel
-  // weights are now the mean over the texel (object_bake.cpp make_weights), which keeps the thin
-  // metal grout. With V = 0 below the horizon the ratio was 1.016 (dense or 128 nodes alike):
-  // that V lost the part of each horizon leaf below the plane (V_t = its visible fraction),
-  // about 1.8 % here, which hid as much of a brightness bias of the textured lobe weights. Since
-  // V = 1 below the shading horizon (an unoccluded floor has V = 1 exactly, so B is the blended
-  // slices' albedo), the 3.4 % is that bias alone: a known open defect of textured materials
-  // (issue 16's ground), not of the lighting. Tolerances 4 % on the mean and 0.1 relative MSE.
-  EXPECT_NEAR(o.report.mean_ratio, 1.0, 0.04) << describe(o.report);
+  // Measured at SSAA 2: mean ratio 1.023, relative MSE 0.047. The weights now lie over the
+  // material's texcoords at the textures' resolution and are filtered over each sample's
+  // footprint (format 1.3); over the 32-texel atlas the checker was blurred and the floor beyond
+  // the atlas's square took its edge texels. At one sample a pixel the image measured 1.032
+  // before and 1.040 after that change, and 1.023 at SSAA 2: what is left is not the floor's
+  // weights but the chrome sphere, a few pixels across, whose occluded grazing lobe comes from
+  // its slices (about 20 % bright in its box, the floor round it about 9 % dark at one sample a
+  // pixel): issue 16's open glossy occlusion. Tolerances 3 % on the mean and 0.1 relative MSE.
+  EXPECT_NEAR(o.report.mean_ratio, 1.0, 0.03) << describe(o.report);
   EXPECT_LT(o.report.relmse, 0.1) << describe(o.report);
   // The GL player on the same files: the CPU evaluator's image (parity floor).
   const fs::path gl = dir / "gl.exr";
   const Result r =
-      run(fmt::format("{} {} --light {} --scene {} --headless -q --background black "
+      run(fmt::format("{} {} --light {} --scene {} --headless -q --background black --ssaa 2 "
                       "--out {}",
                       tool("trillium-player"), (dir / "object.glb").string(),
                       (dir / "light.glb").string(), (dir / "scene.json").string(), gl.string()));

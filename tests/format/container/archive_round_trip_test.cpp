@@ -220,5 +220,44 @@ TEST(Writer, RefusesAnInconsistentArchiveNamingTheProblem) {
   EXPECT_THROW(object_archive_bytes(d), std::invalid_argument);
 }
 
+// Since 1.3 a weight texture may lie over the material's texcoords (any size; the primitives that
+// use it must have TEXCOORD_0). The atlas, the default, writes no property, so such archives keep
+// their bytes.
+TEST(RoundTrip, WeightTextureOverTheMaterialCoordinates) {
+  const ObjectArchive plain = testing::synthetic_object();
+  const nlohmann::json pj = testing::glb_json(object_archive_bytes(plain));
+  EXPECT_FALSE(pj["extensions"][kExtensionName]["weightTextures"][0].contains("coordinates"));
+
+  ObjectArchive a = plain;
+  WeightTexture& w = a.weights[0];
+  w.coordinates = WeightCoordinates::kMaterial;
+  w.width = 3;  // not the atlas's size: the weights follow the material's texture
+  w.height = 2;
+  w.texels.resize(size_t(w.lobe_count) * w.width * w.height * 4);
+  // The ground, which uses it, has no TEXCOORD_0 yet.
+  ASSERT_TRUE(a.primitives[1].uv0.empty());
+  try {
+    object_archive_bytes(a);
+    FAIL() << "a material-coordinates weight texture on a primitive without TEXCOORD_0";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("TRL_REFERENCE"), std::string::npos) << what;
+    EXPECT_NE(what.find("TEXCOORD_0"), std::string::npos) << what;
+  }
+  for (const glm::vec3& p : a.primitives[1].positions) a.primitives[1].uv0.push_back({p.x, p.z});
+  const std::vector<uint8_t> bytes = object_archive_bytes(a);
+  const nlohmann::json j = testing::glb_json(bytes);
+  EXPECT_EQ(j["extensions"][kExtensionName]["weightTextures"][0]["coordinates"], "material");
+  const ObjectArchive b = ArchiveReader::from_bytes(bytes).read_object();
+  EXPECT_EQ(b.weights, a.weights);
+  EXPECT_EQ(b.weights[0].coordinates, WeightCoordinates::kMaterial);
+  EXPECT_EQ(object_archive_bytes(b), bytes);
+  // An unknown value is the schema's to refuse.
+  nlohmann::json bad = j;
+  bad["extensions"][kExtensionName]["weightTextures"][0]["coordinates"] = "uv1";
+  EXPECT_THROW(ArchiveReader::from_bytes(testing::with_json(bytes, bad)).read_object(),
+               ArchiveError);
+}
+
 }  // namespace
 }  // namespace trillium::format

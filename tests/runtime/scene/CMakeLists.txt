@@ -6,6 +6,7 @@ target_link_libraries(trillium_test_analytic_scene PUBLIC trillium::runtime_scen
 
 trillium_test(runtime_scene_tests
   SOURCES resident_scene_test.cpp rotation_lookup_test.cpp default_mode_test.cpp
+          weight_texture_test.cpp
           "${TRILLIUM_SOURCE_ROOT}/tests/format/validate/corpus.cpp"
   LINKS trillium::runtime_scene trillium_test_analytic_scene trillium_test_archives
         trillium::validate zstd
