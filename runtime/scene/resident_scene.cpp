@@ -20,6 +20,7 @@
 #include "runtime/scene/lobe_models.h"
 #include "runtime/scene/scene_build.h"
 #include "runtime/scene/set_layout_plan.h"
+#include "runtime/scene/weight_texture.h"
 
 namespace trillium::runtime {
 namespace {
@@ -160,8 +161,7 @@ uint64_t planned_packed_words(const format::ObjectArchive& object, const SceneOp
   uint64_t words = 0;
   for (const format::VisibilityTexture& t : object.visibility)
     words += uint64_t(t.width) * t.height;
-  for (const format::WeightTexture& w : object.weights)
-    words += 2 * uint64_t(w.width) * w.height * w.lobe_count;
+  for (const format::WeightTexture& w : object.weights) words += weight_texture_words(w);
   for (const NormalMapSource& nm : options.normal_maps) {
     if (nm.image)
       words += uint64_t(std::max(nm.image->width, 0)) * uint64_t(std::max(nm.image->height, 0));
@@ -241,7 +241,7 @@ MemoryReport planned_memory(const format::ObjectArchive& object,
       both("visibility/sets", 4 * planned_set_words(tex.coefficients, shapes[t]));
   }
   for (const format::WeightTexture& w : object.weights)
-    both("weights", 8 * uint64_t(w.width) * w.height * w.lobe_count);
+    both("weights", 4 * weight_texture_words(w));
   for (const NormalMapSource& nm : options.normal_maps) {
     if (nm.image)
       both("normal-maps",
@@ -325,7 +325,7 @@ struct RecordTables {
   std::vector<gpu::MaterialLobeRecord> material_lobes;
   std::vector<gpu::LobeRecord> lobes;
   std::vector<gpu::AtlasRecord> atlases;
-  std::vector<gpu::WeightTextureRecord> weight_textures;
+  std::vector<PackedWeightTexture> weight_textures;  // 2 records each
   std::vector<gpu::NormalMapRecord> normal_maps;
   std::vector<gpu::RhoItemRecord> rho_items;
 };
@@ -613,26 +613,15 @@ void pack_item_maps(ResidentScene& s, RecordTables& r) {
   }
 }
 
-// Words: each weight texture's texels, 2 words of packed halves per texel and lobe.
+// Words: each weight texture's texels (and mip chain), 2 words of packed halves per texel and
+// lobe (runtime/scene/weight_texture.h).
 void pack_weight_textures(const format::ObjectArchive& object, ResidentScene& s, RecordTables& r) {
-  auto& words = s.words;
   for (size_t w = 0; w < object.weights.size(); ++w) {
-    const format::WeightTexture& wt = object.weights[w];
-    const size_t texels = size_t(wt.width) * wt.height;
-    if (wt.width == 0 || wt.height == 0 || wt.texels.size() != texels * wt.lobe_count * 4) {
-      throw ResidentSceneError(
-          fmt::format("object archive: weight texture {}: {} halves for {} x {} x {} lobes", w,
-                      wt.texels.size(), wt.width, wt.height, wt.lobe_count));
-    }
-    gpu::WeightTextureRecord rec;
-    rec.width = wt.width;
-    rec.height = wt.height;
-    rec.lobe_count = wt.lobe_count;
-    rec.texels = word_offset(words.size(), "packed words");
-    r.weight_textures.push_back(rec);
-    for (size_t i = 0; i < texels * wt.lobe_count; ++i) {
-      words.push_back(uint32_t(wt.texels[4 * i]) | (uint32_t(wt.texels[4 * i + 1]) << 16));
-      words.push_back(uint32_t(wt.texels[4 * i + 2]) | (uint32_t(wt.texels[4 * i + 3]) << 16));
+    try {
+      const uint32_t base = word_offset(s.words.size(), "packed words");
+      r.weight_textures.push_back(append_weight_texture(object.weights[w], base, s.words));
+    } catch (const std::invalid_argument& e) {
+      throw ResidentSceneError(fmt::format("object archive: weight texture {}: {}", w, e.what()));
     }
   }
 }
@@ -719,7 +708,11 @@ void append_records(const format::ObjectArchive& object, const RecordTables& r, 
   s.records_a.material_lobes = append(r.material_lobes);
   s.records_a.lobes = append(r.lobes);
   s.records_b.atlases = append(r.atlases);
-  s.records_b.weight_textures = append(r.weight_textures);
+  s.records_b.weight_textures = word_offset(s.records.size(), "records");
+  for (const PackedWeightTexture& w : r.weight_textures) {
+    s.records.push_back(gpu::pack_record(w.texture));
+    s.records.push_back(gpu::pack_record(w.levels));
+  }
   s.records_b.normal_maps = append(r.normal_maps);
   s.records_b.rho_items = append(r.rho_items);
   const std::vector<glm::uvec4> models = lobe_model_table(object);
@@ -981,10 +974,8 @@ MemoryReport ResidentScene::packed_parts() const {
   m.add_cpu("geometry", vertices.size() * sizeof(gpu::RenderVertex) + triangles.size() * 16);
   uint64_t item_maps = 0, weights = 0, normals = 0;
   for (const VisibilityData& v : visibility) item_maps += v.item_map.size() * 4;
-  for (uint32_t i = records_b.weight_textures; i < records_b.normal_maps; ++i) {
-    const gpu::WeightTextureRecord w = gpu::trillium_weight_texture_record(records[i]);
-    weights += uint64_t(w.width) * w.height * w.lobe_count * 8;
-  }
+  for (uint32_t i = records_b.weight_textures; i + 1 < records_b.normal_maps; i += 2)
+    weights += uint64_t(gpu::trillium_weight_levels_record(records[i + 1]).words) * 4;
   for (uint32_t i = records_b.normal_maps; i < records_b.rho_items; ++i) {
     const gpu::NormalMapRecord n = gpu::trillium_normal_map_record(records[i]);
     normals += uint64_t(n.width) * n.height * 4;
