@@ -26,7 +26,6 @@ class Phong {
   glm::dvec3 eval(const glm::dvec3& wo, const glm::dvec3& wi) const;
   Sample sample(const glm::dvec3& wo, double u_lobe, const glm::dvec2& u) const;
   double pdf(const glm::dvec3& wo, const glm::dvec3& wi) const;
-  double lobe_probability() const { return lobe_probability_; }
 
   const glm::dvec3& kd() const { return kd_; }
   const glm::dvec3& ks() const { return ks_; }

@@ -40,9 +40,6 @@ inline glm::dvec3 square_to_uniform_sphere(const glm::dvec2& u) {
   const double phi = 2.0 * kPi * u.y;
   return {r * std::cos(phi), r * std::sin(phi), z};
 }
-inline constexpr double uniform_sphere_pdf() {
-  return 1.0 / (4.0 * kPi);
-}
 
 // Uniform over the cone of directions within angle theta_max of +Z (cos_max = cos theta_max).
 // 1 - cos_max is passed separately so tiny cones (a 0.5 degree sun) keep their precision.
