@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "pipeline/brdf/brdf.h"
-#include "pipeline/reference/surface.h"
+#include "pipeline/material/material_brdf.h"
 
 namespace trillium::pipeline {
 namespace {
@@ -87,7 +87,7 @@ MaterialPlans plan_materials(const std::vector<ResolvedMaterial>& materials) {
 
 std::vector<glm::vec3> texel_weights(const ResolvedMaterial& material, const MaterialPlan& plan,
                                      const glm::dvec2& uv, bool has_uv) {
-  const brdf::Brdf b = reference::material_brdf(material, uv, has_uv);
+  const brdf::Brdf b = material::material_brdf(material, uv, has_uv);
   const scene::Material& m = material.desc;
   switch (m.type) {
     case scene::MaterialType::kLambert:

@@ -1,8 +1,8 @@
-#include "pipeline/reference/texture.h"
+#include "pipeline/material/texture.h"
 
 #include <cmath>
 
-namespace trillium::reference {
+namespace trillium::material {
 namespace {
 
 glm::dvec4 texel(const image::Image& img, int x, int y) {
@@ -39,4 +39,4 @@ glm::dvec4 sample_bilinear(const image::Image& img, const glm::dvec2& uv) {
          ty * ((1.0 - tx) * texel(img, x0, y1) + tx * texel(img, x1, y1));
 }
 
-}  // namespace trillium::reference
+}  // namespace trillium::material

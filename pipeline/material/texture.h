@@ -9,9 +9,9 @@
 
 #include "format/image/image.h"
 
-namespace trillium::reference {
+namespace trillium::material {
 
 // RGBA at uv; missing channels read as (grey replicated to RGB; alpha 1).
 glm::dvec4 sample_bilinear(const image::Image& img, const glm::dvec2& uv);
 
-}  // namespace trillium::reference
+}  // namespace trillium::material

@@ -6,13 +6,11 @@ trillium_library(trillium_pipeline_reference
     piecewise_constant.cpp
     sampler.cpp
     lighting.cpp
-    ray_tracer.cpp
-    texture.cpp
     surface.cpp
     integrator.cpp
     renderer.cpp
     progress_bar.cpp
-  PUBLIC trillium::pipeline_brdf trillium::import trillium::image trillium::scene glm::glm
-  PRIVATE embree TBB::tbb)
+  PUBLIC trillium::raytrace trillium::pipeline_material trillium::pipeline_brdf trillium::import trillium::image trillium::scene glm::glm
+  PRIVATE TBB::tbb)
 add_library(trillium::pipeline_reference ALIAS trillium_pipeline_reference)
 target_link_libraries(trillium_pipeline_all INTERFACE trillium_pipeline_reference)

@@ -23,11 +23,11 @@ double power_heuristic(double a, double b) {
 
 }  // namespace
 
-DirectLighting::DirectLighting(const pipeline::LoadedScene& scene, const RayTracer& tracer,
-                               const Lighting& lighting)
+DirectLighting::DirectLighting(const pipeline::LoadedScene& scene,
+                               const pipeline::EmbreeScene& tracer, const Lighting& lighting)
     : scene_(scene), tracer_(tracer), lighting_(lighting) {}
 
-double DirectLighting::ray_offset(const glm::dvec3& position, const Hit& hit) const {
+double DirectLighting::ray_offset(const glm::dvec3& position, const pipeline::Hit& hit) const {
   const pipeline::TriangleMesh& mesh = scene_.meshes[hit.mesh];
   const glm::uvec3 tri = mesh.triangles[hit.triangle];
   double m = max_abs(position);
@@ -37,14 +37,14 @@ double DirectLighting::ray_offset(const glm::dvec3& position, const Hit& hit) co
 
 DirectLighting::Result DirectLighting::trace(const glm::dvec3& origin, const glm::dvec3& direction,
                                              const ShadeSample& u) const {
-  const std::optional<Hit> hit = tracer_.intersect(origin, direction);
+  const std::optional<pipeline::Hit> hit = tracer_.intersect(origin, direction);
   if (!hit) return {lighting_.radiance(direction), false};
   const SurfacePoint sp = make_surface_point(scene_, *hit, direction);
   return {shade(sp, *hit, -direction, u), true};
 }
 
-glm::dvec3 DirectLighting::shade(const SurfacePoint& sp, const Hit& hit, const glm::dvec3& wo,
-                                 const ShadeSample& u) const {
+glm::dvec3 DirectLighting::shade(const SurfacePoint& sp, const pipeline::Hit& hit,
+                                 const glm::dvec3& wo, const ShadeSample& u) const {
   const glm::dvec3 wo_local = sp.frame.to_local(wo);
   if (wo_local.z <= 0.0) return glm::dvec3(0.0);
   const glm::dvec3 origin = sp.position + ray_offset(sp.position, hit) * sp.geometric_normal;

@@ -18,8 +18,8 @@
 #include <glm/vec3.hpp>
 
 #include "pipeline/import/scene_import.h"
+#include "pipeline/raytrace/embree_scene.h"
 #include "pipeline/reference/lighting.h"
-#include "pipeline/reference/ray_tracer.h"
 #include "pipeline/reference/sampler.h"
 #include "pipeline/reference/surface.h"
 
@@ -31,7 +31,7 @@ inline constexpr double kOffsetExtent = 1e-9;
 class DirectLighting {
  public:
   // All three must outlive the integrator.
-  DirectLighting(const pipeline::LoadedScene& scene, const RayTracer& tracer,
+  DirectLighting(const pipeline::LoadedScene& scene, const pipeline::EmbreeScene& tracer,
                  const Lighting& lighting);
 
   struct Result {
@@ -42,14 +42,14 @@ class DirectLighting {
   // from the uniforms u (u.pixel is not used: the caller placed the ray).
   Result trace(const glm::dvec3& origin, const glm::dvec3& direction, const ShadeSample& u) const;
   // One sample of the radiance leaving a surface point towards wo (world, unit).
-  glm::dvec3 shade(const SurfacePoint& sp, const Hit& hit, const glm::dvec3& wo,
+  glm::dvec3 shade(const SurfacePoint& sp, const pipeline::Hit& hit, const glm::dvec3& wo,
                    const ShadeSample& u) const;
   // The shadow-ray offset at a hit (see the header comment).
-  double ray_offset(const glm::dvec3& position, const Hit& hit) const;
+  double ray_offset(const glm::dvec3& position, const pipeline::Hit& hit) const;
 
  private:
   const pipeline::LoadedScene& scene_;
-  const RayTracer& tracer_;
+  const pipeline::EmbreeScene& tracer_;
   const Lighting& lighting_;
 };
 

@@ -14,8 +14,8 @@
 #include <tbb/task_arena.h>
 
 #include "format/conventions/camera.h"
+#include "pipeline/raytrace/embree_scene.h"
 #include "pipeline/reference/integrator.h"
-#include "pipeline/reference/ray_tracer.h"
 
 namespace trillium::reference {
 namespace {
@@ -62,7 +62,8 @@ class PassRunner {
         arena_(threads_) {
     if (width_ <= 0 || height_ <= 0) throw std::invalid_argument("render: empty image size");
     const auto t0 = Clock::now();
-    arena_.execute([&] { tracer_ = std::make_unique<RayTracer>(scene.meshes, threads_); });
+    arena_.execute(
+        [&] { tracer_ = std::make_unique<pipeline::EmbreeScene>(scene.meshes, threads_); });
     build_seconds_ = seconds_between(t0, Clock::now());
     integrator_ = std::make_unique<DirectLighting>(scene, *tracer_, lighting);
     const scene::Camera& cam = scene.desc.camera;
@@ -135,7 +136,7 @@ class PassRunner {
   int width_, height_, threads_;
   SamplerKind sampler_;
   tbb::task_arena arena_;
-  std::unique_ptr<RayTracer> tracer_;
+  std::unique_ptr<pipeline::EmbreeScene> tracer_;
   std::unique_ptr<DirectLighting> integrator_;
   conventions::CameraFrame camera_;
   double build_seconds_ = 0.0;

@@ -1,39 +1,15 @@
 #include "pipeline/reference/surface.h"
 
-#include <algorithm>
 #include <cmath>
 
 #include <glm/geometric.hpp>
 
-#include "pipeline/reference/texture.h"
+#include "pipeline/material/material_brdf.h"
+#include "pipeline/material/texture.h"
 
 namespace trillium::reference {
 
-brdf::Brdf material_brdf(const pipeline::ResolvedMaterial& material, const glm::dvec2& uv,
-                         bool has_uv) {
-  const scene::Material& m = material.desc;
-  glm::dvec3 base = m.base_color;
-  if (has_uv && material.base_color) base *= glm::dvec3(sample_bilinear(*material.base_color, uv));
-  switch (m.type) {
-    case scene::MaterialType::kLambert:
-      return brdf::Brdf::lambert(base);
-    case scene::MaterialType::kPhong:
-      return brdf::Brdf::phong(base, m.specular, m.exponent);
-    case scene::MaterialType::kMetallicRoughness: {
-      double metallic = m.metallic, roughness = m.roughness;
-      if (has_uv && material.metallic_roughness) {
-        const glm::dvec4 t = sample_bilinear(*material.metallic_roughness, uv);
-        roughness *= t.y;
-        metallic *= t.z;
-      }
-      return brdf::Brdf::metallic_roughness(base, std::clamp(metallic, 0.0, 1.0),
-                                            std::clamp(roughness, 0.0, 1.0));
-    }
-  }
-  return brdf::Brdf::lambert(base);
-}
-
-SurfacePoint make_surface_point(const pipeline::LoadedScene& scene, const Hit& hit,
+SurfacePoint make_surface_point(const pipeline::LoadedScene& scene, const pipeline::Hit& hit,
                                 const glm::dvec3& ray_direction) {
   const pipeline::TriangleMesh& mesh = scene.meshes[hit.mesh];
   const glm::uvec3 tri = mesh.triangles[hit.triangle];
@@ -77,7 +53,7 @@ SurfacePoint make_surface_point(const pipeline::LoadedScene& scene, const Hit& h
   if (mat.normal && has_uv && glm::length(tangent) > 0.0) {
     // glTF normal texture: n_ts = (2 rgb - 1) * (scale, scale, 1), in (T, B, N) with
     // B = w N x T; T orthogonalised against the (possibly flipped) shading normal.
-    const glm::dvec4 t = sample_bilinear(*mat.normal, uv);
+    const glm::dvec4 t = material::sample_bilinear(*mat.normal, uv);
     const double sc = mat.desc.normal_scale;
     const glm::dvec3 nts{(2.0 * t.x - 1.0) * sc, (2.0 * t.y - 1.0) * sc, 2.0 * t.z - 1.0};
     const auto tbn = conventions::make_local_frame(ns, tangent);
@@ -87,7 +63,7 @@ SurfacePoint make_surface_point(const pipeline::LoadedScene& scene, const Hit& h
     if (len > 0.0 && std::isfinite(len)) ns = n / len;
   }
   s.frame = conventions::make_local_frame(ns, tangent);
-  s.brdf = material_brdf(mat, uv, has_uv);
+  s.brdf = material::material_brdf(mat, uv, has_uv);
   return s;
 }
 

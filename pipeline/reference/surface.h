@@ -12,6 +12,7 @@
 //              none: the BRDFs are isotropic)
 //   material   base colour factor x base colour texture (linear), roughness factor x texture G,
 //              metallic factor x texture B, all at the hit's TEXCOORD_0
+//              (pipeline/material/material_brdf.h)
 #pragma once
 
 #include <glm/vec3.hpp>
@@ -19,7 +20,7 @@
 #include "format/conventions/local_frame.h"
 #include "pipeline/brdf/brdf.h"
 #include "pipeline/import/scene_import.h"
-#include "pipeline/reference/ray_tracer.h"
+#include "pipeline/raytrace/embree_scene.h"
 
 namespace trillium::reference {
 
@@ -31,11 +32,7 @@ struct SurfacePoint {
 };
 
 // ray_direction: the unit direction of the ray that found the hit.
-SurfacePoint make_surface_point(const pipeline::LoadedScene& scene, const Hit& hit,
+SurfacePoint make_surface_point(const pipeline::LoadedScene& scene, const pipeline::Hit& hit,
                                 const glm::dvec3& ray_direction);
-
-// The BRDF of a material with its textures' values at uv applied.
-brdf::Brdf material_brdf(const pipeline::ResolvedMaterial& material, const glm::dvec2& uv,
-                         bool has_uv);
 
 }  // namespace trillium::reference

@@ -1,6 +1,6 @@
 # pipeline/sweep: `trillium sweep`, the measured speed/accuracy trade. Runs the sibling tools
 # (trillium bake / light / reference, trillium-player) as programs and links no runtime code; the
-# spherical-harmonic PRT baseline (sh.h) ray-traces with the reference's Embree scene.
+# spherical-harmonic PRT baseline (sh.h) ray-traces with pipeline/raytrace's Embree scene.
 trillium_library(trillium_pipeline_sweep
   SOURCES
     sh.cpp

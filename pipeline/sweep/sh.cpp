@@ -127,7 +127,7 @@ std::vector<glm::dvec3> project_environment(const scene::Environment& env,
   return c;
 }
 
-void transfer_at(const reference::RayTracer& tracer, const glm::dvec3& position,
+void transfer_at(const pipeline::EmbreeScene& tracer, const glm::dvec3& position,
                  const glm::dvec3& shading_normal, const glm::dvec3& geometric_normal,
                  double offset, int order, int rays_per_side, bool shadows, uint64_t seed,
                  double* out) {
@@ -192,8 +192,8 @@ TransferImage compute_transfer(const pipeline::LoadedScene& scene,
   const int threads = o.threads > 0 ? o.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
   const auto t0 = std::chrono::steady_clock::now();
-  std::unique_ptr<reference::RayTracer> tracer;
-  arena.execute([&] { tracer = std::make_unique<reference::RayTracer>(scene.meshes, threads); });
+  std::unique_ptr<pipeline::EmbreeScene> tracer;
+  arena.execute([&] { tracer = std::make_unique<pipeline::EmbreeScene>(scene.meshes, threads); });
   const reference::DirectLighting integrator(scene, *tracer, lighting);
   const scene::Camera& cam = scene.desc.camera;
   const conventions::CameraFrame camera =
@@ -206,7 +206,7 @@ TransferImage compute_transfer(const pipeline::LoadedScene& scene,
         for (int px = 0; px < t.width; ++px) {
           const size_t p = size_t(py) * t.width + px;
           const glm::dvec3 dir = conventions::camera_ray(camera, px + 0.5, py + 0.5);
-          const std::optional<reference::Hit> hit = tracer->intersect(camera.position, dir);
+          const std::optional<pipeline::Hit> hit = tracer->intersect(camera.position, dir);
           if (!hit) {
             t.background[p] = glm::vec3(lighting.radiance(dir));
             continue;

@@ -31,8 +31,8 @@
 #include "format/image/image.h"
 #include "pipeline/brdf/brdf.h"
 #include "pipeline/import/scene_import.h"
+#include "pipeline/raytrace/embree_scene.h"
 #include "pipeline/reference/lighting.h"
-#include "pipeline/reference/ray_tracer.h"
 
 namespace trillium::sweep {
 
@@ -46,7 +46,7 @@ std::vector<glm::dvec3> project_environment(const scene::Environment& env,
                                             const reference::Lighting& lighting, int order);
 
 // Transfer (order^2 values, no albedo) at a point. offset: the ray-origin offset along ng.
-void transfer_at(const reference::RayTracer& tracer, const glm::dvec3& position,
+void transfer_at(const pipeline::EmbreeScene& tracer, const glm::dvec3& position,
                  const glm::dvec3& shading_normal, const glm::dvec3& geometric_normal,
                  double offset, int order, int rays_per_side, bool shadows, uint64_t seed,
                  double* out);

@@ -14,10 +14,10 @@
 #include <glm/geometric.hpp>
 
 #include "format/conventions/environment_mapping.h"
+#include "pipeline/raytrace/embree_scene.h"
 #include "pipeline/reference/integrator.h"
 #include "pipeline/reference/lighting.h"
 #include "pipeline/reference/random.h"
-#include "pipeline/reference/ray_tracer.h"
 #include "pipeline/reference/renderer.h"
 #include "tests/pipeline/reference/test_scenes.h"
 
@@ -130,7 +130,7 @@ TEST(Analytic, TwoToneEnvironmentOnFacets) {
   env.rotation_deg = 25.0;
   const Lighting lighting(env, map);
   ASSERT_TRUE(lighting.has_power());
-  const RayTracer tracer(b.scene.meshes);
+  const pipeline::EmbreeScene tracer(b.scene.meshes);
   const DirectLighting integrator(b.scene, tracer, lighting);
   const glm::dvec3 eye{0.3, 0.2, 5.0};
   int checked = 0;
@@ -174,7 +174,7 @@ TEST(Analytic, VisibleFractionBesideAWall) {
   scene::Environment env;
   env.constant = glm::dvec3(1.0);
   const Lighting lighting(env, nullptr);
-  const RayTracer tracer(b.scene.meshes);
+  const pipeline::EmbreeScene tracer(b.scene.meshes);
   const DirectLighting integrator(b.scene, tracer, lighting);
   for (double d : {0.25, 1.0, 4.0}) {
     const double beta = std::atan(h / d);
@@ -243,7 +243,7 @@ TEST(Analytic, NoLeakThroughAThinWall) {
   sun.radiance = glm::dvec3(1e4);
   env.sun = sun;
   const Lighting lighting(env, nullptr);
-  const RayTracer tracer(b.scene.meshes);
+  const pipeline::EmbreeScene tracer(b.scene.meshes);
   const DirectLighting integrator(b.scene, tracer, lighting);
   const double r = 0.5 * kPi / 180.0;
   const double lit = 1e4 * std::sin(r) * std::sin(r) * std::sin(elevation);

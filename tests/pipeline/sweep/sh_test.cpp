@@ -128,7 +128,7 @@ pipeline::TriangleMesh quad(double half, double height, bool facing_down) {
 
 TEST(Sh, CosLobeTransfer) {
   const std::vector<pipeline::TriangleMesh> meshes = {quad(10, 0, false)};
-  const reference::RayTracer tracer(meshes, 1);
+  const pipeline::EmbreeScene tracer(meshes, 1);
   double t[64];
   transfer_at(tracer, {0, 0, 0}, {0, 1, 0}, {0, 1, 0}, 1e-4, 8, 64, false, 7, t);
   EXPECT_NEAR(t[0], 1 / (2 * std::sqrt(kPi)), 1e-12);  // Y_00 is constant: exact
@@ -146,13 +146,13 @@ TEST(Sh, LambertPlaneUnderConstantSky) {
   const std::vector<glm::dvec3> sky = project_environment(env, lighting, 8);
   const double albedo = 0.6;
   for (int order : {3, 8}) {
-    const reference::RayTracer tracer(open, 1);
+    const pipeline::EmbreeScene tracer(open, 1);
     double t[64];
     transfer_at(tracer, {0.3, 0, -0.2}, {0, 1, 0}, {0, 1, 0}, 1e-4, order, 16, true, 3, t);
     double b = 0;
     for (int i = 0; i < order * order; ++i) b += t[i] * sky[size_t(i)].x;
     EXPECT_NEAR(albedo * b, albedo * 0.7, 1e-3 * albedo * 0.7) << order;
-    const reference::RayTracer roof(covered, 1);
+    const pipeline::EmbreeScene roof(covered, 1);
     transfer_at(roof, {0.3, 0, -0.2}, {0, 1, 0}, {0, 1, 0}, 1e-4, order, 16, true, 3, t);
     b = 0;
     for (int i = 0; i < order * order; ++i) b += t[i] * sky[size_t(i)].x;
