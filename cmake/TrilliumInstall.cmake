@@ -21,7 +21,7 @@ include(CMakePackageConfigHelpers)
 set(TRILLIUM_FORMAT_ENTRY_HEADERS
   format/container/archive_io.h format/container/archive.h format/container/diagnostics.h
   format/container/limits.h format/validate/validator.h format/scene/scene.h
-  format/image/image.h format/image/tonemap.h format/image/atomic_file.h
+  format/image/image.h format/image/tonemap.h format/io/atomic_file.h
   format/basis/geodesic_tree.h format/basis/haar_basis.h format/basis/sparse_wavelets.h
   format/conventions/camera.h format/conventions/environment_mapping.h
   format/conventions/local_frame.h format/conventions/octahedral_map.h
@@ -59,7 +59,8 @@ endfunction()
 # The layers as consumers link them.
 add_library(trillium_format INTERFACE)
 target_link_libraries(trillium_format INTERFACE trillium_format_container trillium_format_validate
-  trillium_format_scene trillium_format_image trillium_format_conventions trillium_format_basis)
+  trillium_format_scene trillium_format_image trillium_format_io trillium_format_conventions
+  trillium_format_basis)
 set_target_properties(trillium_format PROPERTIES EXPORT_NAME format)
 set(trillium_layers trillium_format)
 if(TRILLIUM_BUILD_RUNTIME)

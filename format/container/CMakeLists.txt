@@ -41,7 +41,6 @@ trillium_library(trillium_format_container
     archive_parser.cpp
     archive_reader.cpp
     archive_writer.cpp
-    atomic_file.cpp
     buffer_codec.cpp
     byte_source.cpp
     coefficient_set.cpp
@@ -52,6 +51,6 @@ trillium_library(trillium_format_container
     json_schema.cpp
     "${TRILLIUM_EMBEDDED_SCHEMAS}"
   PUBLIC trillium::basis glm::glm nlohmann_json::nlohmann_json
-  PRIVATE trillium_format_draco PkgConfig::TRILLIUM_XXHASH PkgConfig::TRILLIUM_ZSTD)
+  PRIVATE trillium::io trillium_format_draco PkgConfig::TRILLIUM_XXHASH PkgConfig::TRILLIUM_ZSTD)
 target_compile_definitions(trillium_format_container PRIVATE TRILLIUM_VERSION="${PROJECT_VERSION}")
 add_library(trillium::container ALIAS trillium_format_container)

@@ -11,11 +11,11 @@
 
 #include "format/container/archive_io.h"
 #include "format/container/archive_parser.h"
-#include "format/container/atomic_file.h"
 #include "format/container/buffer_codec.h"
 #include "format/container/draco_codec.h"
 #include "format/container/glb.h"
 #include "format/container/limits.h"
+#include "format/io/atomic_file.h"
 
 #ifndef TRILLIUM_VERSION
 #define TRILLIUM_VERSION "0"

@@ -3,10 +3,10 @@
 #include <cctype>
 #include <string>
 
-#include "format/image/atomic_file.h"
 #include "format/image/image.h"
 #include "format/image/image_formats.h"
 #include "format/image/tonemap.h"
+#include "format/io/atomic_file.h"
 
 namespace trillium::image {
 namespace detail {
@@ -63,21 +63,22 @@ Image read_image(const std::filesystem::path& file, bool srgb_to_linear) {
 void write_exr(const std::filesystem::path& file, const Image& img, const Metadata& meta) {
   check_shape(file, img);
   as_image_error(file, [&] {
-    write_atomically(
+    format::write_atomically(
         file, [&](const std::filesystem::path& tmp) { detail::write_exr_file(tmp, img, meta); });
   });
 }
 
 void write_png(const std::filesystem::path& file, const Image& display, const Metadata& meta) {
   check_shape(file, display);
-  as_image_error(
-      file, [&] { write_file_atomically(file, detail::encode_png(display, meta, file.string())); });
+  as_image_error(file, [&] {
+    format::write_file_atomically(file, detail::encode_png(display, meta, file.string()));
+  });
 }
 
 void write_hdr(const std::filesystem::path& file, const Image& linear) {
   check_shape(file, linear);
   as_image_error(file, [&] {
-    write_file_atomically(file, detail::encode_radiance_hdr(linear, file.string()));
+    format::write_file_atomically(file, detail::encode_radiance_hdr(linear, file.string()));
   });
 }
 

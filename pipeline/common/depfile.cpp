@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "format/image/atomic_file.h"
+#include "format/io/atomic_file.h"
 
 namespace trillium::pipeline {
 namespace {
@@ -31,7 +31,7 @@ std::string depfile_rule(const std::filesystem::path& target,
 
 void write_depfile(const std::filesystem::path& depfile, const std::filesystem::path& target,
                    const std::vector<std::filesystem::path>& inputs) {
-  image::write_file_atomically(depfile, depfile_rule(target, inputs));
+  format::write_file_atomically(depfile, depfile_rule(target, inputs));
 }
 
 }  // namespace trillium::pipeline

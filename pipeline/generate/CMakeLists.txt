@@ -10,6 +10,6 @@ trillium_library(trillium_pipeline_generate
     floor_tiles.cpp
     generators.cpp
   PUBLIC trillium::import trillium::image glm::glm
-  PRIVATE OpenEXR::OpenEXR TBB::tbb nlohmann_json::nlohmann_json)
+  PRIVATE trillium::io OpenEXR::OpenEXR TBB::tbb nlohmann_json::nlohmann_json)
 add_library(trillium::pipeline_generate ALIAS trillium_pipeline_generate)
 target_link_libraries(trillium_pipeline_all INTERFACE trillium_pipeline_generate)

@@ -13,7 +13,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "format/image/atomic_file.h"
+#include "format/io/atomic_file.h"
 
 namespace trillium::generate {
 
@@ -27,7 +27,7 @@ void write_environment_exr(const std::filesystem::path& file, int width, int hei
   const int threads = options.threads > 0 ? options.threads : int(tbb::info::default_concurrency());
   tbb::task_arena arena(threads);
 
-  image::write_atomically(file, [&](const std::filesystem::path& tmp) {
+  format::write_atomically(file, [&](const std::filesystem::path& tmp) {
     Imf::Header header(width, height);
     header.compression() = Imf::ZIP_COMPRESSION;
     header.lineOrder() = Imf::INCREASING_Y;

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "format/image/atomic_file.h"
+#include "format/io/atomic_file.h"
 #include "pipeline/generate/environment_maps.h"
 #include "pipeline/generate/environment_writer.h"
 #include "pipeline/generate/floor_tiles.h"
@@ -113,7 +113,7 @@ class Writer {
 
   void scene(const Json& j) {
     const fs::path p = dir_ / "scene.json";
-    image::write_file_atomically(p, j.dump(2) + "\n");
+    format::write_file_atomically(p, j.dump(2) + "\n");
     files_.push_back({p, "scene"});
   }
 

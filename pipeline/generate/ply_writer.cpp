@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "format/image/atomic_file.h"
+#include "format/io/atomic_file.h"
 
 namespace trillium::generate {
 namespace {
@@ -59,7 +59,7 @@ void write_ply(const std::filesystem::path& file, const pipeline::TriangleMesh& 
     put<uint8_t>(out, 3);
     for (int k = 0; k < 3; ++k) put<uint32_t>(out, t[k]);
   }
-  image::write_file_atomically(file, out);
+  format::write_file_atomically(file, out);
 }
 
 }  // namespace trillium::generate

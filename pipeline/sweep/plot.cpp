@@ -7,7 +7,7 @@
 
 #include <fmt/core.h>
 
-#include "format/image/atomic_file.h"
+#include "format/io/atomic_file.h"
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"
@@ -385,7 +385,7 @@ image::Image plot_image(const PlotSpec& spec) {
 }
 
 void write_plot(const PlotSpec& spec, const std::filesystem::path& stem) {
-  image::write_file_atomically(stem.string() + ".svg", plot_svg(spec));
+  format::write_file_atomically(stem.string() + ".svg", plot_svg(spec));
   image::write_png(stem.string() + ".png", plot_image(spec),
                    {{"software", "trillium sweep"}, {"title", spec.title}});
 }

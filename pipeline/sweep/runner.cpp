@@ -9,8 +9,8 @@
 
 #include <fmt/core.h>
 
-#include "format/image/atomic_file.h"
 #include "format/image/image.h"
+#include "format/io/atomic_file.h"
 #include "format/scene/scene.h"
 #include "pipeline/import/scene_import.h"
 #include "pipeline/metrics/metrics.h"
@@ -227,8 +227,8 @@ void Sweep::reference(double target_db) {
     if (noise_driven() && o_.score_meshes)
       argv.insert(argv.end(), {"--noise-mask", mask_file().string()});
     report = run_tool("reference", argv, dir_ / "logs" / "reference.log");
-    image::write_file_atomically(report_file, report.dump(2));
-    image::write_file_atomically(key_file, key.dump(2));  // last: marks the reference complete
+    format::write_file_atomically(report_file, report.dump(2));
+    format::write_file_atomically(key_file, key.dump(2));  // last: marks the reference complete
     say(fmt::format(
         "reference: {} spp in {:.1f} s, {:.3g} samples/s{}", report.value("spp", 0),
         report.value("render_seconds", 0.0), report.value("samples_per_second", 0.0),
@@ -325,7 +325,7 @@ json Sweep::cached(const std::string& who, const std::string& kind,
   json j = {{"report", run_tool(who, argv, log, &seconds)},
             {"wall_seconds", seconds},
             {"command", command_line(args)}};
-  image::write_file_atomically(report_file, j.dump(2));
+  format::write_file_atomically(report_file, j.dump(2));
   return j;
 }
 
@@ -634,10 +634,10 @@ SweepResult Sweep::run() {
       {"rows", to_json(rows)}};
   for (const Column& c : columns())
     res.report["columns"].push_back({{"name", c.name}, {"description", c.description}});
-  image::write_file_atomically(dir_ / "results.csv", to_csv(rows));
-  image::write_file_atomically(dir_ / "results.md",
-                               to_markdown(rows, "trillium sweep: " + scene_name(), notes));
-  image::write_file_atomically(dir_ / "results.json", res.report.dump(2));
+  format::write_file_atomically(dir_ / "results.csv", to_csv(rows));
+  format::write_file_atomically(dir_ / "results.md",
+                                to_markdown(rows, "trillium sweep: " + scene_name(), notes));
+  format::write_file_atomically(dir_ / "results.json", res.report.dump(2));
   PlotSpec pt, ps;
   pt.title = "Error vs frame time: " + scene_name();
   pt.x_label = "frame time, ms (settings: GL; baselines: CPU)";

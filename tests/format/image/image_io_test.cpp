@@ -18,8 +18,8 @@
 
 #include <gtest/gtest.h>
 
-#include "format/image/atomic_file.h"
 #include "format/image/tonemap.h"
+#include "format/io/atomic_file.h"
 
 namespace trillium::image {
 namespace {
@@ -314,17 +314,17 @@ TEST_F(ImageFiles, WritesAreAtomic) {
   EXPECT_EQ(read_image(f).data, before.data);
   EXPECT_EQ(count_files(), 1);
   // A writer that throws half-way through leaves nothing behind.
-  EXPECT_THROW(write_atomically(dir_ / "x.bin",
-                                [](const fs::path& tmp) {
-                                  std::ofstream(tmp) << "partial";
-                                  throw std::runtime_error("interrupted");
-                                }),
+  EXPECT_THROW(format::write_atomically(dir_ / "x.bin",
+                                        [](const fs::path& tmp) {
+                                          std::ofstream(tmp) << "partial";
+                                          throw std::runtime_error("interrupted");
+                                        }),
                std::runtime_error);
   EXPECT_FALSE(fs::exists(dir_ / "x.bin"));
   EXPECT_EQ(count_files(), 1);
   // Replacing works and a missing directory is an error naming the file.
-  write_file_atomically(dir_ / "t.txt", "one");
-  write_file_atomically(dir_ / "t.txt", "two");
+  format::write_file_atomically(dir_ / "t.txt", "one");
+  format::write_file_atomically(dir_ / "t.txt", "two");
   std::string s;
   std::ifstream(dir_ / "t.txt") >> s;
   EXPECT_EQ(s, "two");

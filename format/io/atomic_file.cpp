@@ -1,4 +1,4 @@
-#include "format/container/atomic_file.h"
+#include "format/io/atomic_file.h"
 
 #include <cerrno>
 #include <cstring>
@@ -68,6 +68,19 @@ void AtomicFile::commit() {
     ::fsync(dfd);
     ::close(dfd);
   }
+}
+
+void write_atomically(const std::filesystem::path& target,
+                      const std::function<void(const std::filesystem::path&)>& write) {
+  AtomicFile file(target);
+  write(file.temp_path());
+  file.commit();
+}
+
+void write_file_atomically(const std::filesystem::path& target, std::string_view bytes) {
+  AtomicFile file(target);
+  file.write({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()});
+  file.commit();
 }
 
 }  // namespace trillium::format
