@@ -93,17 +93,12 @@ void run(const GenerateArgs& a, const CLI::App& cmd) {
   if (given("--radiance")) o.radiance = parse_colour(a.radiance, "--radiance");
   o.threads = a.threads;
 
-  const auto mode = a.quiet      ? pipeline::Progress::Mode::kNever
-                    : a.progress ? pipeline::Progress::Mode::kAlways
-                                 : pipeline::Progress::Mode::kAuto;
+  const auto mode = pipeline::Progress::mode_from_flags(a.quiet, a.progress);
   constexpr uint64_t kSteps = 1000;
   std::unique_ptr<pipeline::Progress> bar;
-  uint64_t shown = 0;
   o.progress = [&](double f) {
     if (!bar) bar = std::make_unique<pipeline::Progress>("generate " + a.name, kSteps, mode);
-    const uint64_t now = std::min<uint64_t>(kSteps, uint64_t(f * kSteps));
-    if (now > shown) bar->advance(now - shown);
-    shown = std::max(shown, now);
+    bar->advance_to(f);
   };
   const std::vector<generate::GeneratedFile> files = generate::generate(a.name, a.output, o);
   if (bar) bar->finish();

@@ -16,9 +16,9 @@
 #include "format/image/image.h"
 #include "format/image/tonemap.h"
 #include "format/scene/scene.h"
+#include "pipeline/common/progress.h"
 #include "pipeline/import/scene_import.h"
 #include "pipeline/reference/lighting.h"
-#include "pipeline/reference/progress_bar.h"
 #include "pipeline/reference/renderer.h"
 
 namespace trillium::cli {
@@ -103,9 +103,9 @@ void run(const ReferenceArgs& a) {
   o.seed = a.seed;
   o.threads = a.threads;
   o.sampler = reference::parse_sampler(a.sampler.c_str());
-  reference::ProgressBar bar(
-      "reference", !a.quiet && (a.progress || reference::ProgressBar::stderr_is_terminal()));
-  o.progress = [&bar](double f) { bar.update(f); };
+  pipeline::Progress bar("reference", 1000,
+                         pipeline::Progress::mode_from_flags(a.quiet, a.progress));
+  o.progress = [&bar](double f) { bar.advance_to(f); };
   const bool to_noise = a.target_psnr > 0.0 || a.time_limit > 0.0;
   const image::Image noise_mask = load_noise_mask(a, to_noise, o.width > 0 ? o.width : desc.width,
                                                   o.height > 0 ? o.height : desc.height);

@@ -1,6 +1,8 @@
 #include "pipeline/common/progress.h"
 
 #include <unistd.h>
+
+#include <algorithm>
 #include <cstdio>
 
 namespace trillium::pipeline {
@@ -12,6 +14,10 @@ std::atomic<Progress::Mode> g_default{Progress::Mode::kAuto};
 
 void Progress::set_default_mode(Mode m) {
   g_default.store(m);
+}
+
+Progress::Mode Progress::mode_from_flags(bool quiet, bool progress) {
+  return quiet ? Mode::kNever : progress ? Mode::kAlways : Mode::kAuto;
 }
 
 Progress::Progress(std::string label, uint64_t total, Mode mode)
@@ -31,6 +37,19 @@ double Progress::elapsed_seconds() const {
 
 void Progress::advance(uint64_t n) {
   done_.fetch_add(n, std::memory_order_relaxed);
+  redraw_if_due();
+}
+
+void Progress::advance_to(double fraction) {
+  const uint64_t target =
+      std::min(total_, static_cast<uint64_t>(std::clamp(fraction, 0.0, 1.0) * double(total_)));
+  uint64_t done = done_.load(std::memory_order_relaxed);
+  while (done < target && !done_.compare_exchange_weak(done, target, std::memory_order_relaxed)) {
+  }
+  redraw_if_due();
+}
+
+void Progress::redraw_if_due() {
   if (!enabled_) return;
   const auto now = std::chrono::steady_clock::now();
   // Cheap check before taking the lock: redraw at most ten times a second, and not during the

@@ -9,7 +9,6 @@ trillium_library(trillium_pipeline_reference
     surface.cpp
     integrator.cpp
     renderer.cpp
-    progress_bar.cpp
   PUBLIC trillium::raytrace trillium::pipeline_material trillium::pipeline_brdf trillium::import trillium::image trillium::scene glm::glm
   PRIVATE TBB::tbb)
 add_library(trillium::pipeline_reference ALIAS trillium_pipeline_reference)
