@@ -29,6 +29,7 @@ target_link_libraries(trillium_test_archives PUBLIC trillium::container trillium
                       PRIVATE trillium::warnings)
 
 if(TRILLIUM_BUILD_TESTS)
+  add_subdirectory(layering)  # pipeline -> format <- runtime, on this build's target graph
   add_subdirectory(format)
   if(TRILLIUM_BUILD_RUNTIME)
     add_subdirectory(runtime)
