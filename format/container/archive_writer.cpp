@@ -443,11 +443,7 @@ ArchiveStats emit(Document& doc, Sink& sink) {
   stats.file_bytes = total;
   stats.parts.push_back({"json", text.size(), text.size(), 0});
   if (bin_length) {
-    uint8_t header[8];
-    const uint32_t len = static_cast<uint32_t>(bin_length), type = kChunkBin;
-    std::memcpy(header, &len, 4);
-    std::memcpy(header + 4, &type, 4);
-    sink.write(header);
+    sink.write(chunk_header(bin_length, kChunkBin));
     static const uint8_t zeros[8] = {};
     uint64_t at = 0;
     for (const View& v : doc.bin.views()) {

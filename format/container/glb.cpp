@@ -159,8 +159,30 @@ std::vector<uint8_t> glb_prefix(uint64_t padded_json, uint64_t padded_bin) {
   put32(out, kGlbMagic);
   put32(out, kGlbVersion);
   put32(out, static_cast<uint32_t>(total));
-  put32(out, static_cast<uint32_t>(padded_json));
-  put32(out, kChunkJson);
+  const auto json_header = chunk_header(padded_json, kChunkJson);
+  out.insert(out.end(), json_header.begin(), json_header.end());
+  return out;
+}
+
+std::array<uint8_t, kChunkHeaderBytes> chunk_header(uint64_t padded_length, uint32_t type) {
+  std::array<uint8_t, kChunkHeaderBytes> header;
+  const uint32_t length = static_cast<uint32_t>(padded_length);
+  std::memcpy(header.data(), &length, 4);
+  std::memcpy(header.data() + 4, &type, 4);
+  return header;
+}
+
+std::vector<uint8_t> make_glb(std::string_view json, std::span<const uint8_t> bin) {
+  const uint64_t padded_json = (json.size() + 3) / 4 * 4, padded_bin = (bin.size() + 3) / 4 * 4;
+  std::vector<uint8_t> out = glb_prefix(padded_json, padded_bin);
+  out.insert(out.end(), json.begin(), json.end());
+  out.resize(out.size() + (padded_json - json.size()), ' ');
+  if (!bin.empty()) {
+    const auto bin_header = chunk_header(padded_bin, kChunkBin);
+    out.insert(out.end(), bin_header.begin(), bin_header.end());
+    out.insert(out.end(), bin.begin(), bin.end());
+    out.resize(out.size() + (padded_bin - bin.size()), 0);
+  }
   return out;
 }
 

@@ -12,8 +12,11 @@
 // place by 8-byte types.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
+#include <span>
+#include <string_view>
 #include <vector>
 
 #include "format/container/byte_source.h"
@@ -45,5 +48,13 @@ uint64_t padded_json_length(uint64_t json_length);
 // Header and JSON chunk header for a file of the given padded chunk lengths (bin_length 0: no
 // BIN chunk).
 std::vector<uint8_t> glb_prefix(uint64_t padded_json_length, uint64_t padded_bin_length);
+// The header of a chunk of the given type whose (padded) data is `padded_length` bytes.
+std::array<uint8_t, kChunkHeaderBytes> chunk_header(uint64_t padded_length, uint32_t type);
+
+// A whole GLB of a JSON text and a binary buffer (empty: no BIN chunk), the JSON padded with
+// spaces and the buffer with zeros to a multiple of 4. The BIN data is not 8-aligned: for
+// importers and tests that hand a document to another glTF reader; archives are written with
+// padded_json_length and glb_prefix.
+std::vector<uint8_t> make_glb(std::string_view json, std::span<const uint8_t> bin);
 
 }  // namespace trillium::format

@@ -19,6 +19,6 @@ trillium_library(trillium_pipeline_import
     polygon_builder.cpp
     scene_import.cpp
   PUBLIC trillium::scene trillium::image
-  PRIVATE TinyGLTF::TinyGLTF trillium_draco_codec ${CMAKE_DL_LIBS})
+  PRIVATE trillium::container TinyGLTF::TinyGLTF trillium_draco_codec ${CMAKE_DL_LIBS})
 add_library(trillium::import ALIAS trillium_pipeline_import)
 target_link_libraries(trillium_pipeline_all INTERFACE trillium_pipeline_import)

@@ -11,7 +11,9 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
+#include <span>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -19,6 +21,9 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "format/container/byte_source.h"
+#include "format/container/diagnostics.h"
+#include "format/container/glb.h"
 #include "format/image/tonemap.h"
 #include "pipeline/import/draco_codec.h"
 #include "pipeline/import/mesh_readers.h"
@@ -544,19 +549,20 @@ void load_model(const std::filesystem::path& file, tinygltf::Model& model,
   const std::string bytes = ss.str();
   if (!in) fail(file, "", "cannot read the file");
   const bool glb = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
-  auto u32 = [&](size_t at) {
-    uint32_t v = 0;
-    if (at + 4 <= bytes.size()) std::memcpy(&v, bytes.data() + at, 4);
-    return v;
-  };
-  std::string json_text = bytes, rest;
+  std::string json_text = bytes;
+  std::span<const uint8_t> bin;  // the BIN chunk's data (GLB only)
   if (glb) {
-    const size_t json_len = u32(12);
-    if (bytes.size() < 20 || u32(16) != 0x4E4F534Au || 20 + json_len > bytes.size()) {
+    const std::span<const uint8_t> all(reinterpret_cast<const uint8_t*>(bytes.data()),
+                                       bytes.size());
+    // TinyGLTF reads the file itself; only the layout matters here, not the findings.
+    format::Diagnostics findings(file.string(), format::Diagnostics::Mode::kCollect);
+    const std::optional<format::GlbLayout> layout =
+        format::parse_glb(*format::borrowed_source(all), findings);
+    if (!layout) {
       fail(file, "byte 12", "malformed GLB: the first chunk must be JSON and fit the file");
     }
-    json_text = bytes.substr(20, json_len);
-    rest = bytes.substr(20 + json_len);  // the BIN chunk (if any), header included
+    json_text = bytes.substr(layout->json_offset, layout->json_length);
+    if (layout->has_bin) bin = all.subspan(layout->bin_offset, layout->bin_length);
   }
   nlohmann::json doc = nlohmann::json::parse(json_text, nullptr, false);
   bool changed = false;
@@ -589,22 +595,9 @@ void load_model(const std::filesystem::path& file, tinygltf::Model& model,
     std::string text = doc.dump();
     const std::string base_dir = file.parent_path().string();
     if (glb) {
-      while (text.size() % 4) text.push_back(' ');
-      std::string out = "glTF";
-      auto put = [&](uint32_t v) {
-        char c[4];
-        std::memcpy(c, &v, 4);
-        out.append(c, 4);
-      };
-      put(2);
-      put(uint32_t(12 + 8 + text.size() + rest.size()));
-      put(uint32_t(text.size()));
-      put(0x4E4F534Au);
-      out += text;
-      out += rest;
-      ok = loader.LoadBinaryFromMemory(&model, &err, &warn,
-                                       reinterpret_cast<const unsigned char*>(out.data()),
-                                       unsigned(out.size()), base_dir);
+      const std::vector<uint8_t> out = format::make_glb(text, bin);
+      ok = loader.LoadBinaryFromMemory(&model, &err, &warn, out.data(), unsigned(out.size()),
+                                       base_dir);
     } else {
       ok = loader.LoadASCIIFromString(&model, &err, &warn, text.data(), unsigned(text.size()),
                                       base_dir);

@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "format/container/glb.h"
+
 namespace trillium::pipeline::testing {
 
 constexpr int kFloat = 5126, kUnsignedShort = 5123, kUnsignedInt = 5125;
@@ -55,25 +57,10 @@ struct GltfBuilder {
   void write_glb(const std::filesystem::path& file) {
     nlohmann::json d = doc;
     d["buffers"] = {{{"byteLength", bin.size()}}};
-    std::string json = d.dump();
-    while (json.size() % 4) json.push_back(' ');
-    std::string b = bin;
-    while (b.size() % 4) b.push_back('\0');
-    std::string out = "glTF";
-    auto u32 = [&](uint32_t v) {
-      char c[4];
-      std::memcpy(c, &v, 4);
-      out.append(c, 4);
-    };
-    u32(2);
-    u32(uint32_t(12 + 8 + json.size() + 8 + b.size()));
-    u32(uint32_t(json.size()));
-    u32(0x4E4F534A);  // JSON
-    out += json;
-    u32(uint32_t(b.size()));
-    u32(0x004E4942);  // BIN
-    out += b;
-    std::ofstream(file, std::ios::binary) << out;
+    const std::vector<uint8_t> out =
+        format::make_glb(d.dump(), {reinterpret_cast<const uint8_t*>(bin.data()), bin.size()});
+    std::ofstream(file, std::ios::binary)
+        .write(reinterpret_cast<const char*>(out.data()), std::streamsize(out.size()));
   }
 };
 
