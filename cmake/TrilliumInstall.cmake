@@ -3,7 +3,7 @@
 # Trillium::pipeline), a version file and a pkg-config file for the format layer.
 #
 #   P/bin/trillium, trillium-validate, trillium-player
-#   P/lib/libtrillium_*.a, libtrillium_format_draco.so, libtrillium_draco_codec.so
+#   P/lib/libtrillium_*.a, libtrillium_format_draco.so
 #   P/include/trillium/<format|runtime|pipeline>/...   only the headers a consumer needs
 #   P/lib/cmake/Trillium/   TrilliumConfig.cmake, TrilliumConfigVersion.cmake, TrilliumTargets.cmake,
 #                           TrilliumArchive.cmake (trillium_add_archive)
@@ -84,7 +84,7 @@ install(TARGETS ${trillium_install_targets} ${trillium_layers}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# The tools find the two Draco libraries beside them, relocatably.
+# The tools find the Draco library beside them, relocatably.
 set(trillium_tools trillium_validate)
 if(TRILLIUM_BUILD_PIPELINE)
   list(APPEND trillium_tools trillium_cli)

@@ -20,8 +20,9 @@ add_custom_command(
 
 # Draco in a shared library of its own, built from Debian's static libdraco.a with every Draco
 # symbol hidden: Debian's libdraco.so exports its own copy of TinyGLTF, which would replace the
-# importer's in any program linking both (pipeline/import/draco_codec.h tells the story).
-add_library(trillium_format_draco SHARED draco_codec.cpp)
+# importer's in any program linking both (draco_mesh.h tells the story). One library for the
+# archive's geometry (draco_codec.h) and the glTF importer's meshes (draco_mesh.h).
+add_library(trillium_format_draco SHARED draco_codec.cpp draco_mesh.cpp)
 trillium_include_root(trillium_format_draco PUBLIC)
 target_link_libraries(trillium_format_draco PUBLIC trillium::basis glm::glm
   PRIVATE trillium::warnings draco::draco_static)

@@ -22,9 +22,7 @@
 #include <vector>
 
 #include "format/container/archive.h"
-
-// The library's exported entry points (it is built with hidden visibility).
-#define TRILLIUM_FORMAT_DRACO_API __attribute__((visibility("default")))
+#include "format/container/draco_api.h"
 
 namespace trillium::format {
 

@@ -23,9 +23,9 @@
 
 #include "format/container/byte_source.h"
 #include "format/container/diagnostics.h"
+#include "format/container/draco_mesh.h"
 #include "format/container/glb.h"
 #include "format/image/tonemap.h"
-#include "pipeline/import/draco_codec.h"
 #include "pipeline/import/mesh_readers.h"
 
 namespace trillium::pipeline::detail {
@@ -225,7 +225,7 @@ std::vector<uint32_t> read_indices(const Context& c, int index, const std::strin
 
 // A decoded Draco primitive and the glTF attribute name -> Draco unique id map.
 struct DracoData {
-  draco_codec::Mesh mesh;
+  format::draco_mesh::Mesh mesh;
   std::map<std::string, int> ids;
 };
 
@@ -239,7 +239,7 @@ DracoData decode_draco(const Context& c, const tinygltf::Value& ext, const std::
       view_bytes(c, ext.Get("bufferView").GetNumberAsInt(), ep + "/bufferView", &length, nullptr);
   DracoData d;
   std::string error;
-  if (!draco_codec::decode(bytes, length, &d.mesh, &error)) c.fail(ep, "Draco: " + error);
+  if (!format::draco_mesh::decode(bytes, length, &d.mesh, &error)) c.fail(ep, "Draco: " + error);
   const tinygltf::Value& attrs = ext.Get("attributes");
   for (const std::string& name : attrs.Keys()) {
     if (!attrs.Get(name).IsNumber()) c.fail(ep + "/attributes/" + name, "expected an attribute id");
@@ -250,7 +250,7 @@ DracoData decode_draco(const Context& c, const tinygltf::Value& ext, const std::
 
 std::vector<float> draco_floats(const Context& c, const DracoData& d, const std::string& name,
                                 int want, const std::string& where) {
-  const draco_codec::Mesh::Attribute* a = d.mesh.find(uint32_t(d.ids.at(name)));
+  const format::draco_mesh::Mesh::Attribute* a = d.mesh.find(uint32_t(d.ids.at(name)));
   if (!a)
     c.fail(where,
            "Draco attribute id " + std::to_string(d.ids.at(name)) + " for " + name + " not found");
@@ -520,9 +520,9 @@ struct Importer {
 };
 
 // TinyGLTF must be Debian's libtinygltf, the build this file was compiled against: Debian's
-// Draco bundles another (see draco_codec.h), and a program that links libdraco.so or the wrong
-// part of libdraco.a may bind tinygltf's names to it, with a different class layout. That
-// would fail in confusing ways (a null FS callback, or worse), so it is checked and named.
+// Draco bundles another (see format/container/draco_mesh.h), and a program that links libdraco.so
+// or the wrong part of libdraco.a may bind tinygltf's names to it, with a different class layout.
+// That would fail in confusing ways (a null FS callback, or worse), so it is checked and named.
 void check_tinygltf_binding(const std::filesystem::path& file) {
   Dl_info info{};
   const bool found =
@@ -532,7 +532,7 @@ void check_tinygltf_binding(const std::filesystem::path& file) {
     fail(file, "",
          "TinyGLTF is bound to " + where +
              " instead of Debian's libtinygltf (Draco's bundled copy?): a link-order problem, "
-             "see pipeline/import/draco_codec.h");
+             "see format/container/draco_mesh.h");
   }
 }
 

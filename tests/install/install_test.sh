@@ -30,7 +30,7 @@ done
 [ -z "$(find "$prefix/include" -type f ! -name '*.h')" ] || fail "non-headers under include/"
 "$prefix/bin/trillium" --help > /dev/null || fail "the installed trillium does not run"
 libs="$(ldd "$prefix/bin/trillium")"  # (not piped into grep -q: pipefail would see SIGPIPE)
-grep -q "=> $prefix/.*lib/libtrillium_draco_codec.so" <<< "$libs" ||
+grep -q "=> $prefix/.*lib/libtrillium_format_draco.so" <<< "$libs" ||
   fail "the installed trillium does not find its Draco library in the prefix"
 
 # Every installed header, in one translation unit, against the prefix alone.

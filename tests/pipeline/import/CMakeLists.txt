@@ -4,7 +4,7 @@ trillium_test(pipeline_import_tests
     gltf_import_test.cpp
     mesh_readers_test.cpp
     scene_import_test.cpp
-  LINKS trillium::import trillium::container trillium_draco_codec
+  LINKS trillium::import trillium::container trillium_format_draco
   LABELS pipeline)
 
 # A program that binds TinyGLTF's names to Draco's bundled copy (libdraco.so linked first) gets

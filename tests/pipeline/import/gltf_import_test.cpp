@@ -6,9 +6,9 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "format/container/draco_mesh.h"
 #include "format/image/image.h"
 #include "format/image/tonemap.h"
-#include "pipeline/import/draco_codec.h"
 #include "tests/pipeline/import/gltf_test_util.h"
 #include "tests/pipeline/import/import_test_util.h"
 
@@ -167,13 +167,15 @@ json draco_primitive(GltfBuilder& b, const std::vector<glm::vec3>& pos,
   };
   std::vector<uint32_t> idx;
   for (const glm::uvec3& t : tris) idx.insert(idx.end(), {t[0], t[1], t[2]});
-  draco_codec::Encoded enc;
+  format::draco_mesh::Encoded enc;
   std::string error;
-  EXPECT_TRUE(draco_codec::encode(flat(pos, 3), flat(nor, 3), flat(uv, 2), idx, 16, &enc, &error))
+  EXPECT_TRUE(
+      format::draco_mesh::encode(flat(pos, 3), flat(nor, 3), flat(uv, 2), idx, 16, &enc, &error))
       << error;
   // The accessors describe the decoded data, so their counts come from decoding it.
-  draco_codec::Mesh decoded;
-  EXPECT_TRUE(draco_codec::decode(enc.bytes.data(), enc.bytes.size(), &decoded, &error)) << error;
+  format::draco_mesh::Mesh decoded;
+  EXPECT_TRUE(format::draco_mesh::decode(enc.bytes.data(), enc.bytes.size(), &decoded, &error))
+      << error;
   const int view = b.view(enc.bytes.data(), enc.bytes.size());
   json attrs = {{"POSITION", b.accessor(-1, testing::kFloat, decoded.points, "VEC3")}};
   json ids = {{"POSITION", enc.position_id}};

@@ -1,5 +1,7 @@
-// Draco mesh compression behind a narrow interface, built as its own shared library
-// (libtrillium_draco_codec.so) from Debian's static libdraco.a with every Draco symbol hidden.
+// Draco mesh compression of any glTF mesh (the importer's KHR_draco_mesh_compression
+// primitives) behind a narrow interface. Built, with the archive's codec (draco_codec.h), into
+// one shared library (libtrillium_format_draco.so) from Debian's static libdraco.a with every
+// Draco symbol hidden.
 //
 // Why a separate library: Debian's Draco bundles its own, differently built copies of TinyGLTF
 // and stb (exported by libdraco.so, and in libdraco.a's tiny_gltf_utils.cc.o, which a linker
@@ -14,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#define TRILLIUM_DRACO_API __attribute__((visibility("default")))
+#include "format/container/draco_api.h"
 
-namespace trillium::pipeline::draco_codec {
+namespace trillium::format::draco_mesh {
 
 // A decoded mesh: `points` vertices, triangles indexing them, and each attribute's values as
 // floats (dequantised, normalised integer types mapped to [0, 1] / [-1, 1] as Draco does).
@@ -38,7 +40,7 @@ struct Mesh {
 };
 
 // Decodes a Draco triangle mesh. Returns false with a message (Draco's status) on failure.
-TRILLIUM_DRACO_API bool decode(const void* data, size_t size, Mesh* out, std::string* error);
+TRILLIUM_FORMAT_DRACO_API bool decode(const void* data, size_t size, Mesh* out, std::string* error);
 
 // Encodes a triangle soup-free indexed mesh: positions (3 floats per vertex) and optional
 // normals (3) and texture coordinates (2), with the given quantisation bits (0: lossless
@@ -48,9 +50,10 @@ struct Encoded {
   std::string bytes;
   int position_id = -1, normal_id = -1, uv_id = -1;
 };
-TRILLIUM_DRACO_API bool encode(const std::vector<float>& positions,
-                               const std::vector<float>& normals, const std::vector<float>& uvs,
-                               const std::vector<uint32_t>& indices, int position_bits,
-                               Encoded* out, std::string* error);
+TRILLIUM_FORMAT_DRACO_API bool encode(const std::vector<float>& positions,
+                                      const std::vector<float>& normals,
+                                      const std::vector<float>& uvs,
+                                      const std::vector<uint32_t>& indices, int position_bits,
+                                      Encoded* out, std::string* error);
 
-}  // namespace trillium::pipeline::draco_codec
+}  // namespace trillium::format::draco_mesh

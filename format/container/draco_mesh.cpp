@@ -1,10 +1,10 @@
-#include "pipeline/import/draco_codec.h"
+#include "format/container/draco_mesh.h"
 
 #include <draco/compression/decode.h>
 #include <draco/compression/encode.h>
 #include <draco/mesh/triangle_soup_mesh_builder.h>
 
-namespace trillium::pipeline::draco_codec {
+namespace trillium::format::draco_mesh {
 
 bool decode(const void* data, size_t size, Mesh* out, std::string* error) {
   draco::DecoderBuffer buffer;
@@ -87,4 +87,4 @@ bool encode(const std::vector<float>& positions, const std::vector<float>& norma
   return true;
 }
 
-}  // namespace trillium::pipeline::draco_codec
+}  // namespace trillium::format::draco_mesh
