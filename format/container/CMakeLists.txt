@@ -20,8 +20,9 @@ add_custom_command(
 
 # Draco in a shared library of its own, built from Debian's static libdraco.a with every Draco
 # symbol hidden: Debian's libdraco.so exports its own copy of TinyGLTF, which would replace the
-# importer's in any program linking both (pipeline/import/draco_codec.h tells the story).
-add_library(trillium_format_draco SHARED draco_codec.cpp)
+# importer's in any program linking both (draco_mesh.h tells the story). One library for the
+# archive's geometry (draco_codec.h) and the glTF importer's meshes (draco_mesh.h).
+add_library(trillium_format_draco SHARED draco_codec.cpp draco_mesh.cpp)
 trillium_include_root(trillium_format_draco PUBLIC)
 target_link_libraries(trillium_format_draco PUBLIC trillium::basis glm::glm
   PRIVATE trillium::warnings draco::draco_static)
@@ -41,7 +42,6 @@ trillium_library(trillium_format_container
     archive_parser.cpp
     archive_reader.cpp
     archive_writer.cpp
-    atomic_file.cpp
     buffer_codec.cpp
     byte_source.cpp
     coefficient_set.cpp
@@ -52,6 +52,6 @@ trillium_library(trillium_format_container
     json_schema.cpp
     "${TRILLIUM_EMBEDDED_SCHEMAS}"
   PUBLIC trillium::basis glm::glm nlohmann_json::nlohmann_json
-  PRIVATE trillium_format_draco PkgConfig::TRILLIUM_XXHASH PkgConfig::TRILLIUM_ZSTD)
+  PRIVATE trillium::io trillium_format_draco PkgConfig::TRILLIUM_XXHASH PkgConfig::TRILLIUM_ZSTD)
 target_compile_definitions(trillium_format_container PRIVATE TRILLIUM_VERSION="${PROJECT_VERSION}")
 add_library(trillium::container ALIAS trillium_format_container)

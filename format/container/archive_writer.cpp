@@ -11,11 +11,11 @@
 
 #include "format/container/archive_io.h"
 #include "format/container/archive_parser.h"
-#include "format/container/atomic_file.h"
 #include "format/container/buffer_codec.h"
 #include "format/container/draco_codec.h"
 #include "format/container/glb.h"
 #include "format/container/limits.h"
+#include "format/io/atomic_file.h"
 
 #ifndef TRILLIUM_VERSION
 #define TRILLIUM_VERSION "0"
@@ -445,11 +445,7 @@ ArchiveStats emit(Document& doc, Sink& sink) {
   stats.file_bytes = total;
   stats.parts.push_back({"json", text.size(), text.size(), 0});
   if (bin_length) {
-    uint8_t header[8];
-    const uint32_t len = static_cast<uint32_t>(bin_length), type = kChunkBin;
-    std::memcpy(header, &len, 4);
-    std::memcpy(header + 4, &type, 4);
-    sink.write(header);
+    sink.write(chunk_header(bin_length, kChunkBin));
     static const uint8_t zeros[8] = {};
     uint64_t at = 0;
     for (const View& v : doc.bin.views()) {

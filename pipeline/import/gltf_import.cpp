@@ -11,7 +11,9 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
+#include <span>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -19,8 +21,11 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "format/container/byte_source.h"
+#include "format/container/diagnostics.h"
+#include "format/container/draco_mesh.h"
+#include "format/container/glb.h"
 #include "format/image/tonemap.h"
-#include "pipeline/import/draco_codec.h"
 #include "pipeline/import/mesh_readers.h"
 
 namespace trillium::pipeline::detail {
@@ -220,7 +225,7 @@ std::vector<uint32_t> read_indices(const Context& c, int index, const std::strin
 
 // A decoded Draco primitive and the glTF attribute name -> Draco unique id map.
 struct DracoData {
-  draco_codec::Mesh mesh;
+  format::draco_mesh::Mesh mesh;
   std::map<std::string, int> ids;
 };
 
@@ -234,7 +239,7 @@ DracoData decode_draco(const Context& c, const tinygltf::Value& ext, const std::
       view_bytes(c, ext.Get("bufferView").GetNumberAsInt(), ep + "/bufferView", &length, nullptr);
   DracoData d;
   std::string error;
-  if (!draco_codec::decode(bytes, length, &d.mesh, &error)) c.fail(ep, "Draco: " + error);
+  if (!format::draco_mesh::decode(bytes, length, &d.mesh, &error)) c.fail(ep, "Draco: " + error);
   const tinygltf::Value& attrs = ext.Get("attributes");
   for (const std::string& name : attrs.Keys()) {
     if (!attrs.Get(name).IsNumber()) c.fail(ep + "/attributes/" + name, "expected an attribute id");
@@ -245,7 +250,7 @@ DracoData decode_draco(const Context& c, const tinygltf::Value& ext, const std::
 
 std::vector<float> draco_floats(const Context& c, const DracoData& d, const std::string& name,
                                 int want, const std::string& where) {
-  const draco_codec::Mesh::Attribute* a = d.mesh.find(uint32_t(d.ids.at(name)));
+  const format::draco_mesh::Mesh::Attribute* a = d.mesh.find(uint32_t(d.ids.at(name)));
   if (!a)
     c.fail(where,
            "Draco attribute id " + std::to_string(d.ids.at(name)) + " for " + name + " not found");
@@ -515,9 +520,9 @@ struct Importer {
 };
 
 // TinyGLTF must be Debian's libtinygltf, the build this file was compiled against: Debian's
-// Draco bundles another (see draco_codec.h), and a program that links libdraco.so or the wrong
-// part of libdraco.a may bind tinygltf's names to it, with a different class layout. That
-// would fail in confusing ways (a null FS callback, or worse), so it is checked and named.
+// Draco bundles another (see format/container/draco_mesh.h), and a program that links libdraco.so
+// or the wrong part of libdraco.a may bind tinygltf's names to it, with a different class layout.
+// That would fail in confusing ways (a null FS callback, or worse), so it is checked and named.
 void check_tinygltf_binding(const std::filesystem::path& file) {
   Dl_info info{};
   const bool found =
@@ -527,7 +532,7 @@ void check_tinygltf_binding(const std::filesystem::path& file) {
     fail(file, "",
          "TinyGLTF is bound to " + where +
              " instead of Debian's libtinygltf (Draco's bundled copy?): a link-order problem, "
-             "see pipeline/import/draco_codec.h");
+             "see format/container/draco_mesh.h");
   }
 }
 
@@ -544,19 +549,20 @@ void load_model(const std::filesystem::path& file, tinygltf::Model& model,
   const std::string bytes = ss.str();
   if (!in) fail(file, "", "cannot read the file");
   const bool glb = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
-  auto u32 = [&](size_t at) {
-    uint32_t v = 0;
-    if (at + 4 <= bytes.size()) std::memcpy(&v, bytes.data() + at, 4);
-    return v;
-  };
-  std::string json_text = bytes, rest;
+  std::string json_text = bytes;
+  std::span<const uint8_t> bin;  // the BIN chunk's data (GLB only)
   if (glb) {
-    const size_t json_len = u32(12);
-    if (bytes.size() < 20 || u32(16) != 0x4E4F534Au || 20 + json_len > bytes.size()) {
+    const std::span<const uint8_t> all(reinterpret_cast<const uint8_t*>(bytes.data()),
+                                       bytes.size());
+    // TinyGLTF reads the file itself; only the layout matters here, not the findings.
+    format::Diagnostics findings(file.string(), format::Diagnostics::Mode::kCollect);
+    const std::optional<format::GlbLayout> layout =
+        format::parse_glb(*format::borrowed_source(all), findings);
+    if (!layout) {
       fail(file, "byte 12", "malformed GLB: the first chunk must be JSON and fit the file");
     }
-    json_text = bytes.substr(20, json_len);
-    rest = bytes.substr(20 + json_len);  // the BIN chunk (if any), header included
+    json_text = bytes.substr(layout->json_offset, layout->json_length);
+    if (layout->has_bin) bin = all.subspan(layout->bin_offset, layout->bin_length);
   }
   nlohmann::json doc = nlohmann::json::parse(json_text, nullptr, false);
   bool changed = false;
@@ -589,22 +595,9 @@ void load_model(const std::filesystem::path& file, tinygltf::Model& model,
     std::string text = doc.dump();
     const std::string base_dir = file.parent_path().string();
     if (glb) {
-      while (text.size() % 4) text.push_back(' ');
-      std::string out = "glTF";
-      auto put = [&](uint32_t v) {
-        char c[4];
-        std::memcpy(c, &v, 4);
-        out.append(c, 4);
-      };
-      put(2);
-      put(uint32_t(12 + 8 + text.size() + rest.size()));
-      put(uint32_t(text.size()));
-      put(0x4E4F534Au);
-      out += text;
-      out += rest;
-      ok = loader.LoadBinaryFromMemory(&model, &err, &warn,
-                                       reinterpret_cast<const unsigned char*>(out.data()),
-                                       unsigned(out.size()), base_dir);
+      const std::vector<uint8_t> out = format::make_glb(text, bin);
+      ok = loader.LoadBinaryFromMemory(&model, &err, &warn, out.data(), unsigned(out.size()),
+                                       base_dir);
     } else {
       ok = loader.LoadASCIIFromString(&model, &err, &warn, text.data(), unsigned(text.size()),
                                       base_dir);
