@@ -39,6 +39,11 @@ trillium_library(trillium_format_container
     archive.cpp
     archive_data.cpp
     archive_parser.cpp
+    archive_parser_budget.cpp
+    archive_parser_cross_check.cpp
+    archive_parser_extension.cpp
+    archive_parser_gltf.cpp
+    archive_parser_owners.cpp
     archive_reader.cpp
     archive_writer.cpp
     atomic_file.cpp

@@ -181,17 +181,73 @@ class ArchiveParser {
                       const std::function<void(size_t, size_t)>& progress = {}) const;
 
  private:
+  // The glTF core (archive_parser_gltf.cpp): asset, extension lists, buffers, bufferViews,
+  // accessors, materials, meshes and their Draco payloads, nodes and scenes.
   bool parse_core(Diagnostics& diag);
-  bool parse_extension(Diagnostics& diag);
+  void parse_asset(Diagnostics& diag);
+  void parse_extension_lists(Diagnostics& diag);
+  void parse_buffers(Diagnostics& diag);
   void parse_buffer_views(Diagnostics& diag);
   void parse_accessors(Diagnostics& diag);
-  void parse_meshes(Diagnostics& diag);
   void parse_materials(Diagnostics& diag);
+  void parse_meshes(Diagnostics& diag);
+  PrimitiveInfo parse_primitive(const nlohmann::json& prim, std::string pointer, std::string name,
+                                Diagnostics& diag) const;
+  bool parse_primitive_attributes(const nlohmann::json& prim, PrimitiveInfo& info,
+                                  Diagnostics& diag) const;
+  bool check_primitive_mode(const nlohmann::json& prim, const PrimitiveInfo& info,
+                            Diagnostics& diag) const;
+  bool parse_draco_extension(const nlohmann::json* draco, PrimitiveInfo& info,
+                             Diagnostics& diag) const;
+  // The attributes the archive needs, their formats and counts; then POSITION's bounds and the
+  // indices.
+  bool check_primitive_attributes(const PrimitiveInfo& info, bool has_draco,
+                                  Diagnostics& diag) const;
+  bool check_position_bounds(const PrimitiveInfo& info, Diagnostics& diag) const;
+  bool check_indices_accessor(const PrimitiveInfo& info, Diagnostics& diag) const;
   void parse_nodes(Diagnostics& diag);
+
+  // The extension (archive_parser_extension.cpp): the root object's version, schema, basis and
+  // coefficient sets, and the extension objects on bufferViews, materials and primitives.
+  bool parse_extension(Diagnostics& diag);
+  bool parse_extension_version(const nlohmann::json& ext, Diagnostics& diag);
+  bool parse_basis(const nlohmann::json& ext, Diagnostics& diag);
   bool parse_sets(const nlohmann::json& ext, Diagnostics& diag);
+  void parse_buffer_view_extension(const nlohmann::json& ext, const std::string& eptr,
+                                   BufferViewInfo& info, Diagnostics& diag) const;
+  void parse_material_extension(const nlohmann::json& ext, const std::string& eptr, Material& out,
+                                Diagnostics& diag) const;
+  bool parse_primitive_extension(const nlohmann::json& prim, PrimitiveInfo& info,
+                                 Diagnostics& diag) const;
+
+  // The extension's arrays that own coefficient sets (archive_parser_owners.cpp), each claiming
+  // its set as it is read.
+  void parse_visibility(const nlohmann::json& ext, Diagnostics& diag);
+  void parse_lobes(const nlohmann::json& ext, Diagnostics& diag);
+  void parse_weight_textures(const nlohmann::json& ext, Diagnostics& diag);
+  void parse_lighting(const nlohmann::json& ext, Diagnostics& diag);
+  void parse_rotation_table(const nlohmann::json& table, const std::string& lptr,
+                            Diagnostics& diag);
+  void parse_prefiltered(const nlohmann::json& prefiltered, const std::string& lptr,
+                         Diagnostics& diag);
+  // Records `owner` as the one user of coefficient set `set`; false (reported) for a set that
+  // does not exist or already has an owner.
+  bool claim_set(int64_t set, const std::string& pointer, SetOwner owner, size_t index,
+                 Diagnostics& diag);
+
+  // Cross-references and sizes (archive_parser_cross_check.cpp), once everything is parsed.
   void cross_check(Diagnostics& diag);
+  void check_set_sizes(SetInfo& s, Diagnostics& diag) const;
+  bool check_band_sizes(const SetInfo& s, const BandInfo& b, Diagnostics& diag) const;
+  void fill_set_layout(SetInfo& s) const;
+  void check_draco_checksums(Diagnostics& diag) const;
+  void check_kind_contents(const nlohmann::json& ext, Diagnostics& diag) const;
+  void check_unused_sets(Diagnostics& diag) const;
+  void check_material_references(size_t m, Diagnostics& diag) const;
+  void check_primitive_references(PrimitiveInfo& prim, Diagnostics& diag) const;
   // The archive-wide resource budget (options_.budget): decoded bytes over every reference,
-  // decompressions and atlas texels, checked before anything is decoded.
+  // decompressions and atlas texels, checked before anything is decoded
+  // (archive_parser_budget.cpp).
   void check_budget(Diagnostics& diag);
   // Checks a reference to a bufferView holding `expected` decoded bytes (0: the reference must
   // be absent). True when the view can be loaded.
@@ -209,6 +265,7 @@ class ArchiveParser {
   bool over_budget_ = false;  // check_budget() found the archive beyond the resource budget
   uint64_t buffer_length_ = 0;
   SchemaCheckOptions schema_options_;
+  std::vector<int> set_references_;  // owners of each coefficient set (claim_set())
 };
 
 // Which buffer views the extension and Draco read (for TRL_CHECKSUM_MISSING and alignment).
