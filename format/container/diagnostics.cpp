@@ -214,8 +214,6 @@ void Diagnostics::report(std::string_view code, Severity severity, std::string p
   if (severity == Severity::kError) {
     ++errors_;
     if (mode_ == Mode::kThrow) throw ArchiveError(file_, std::move(f));
-  } else if (severity == Severity::kWarning) {
-    ++warnings_;
   }
   if (findings_.size() < max_findings_) {
     findings_.push_back(std::move(f));

@@ -72,7 +72,6 @@ class Diagnostics {
   const std::string& file() const { return file_; }
   Mode mode() const { return mode_; }
   size_t error_count() const { return errors_; }
-  size_t warning_count() const { return warnings_; }
   size_t dropped_count() const { return dropped_; }
   const std::vector<Finding>& findings() const { return findings_; }
 
@@ -80,7 +79,7 @@ class Diagnostics {
   std::string file_;
   Mode mode_;
   size_t max_findings_;
-  size_t errors_ = 0, warnings_ = 0, dropped_ = 0;
+  size_t errors_ = 0, dropped_ = 0;
   std::vector<Finding> findings_;
 };
 

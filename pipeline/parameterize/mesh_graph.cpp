@@ -9,13 +9,6 @@
 
 namespace trillium::pipeline::parameterize {
 
-bool MeshGraph::share_vertex(uint32_t f, uint32_t g) const {
-  for (uint32_t a : corners[f])
-    for (uint32_t b : corners[g])
-      if (a == b) return true;
-  return false;
-}
-
 MeshGraph build_mesh_graph(const TriangleMesh& mesh) {
   const size_t nv = mesh.vertex_count();
   const size_t nf = mesh.triangles.size();

@@ -33,7 +33,6 @@ struct MeshGraph {
     return {vertex_face_list.data() + vertex_face_offsets[v],
             vertex_face_list.data() + vertex_face_offsets[v + 1]};
   }
-  bool share_vertex(uint32_t f, uint32_t g) const;
 };
 
 // Throws std::invalid_argument "<mesh>: face <i>: ..." for an index out of range, a zero-area or
