@@ -14,6 +14,6 @@ trillium_library(trillium_pipeline_sweep
     runner.cpp
   PUBLIC trillium::pipeline_reference trillium::metrics trillium::image trillium::scene
          nlohmann_json::nlohmann_json glm::glm
-  PRIVATE TBB::tbb fmt::fmt PkgConfig::STB)
+  PRIVATE trillium::statistics TBB::tbb fmt::fmt PkgConfig::STB)
 add_library(trillium::sweep ALIAS trillium_pipeline_sweep)
 target_link_libraries(trillium_pipeline_all INTERFACE trillium_pipeline_sweep)

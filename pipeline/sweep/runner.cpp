@@ -12,6 +12,7 @@
 #include "format/image/atomic_file.h"
 #include "format/image/image.h"
 #include "format/scene/scene.h"
+#include "format/statistics/median.h"
 #include "pipeline/import/scene_import.h"
 #include "pipeline/metrics/metrics.h"
 #include "pipeline/reference/lighting.h"
@@ -40,12 +41,6 @@ std::string fnv_hex(const std::string& s) {
   uint64_t h = 1469598103934665603ull;
   for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
   return fmt::format("{:016x}", h);
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
 std::string tail_of(const fs::path& log, size_t lines) {
@@ -471,8 +466,8 @@ void Sweep::baselines(const Grid& g, std::vector<Row>& rows, double default_fram
         r.set("object_bytes", double(covered) * n * n * 4);
         r.set("light_bytes", double(n) * n * 3 * 4);
         r.set("total_bytes", double(covered) * n * n * 4 + double(n) * n * 3 * 4);
-        r.set("cpu_frame_ms", median(ms));
-        r.set("frame_ms", median(ms));
+        r.set("cpu_frame_ms", statistics::median(ms).value_or(NAN));
+        r.set("frame_ms", statistics::median(ms).value_or(NAN));
         r.set("frame_clock", std::string("cpu"));
         put_metrics(r, compare(file));
         row_images_.push_back(file);
@@ -484,7 +479,8 @@ void Sweep::baselines(const Grid& g, std::vector<Row>& rows, double default_fram
         if (t.diffuse_only) note += "; non-Lambert materials: diffuse part only";
         r.set("note", note);
         say(fmt::format("baseline {}: relMSE {:.4g}, PSNR {:.2f} dB, {:.3f} ms (CPU)", name,
-                        r.number("relmse"), r.number("psnr_linear_db"), median(ms)));
+                        r.number("relmse"), r.number("psnr_linear_db"),
+                        statistics::median(ms).value_or(NAN)));
         rows.push_back(r);
       }
     };

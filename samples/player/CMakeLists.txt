@@ -10,5 +10,5 @@ trillium_executable(trillium_player OUTPUT_NAME trillium-player
     player_options.cpp
     window.cpp
   LINKS trillium::runtime_embed trillium::gl_context trillium::runtime_cpu trillium::scene
-        trillium::container trillium::image CLI11::CLI11 PkgConfig::IMGUI glfw nlohmann_json::nlohmann_json fmt::fmt)
+        trillium::container trillium::image trillium::statistics CLI11::CLI11 PkgConfig::IMGUI glfw nlohmann_json::nlohmann_json fmt::fmt)
 target_include_directories(trillium_player PRIVATE "${TRILLIUM_SOURCE_ROOT}")

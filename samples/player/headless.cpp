@@ -15,6 +15,7 @@
 
 #include "format/image/image.h"
 #include "format/image/tonemap.h"
+#include "format/statistics/median.h"
 #include "runtime/embed/trillium_view.h"
 #include "runtime/gl/context.h"
 #include "runtime/gl/readback.h"
@@ -29,12 +30,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
 // The player's own target: linear RGBA32F colour with a depth buffer, cleared each frame, that
@@ -117,7 +112,7 @@ int run_headless(const PlayerArgs& a) {
   std::vector<double> gpu_total;
   for (size_t i = times.size() > 1 ? 1 : 0; i < times.size(); ++i)
     gpu_total.push_back(times[i].total_ms());
-  const double gpu_median = median(gpu_total);
+  const double gpu_median = statistics::median(gpu_total).value_or(0.0);
   std::string preview;  // the PNG beside an EXR --out
   if (!a.out.empty()) {
     // The image of the last frame (fully refined once streaming is done).
@@ -155,7 +150,7 @@ int run_headless(const PlayerArgs& a) {
         {"gpu_ms_min",
          gpu_total.empty() ? 0.0 : *std::min_element(gpu_total.begin(), gpu_total.end())},
         {"fps", gpu_median > 0 ? 1000.0 / gpu_median : 0.0},
-        {"cpu_submit_ms_median", median(cpu_ms)},
+        {"cpu_submit_ms_median", statistics::median(cpu_ms).value_or(0.0)},
         {"load_ms", load_ms},
         {"first_frame_ms", first_frame_ms},
         {"frames_wall_ms", frames_wall_ms},

@@ -15,6 +15,7 @@
 
 #include "format/image/image.h"
 #include "format/image/tonemap.h"
+#include "format/statistics/median.h"
 #include "runtime/cpu/evaluator.h"
 #include "samples/player/frame_output.h"
 #include "samples/player/player.h"
@@ -25,12 +26,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
-
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
 }  // namespace
@@ -56,7 +51,7 @@ int run_headless_cpu(const PlayerArgs& a) {
   // As on the GPU, the first frame is left out of the median when there are others (it pays
   // for first-touch allocation and cold caches).
   std::vector<double> steady(frame_ms.begin() + (frame_ms.size() > 1 ? 1 : 0), frame_ms.end());
-  const double med = median_of(steady);
+  const double med = statistics::median(steady).value_or(0.0);
   std::string preview;  // the PNG beside an EXR --out
   if (!a.out.empty()) {
     const std::filesystem::path out(a.out);
