@@ -68,7 +68,7 @@ if(TRILLIUM_BUILD_RUNTIME)
   # links no GLFW and no EGL (Trillium::runtime_gl_context has runtime/gl/context.h's).
   target_link_libraries(trillium_runtime INTERFACE trillium_format trillium_runtime_embed
     trillium_runtime_render trillium_runtime_cpu trillium_runtime_scene trillium_runtime_gpu
-    trillium_runtime_gl trillium_runtime_lighting trillium_runtime_triple)
+    trillium_runtime_gl trillium_runtime_lighting)
   set_target_properties(trillium_runtime PROPERTIES EXPORT_NAME runtime)
   list(APPEND trillium_layers trillium_runtime)
 endif()

@@ -27,6 +27,7 @@ add_library(trillium_test_archives STATIC format/container/synthetic_archive.cpp
 target_include_directories(trillium_test_archives PUBLIC "${TRILLIUM_SOURCE_ROOT}")
 target_link_libraries(trillium_test_archives PUBLIC trillium::container trillium::basis
                       PRIVATE trillium::warnings)
+add_subdirectory(support)
 
 if(TRILLIUM_BUILD_TESTS)
   add_subdirectory(format)

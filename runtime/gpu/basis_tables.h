@@ -11,7 +11,7 @@
 //            shaders/gpu_layout.h has the regions; shaders/render/render_light.glsl reads them):
 //            float; 48 B per wavelet + 2240 B; the lookup strategy only
 //
-// Every float is the one the CPU float forms of runtime/triple use (HaarBasis::nodes_f() and the
+// Every float is the one the CPU float forms of tests/support use (HaarBasis::nodes_f() and the
 // same float expressions), so GLSL and CPU read identical inputs. T is stored once per sorted
 // index (l <= m <= n); it is symmetric because each entry is sum_i W_il W_im W_in / sqrt(a_i),
 // a product of commuting factors, and tests/runtime/gpu checks the 27 computed entries agree

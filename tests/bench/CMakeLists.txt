@@ -9,7 +9,7 @@ function(trillium_benchmark name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
 endfunction()
 
-trillium_benchmark(bench_basis SOURCES basis_bench.cpp LINKS trillium::basis trillium::triple)
+trillium_benchmark(bench_basis SOURCES basis_bench.cpp LINKS trillium::basis trillium::test_triple)
 
 # Benchmarks of other parts live in sub-folders (gl/, pipeline/...).
 trillium_add_subdirectories()

@@ -16,7 +16,7 @@
 #include "format/basis/haar_basis.h"
 #include "format/basis/projection.h"
 #include "format/basis/sparse_wavelets.h"
-#include "runtime/triple/triple_product.h"
+#include "tests/support/triple_product.h"
 
 namespace {
 

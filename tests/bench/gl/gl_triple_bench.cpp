@@ -44,7 +44,7 @@
 #include "runtime/gpu/environment_texture.h"
 #include "runtime/gpu/sparse_set.h"
 #include "runtime/lighting/octahedral_sampler.h"
-#include "runtime/triple/triple_product.h"
+#include "tests/support/triple_product.h"
 
 namespace trillium::gl::bench {
 std::span<const ShaderFile> bench_shader_files();

@@ -28,8 +28,8 @@
 #include "runtime/cpu/evaluator.h"
 #include "runtime/cpu/shading_kernel.h"
 #include "runtime/scene/render_frame.h"
-#include "runtime/triple/triple_product.h"
 #include "tests/runtime/scene/analytic_scene.h"
+#include "tests/support/triple_product.h"
 
 namespace trillium::cpu {
 namespace {

@@ -26,9 +26,9 @@
 #include "runtime/gl/program.h"
 #include "runtime/gpu/basis_tables.h"
 #include "runtime/gpu/sparse_set.h"
-#include "runtime/triple/triple_product.h"
 #include "tests/runtime/gl/gl_test_context.h"
 #include "tests/runtime/gpu/gpu_test_support.h"
+#include "tests/support/triple_product.h"
 
 namespace trillium::gpu {
 namespace {

@@ -1,4 +1,4 @@
 trillium_test(runtime_triple_tests
   SOURCES triple_product_test.cpp
-  LINKS trillium::triple
+  LINKS trillium::test_triple
   LABELS runtime)

@@ -3,7 +3,7 @@
 // Tolerance: |B - B_brute| <= 1e-10 * S, S = sum_t a_t |f_t g_t h_t| (the integral of |fgh|, the
 // scale below which double rounding cannot resolve a signed sum). For non-negative functions S is
 // the integral itself, so this is a plain relative error.
-#include "runtime/triple/triple_product.h"
+#include "tests/support/triple_product.h"
 
 #include <cmath>
 #include <random>

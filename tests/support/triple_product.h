@@ -23,12 +23,20 @@
 // Colour: the lighting (first argument) may be any type with + and * by a scalar (double, float,
 // glm::dvec3, glm::vec3: RGB); V and rho are scalar (a material is a sum of scalar lobes with RGB
 // weights, so rho RGB is never needed). The brute-force and dense forms are scalar or RGB alike.
+//
+// Only the tests and benchmarks use these forms: they are the CPU reference that the evaluator
+// (runtime/cpu) and the GLSL triple products (shaders/triple_product.glsl) are checked and timed
+// against.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <span>
+#include <tuple>
+#include <type_traits>
+#include <utility>
 
 #include "format/basis/haar_basis.h"
 #include "format/basis/sparse_wavelets.h"
@@ -104,6 +112,84 @@ T push_down(const basis::HaarNodeT<Real>& n, int i, const T& mean, const std::ar
   return mean + c[0] * n.psi[i][0] + c[1] * n.psi[i][1] + c[2] * n.psi[i][2];
 }
 
+// 1/sqrt(a_r) for each root of `tree`, as every form weighs the root terms and root means.
+template <class Real>
+std::array<Real, basis::kRootCount> inv_sqrt_root_areas(const basis::GeodesicTree& tree) {
+  std::array<Real, basis::kRootCount> out{};
+  for (int r = 0; r < basis::kRootCount; ++r)
+    out[r] = static_cast<Real>(1.0 / std::sqrt(tree.area(tree.shape().root_id(r))));
+  return out;
+}
+
+// A node of the merged walk: per function its coefficients (zero where it has no detail) and
+// its mean on the node.
+template <class... Ts>
+struct WalkNode {
+  uint32_t id = 0;
+  int depth = 0;
+  int root = 0;     // the root the node lies under
+  int present = 0;  // how many of the functions have detail at the node
+  std::tuple<Listed<Ts>...> fn;
+};
+
+// Calls op(std::integral_constant<size_t, I>{}) for I = 0 .. N - 1, in order.
+template <size_t N, class Op>
+void for_each_index(Op&& op) {
+  [&]<size_t... I>(std::index_sequence<I...>) {
+    (op(std::integral_constant<size_t, I>{}), ...);
+  }
+  (std::make_index_sequence<N>{});
+}
+
+// The walk every sparse form shares: the union of the functions' node lists (each sorted, as
+// SparseWaveletsT keeps them) in depth-first order, with a stack of the visited ancestors
+// (depth <= L) to push each function's mean down. visit(const WalkNode<Ts...>&) per node.
+template <class Real, class Visit, class... Ts>
+void walk_union(const basis::HaarBasis& basis, const Tables<Real>& tb,
+                const std::array<Real, basis::kRootCount>& inv_sqrt_root, Visit&& visit,
+                const basis::SparseWaveletsT<Ts>&... fns) {
+  constexpr size_t kCount = sizeof...(Ts);
+  const auto lists = std::forward_as_tuple(fns...);
+  std::array<size_t, kCount> next{};  // each list's next entry
+  WalkNode<Ts...> stack[basis::kMaxLevel + 1];
+  int top = 0;
+  const uint32_t kEnd = 0xffffffffu;
+  for (;;) {
+    std::array<uint32_t, kCount> ids{};
+    for_each_index<kCount>([&](auto i) {
+      const auto& list = std::get<i>(lists);
+      ids[i] = next[i] < list.nodes.size() ? list.nodes[next[i]] : kEnd;
+    });
+    const uint32_t id = *std::min_element(ids.begin(), ids.end());
+    if (id == kEnd) break;
+    WalkNode<Ts...> e;
+    e.id = id;
+    e.depth = basis.wavelet_depth(id);
+    e.root = static_cast<int>(id / tb.shape.subtree_size(0));
+    for_each_index<kCount>([&](auto i) {
+      if (ids[i] != id) return;
+      std::get<i>(e.fn).coeff = std::get<i>(lists).details[next[i]++];
+      ++e.present;
+    });
+    while (top > 0 && !tb.shape.contains(stack[top - 1].id, stack[top - 1].depth, id)) --top;
+    if (top == 0) {
+      for_each_index<kCount>([&](auto i) {
+        std::get<i>(e.fn).mean = std::get<i>(lists).roots[e.root] * inv_sqrt_root[e.root];
+      });
+    } else {
+      const WalkNode<Ts...>& a = stack[top - 1];
+      const int c = static_cast<int>((id - a.id - 1) / tb.shape.subtree_size(a.depth + 1));
+      const auto& an = tb.nodes[a.id];
+      for_each_index<kCount>([&](auto i) {
+        const auto& parent = std::get<i>(a.fn);
+        std::get<i>(e.fn).mean = push_down(an, c, parent.mean, parent.coeff);
+      });
+    }
+    visit(static_cast<const WalkNode<Ts...>&>(e));
+    stack[top++] = e;
+  }
+}
+
 }  // namespace detail
 
 // Three sparse functions at the basis' level (their node lists sorted, as SparseWaveletsT keeps
@@ -112,56 +198,19 @@ template <class T, class Real>
 T triple_sparse(const basis::HaarBasis& basis, const basis::SparseWaveletsT<T>& f,
                 const basis::SparseWaveletsT<Real>& g, const basis::SparseWaveletsT<Real>& h) {
   const auto tb = detail::tables<Real>(basis);
-  const basis::GeodesicTree& tree = basis.tree();
+  const auto inv_sqrt_root = detail::inv_sqrt_root_areas<Real>(basis.tree());
   T sum{};
-  std::array<Real, basis::kRootCount> inv_sqrt_root{};
-  for (int r = 0; r < basis::kRootCount; ++r) {
-    inv_sqrt_root[r] = static_cast<Real>(1.0 / std::sqrt(tree.area(tree.shape().root_id(r))));
+  for (int r = 0; r < basis::kRootCount; ++r)
     sum = sum + f.roots[r] * (g.roots[r] * h.roots[r] * inv_sqrt_root[r]);
-  }
-  struct Entry {
-    uint32_t id;
-    int depth;
-    detail::Listed<T> f;
-    detail::Listed<Real> g, h;
-  };
-  Entry stack[basis::kMaxLevel + 1];
-  int top = 0;
-  size_t i = 0, j = 0, k = 0;
-  const uint32_t kEnd = 0xffffffffu;
-  for (;;) {
-    const uint32_t fi = i < f.nodes.size() ? f.nodes[i] : kEnd;
-    const uint32_t gi = j < g.nodes.size() ? g.nodes[j] : kEnd;
-    const uint32_t hi = k < h.nodes.size() ? h.nodes[k] : kEnd;
-    const uint32_t id = std::min(fi, std::min(gi, hi));
-    if (id == kEnd) break;
-    Entry e;
-    e.id = id;
-    e.depth = basis.wavelet_depth(id);
-    int present = 0;
-    if (fi == id) e.f.coeff = f.details[i++], ++present;
-    if (gi == id) e.g.coeff = g.details[j++], ++present;
-    if (hi == id) e.h.coeff = h.details[k++], ++present;
-    while (top > 0 && !tb.shape.contains(stack[top - 1].id, stack[top - 1].depth, id)) --top;
-    if (top == 0) {
-      const int r = static_cast<int>(id / tb.shape.subtree_size(0));
-      e.f.mean = f.roots[r] * inv_sqrt_root[r];
-      e.g.mean = g.roots[r] * inv_sqrt_root[r];
-      e.h.mean = h.roots[r] * inv_sqrt_root[r];
-    } else {
-      const Entry& a = stack[top - 1];
-      const int c = static_cast<int>((id - a.id - 1) / tb.shape.subtree_size(a.depth + 1));
-      const auto& an = tb.nodes[a.id];
-      e.f.mean = detail::push_down(an, c, a.f.mean, a.f.coeff);
-      e.g.mean = detail::push_down(an, c, a.g.mean, a.g.coeff);
-      e.h.mean = detail::push_down(an, c, a.h.mean, a.h.coeff);
-    }
-    if (present >= 2) {
-      sum = sum + detail::node_term(tb.nodes[id], e.f.coeff, e.f.mean, e.g.coeff, e.g.mean,
-                                    e.h.coeff, e.h.mean);
-    }
-    stack[top++] = e;
-  }
+  detail::walk_union(
+      basis, tb, inv_sqrt_root,
+      [&](const detail::WalkNode<T, Real, Real>& e) {
+        if (e.present < 2) return;
+        const auto& [fe, ge, he] = e.fn;
+        sum = sum + detail::node_term(tb.nodes[e.id], fe.coeff, fe.mean, ge.coeff, ge.mean,
+                                      he.coeff, he.mean);
+      },
+      f, g, h);
   return sum;
 }
 
@@ -171,62 +220,30 @@ T triple_sparse_dense_light(const basis::HaarBasis& basis, std::span<const T> li
                             const basis::SparseWaveletsT<Real>& g,
                             const basis::SparseWaveletsT<Real>& h) {
   const auto tb = detail::tables<Real>(basis);
-  const basis::GeodesicTree& tree = basis.tree();
+  const auto inv_sqrt_root = detail::inv_sqrt_root_areas<Real>(basis.tree());
   T sum{};
-  std::array<Real, basis::kRootCount> inv_sqrt_root{};
-  for (int r = 0; r < basis::kRootCount; ++r) {
-    inv_sqrt_root[r] = static_cast<Real>(1.0 / std::sqrt(tree.area(tree.shape().root_id(r))));
+  for (int r = 0; r < basis::kRootCount; ++r)
     sum = sum + light[r] * (g.roots[r] * h.roots[r] * inv_sqrt_root[r]);
-  }
   auto coeffs = [&](uint32_t w) {
     const size_t o = basis::kRootCount + 3 * size_t{w};
     return std::array<T, 3>{light[o], light[o + 1], light[o + 2]};
   };
-  struct Entry {
-    uint32_t id;
-    int depth;
-    detail::Listed<Real> g, h;
-  };
-  Entry stack[basis::kMaxLevel + 1];
-  int top = 0;
-  size_t j = 0, k = 0;
-  const uint32_t kEnd = 0xffffffffu;
-  for (;;) {
-    const uint32_t gi = j < g.nodes.size() ? g.nodes[j] : kEnd;
-    const uint32_t hi = k < h.nodes.size() ? h.nodes[k] : kEnd;
-    const uint32_t id = std::min(gi, hi);
-    if (id == kEnd) break;
-    Entry e;
-    e.id = id;
-    e.depth = basis.wavelet_depth(id);
-    if (gi == id) e.g.coeff = g.details[j++];
-    if (hi == id) e.h.coeff = h.details[k++];
-    while (top > 0 && !tb.shape.contains(stack[top - 1].id, stack[top - 1].depth, id)) --top;
-    const int r = static_cast<int>(id / tb.shape.subtree_size(0));
-    if (top == 0) {
-      e.g.mean = g.roots[r] * inv_sqrt_root[r];
-      e.h.mean = h.roots[r] * inv_sqrt_root[r];
-    } else {
-      const Entry& a = stack[top - 1];
-      const int c = static_cast<int>((id - a.id - 1) / tb.shape.subtree_size(a.depth + 1));
-      const auto& an = tb.nodes[a.id];
-      e.g.mean = detail::push_down(an, c, a.g.mean, a.g.coeff);
-      e.h.mean = detail::push_down(an, c, a.h.mean, a.h.coeff);
-    }
-    // The light has detail everywhere: its mean comes down the whole path from the root.
-    T lm = light[r] * inv_sqrt_root[r];
-    {
-      uint32_t node = tb.shape.root_id(r);
-      for (int d = 0; d < e.depth; ++d) {
-        const int c = static_cast<int>((id - node - 1) / tb.shape.subtree_size(d + 1));
-        lm = detail::push_down(tb.nodes[node], c, lm, coeffs(node));
-        node = tb.shape.child_id(node, d, c);
-      }
-    }
-    sum = sum +
-          detail::node_term(tb.nodes[id], coeffs(id), lm, e.g.coeff, e.g.mean, e.h.coeff, e.h.mean);
-    stack[top++] = e;
-  }
+  detail::walk_union(
+      basis, tb, inv_sqrt_root,
+      [&](const detail::WalkNode<Real, Real>& e) {
+        const auto& [ge, he] = e.fn;
+        // The light has detail everywhere: its mean comes down the whole path from the root.
+        T lm = light[e.root] * inv_sqrt_root[e.root];
+        uint32_t node = tb.shape.root_id(e.root);
+        for (int d = 0; d < e.depth; ++d) {
+          const int c = static_cast<int>((e.id - node - 1) / tb.shape.subtree_size(d + 1));
+          lm = detail::push_down(tb.nodes[node], c, lm, coeffs(node));
+          node = tb.shape.child_id(node, d, c);
+        }
+        sum = sum + detail::node_term(tb.nodes[e.id], coeffs(e.id), lm, ge.coeff, ge.mean, he.coeff,
+                                      he.mean);
+      },
+      g, h);
   return sum;
 }
 
@@ -240,63 +257,35 @@ T triple_sparse_lookup(const basis::HaarBasis& basis, LightMean&& light_mean,
                        const basis::SparseWaveletsT<Real>& h) {
   const auto tb = detail::tables<Real>(basis);
   const basis::GeodesicTree& tree = basis.tree();
+  const auto inv_sqrt_root = detail::inv_sqrt_root_areas<Real>(tree);
   T sum{};
-  std::array<Real, basis::kRootCount> inv_sqrt_root{};
   for (int r = 0; r < basis::kRootCount; ++r) {
     const uint32_t root = tree.shape().root_id(r);
-    inv_sqrt_root[r] = static_cast<Real>(1.0 / std::sqrt(tree.area(root)));
     const Real a = static_cast<Real>(tree.area(root));
     sum = sum + T(light_mean(root)) *
                     (a * (g.roots[r] * inv_sqrt_root[r]) * (h.roots[r] * inv_sqrt_root[r]));
   }
-  struct Entry {
-    uint32_t id;
-    int depth;
-    detail::Listed<Real> g, h;
-  };
-  Entry stack[basis::kMaxLevel + 1];
-  int top = 0;
-  size_t j = 0, k = 0;
-  const uint32_t kEnd = 0xffffffffu;
-  for (;;) {
-    const uint32_t gi = j < g.nodes.size() ? g.nodes[j] : kEnd;
-    const uint32_t hi = k < h.nodes.size() ? h.nodes[k] : kEnd;
-    const uint32_t id = std::min(gi, hi);
-    if (id == kEnd) break;
-    Entry e;
-    e.id = id;
-    e.depth = basis.wavelet_depth(id);
-    if (gi == id) e.g.coeff = g.details[j++];
-    if (hi == id) e.h.coeff = h.details[k++];
-    while (top > 0 && !tb.shape.contains(stack[top - 1].id, stack[top - 1].depth, id)) --top;
-    if (top == 0) {
-      const int r = static_cast<int>(id / tb.shape.subtree_size(0));
-      e.g.mean = g.roots[r] * inv_sqrt_root[r];
-      e.h.mean = h.roots[r] * inv_sqrt_root[r];
-    } else {
-      const Entry& a = stack[top - 1];
-      const int c = static_cast<int>((id - a.id - 1) / tb.shape.subtree_size(a.depth + 1));
-      const auto& an = tb.nodes[a.id];
-      e.g.mean = detail::push_down(an, c, a.g.mean, a.g.coeff);
-      e.h.mean = detail::push_down(an, c, a.h.mean, a.h.coeff);
-    }
-    const auto& n = tb.nodes[id];
-    const uint32_t tree_node = basis.tree_node_of_wavelet(id);
-    T cm[4];
-    T lm{};
-    for (int c = 0; c < 4; ++c) {
-      cm[c] = T(light_mean(tree.child(tree_node, c)));
-      lm = lm + cm[c] * (n.child_area[c] / n.area);
-    }
-    // L_l = sum_i W[i][l] c_i with c_i = sqrt(a_i) m_i, i.e. sum_i psi[i][l] a_i m_i.
-    std::array<T, 3> F{};
-    for (int l = 0; l < 3; ++l) {
-      F[l] = cm[0] * (n.psi[0][l] * n.child_area[0]) + cm[1] * (n.psi[1][l] * n.child_area[1]) +
-             cm[2] * (n.psi[2][l] * n.child_area[2]) + cm[3] * (n.psi[3][l] * n.child_area[3]);
-    }
-    sum = sum + detail::node_term(n, F, lm, e.g.coeff, e.g.mean, e.h.coeff, e.h.mean);
-    stack[top++] = e;
-  }
+  detail::walk_union(
+      basis, tb, inv_sqrt_root,
+      [&](const detail::WalkNode<Real, Real>& e) {
+        const auto& [ge, he] = e.fn;
+        const auto& n = tb.nodes[e.id];
+        const uint32_t tree_node = basis.tree_node_of_wavelet(e.id);
+        T cm[4];
+        T lm{};
+        for (int c = 0; c < 4; ++c) {
+          cm[c] = T(light_mean(tree.child(tree_node, c)));
+          lm = lm + cm[c] * (n.child_area[c] / n.area);
+        }
+        // L_l = sum_i W[i][l] c_i with c_i = sqrt(a_i) m_i, i.e. sum_i psi[i][l] a_i m_i.
+        std::array<T, 3> F{};
+        for (int l = 0; l < 3; ++l) {
+          F[l] = cm[0] * (n.psi[0][l] * n.child_area[0]) + cm[1] * (n.psi[1][l] * n.child_area[1]) +
+                 cm[2] * (n.psi[2][l] * n.child_area[2]) + cm[3] * (n.psi[3][l] * n.child_area[3]);
+        }
+        sum = sum + detail::node_term(n, F, lm, ge.coeff, ge.mean, he.coeff, he.mean);
+      },
+      g, h);
   return sum;
 }
 
