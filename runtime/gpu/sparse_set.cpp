@@ -35,6 +35,27 @@ uint32_t to_u32(size_t v, const char* what) {
   return static_cast<uint32_t>(v);
 }
 
+// One item's entries in band `b` of a laid-out set: its first node slot, how many, and the code
+// index of the first (a dense band holds every node of the band for every item).
+struct ItemEntries {
+  uint32_t first = 0, count = 0, code0 = 0;
+};
+
+ItemEntries item_entries(const SparseSetLayout& s, uint32_t b, uint32_t item) {
+  const TrilliumSparseSetHeader& h = s.header;
+  ItemEntries r;
+  if (h.offsets_base[b] == TRILLIUM_DENSE_BAND) {
+    r.first = 0;
+    r.count = h.dense_nodes[b];
+    r.code0 = h.codes_base[b] + 3 * item * r.count;
+  } else {
+    r.first = s.words[h.offsets_base[b] + item];
+    r.count = s.words[h.offsets_base[b] + item + 1] - r.first;
+    r.code0 = h.codes_base[b] + 3 * r.first;
+  }
+  return r;
+}
+
 }  // namespace
 
 size_t SparseSetLayout::entry_count(int band) const {
@@ -155,21 +176,12 @@ basis::SparseWaveletsF decode_item(const SparseSetLayout& s, uint32_t item) {
   };
   std::vector<Entry> entries;
   for (uint32_t b = 0; b < h.band_count; ++b) {
-    uint32_t first, count, code0;
-    if (h.offsets_base[b] == TRILLIUM_DENSE_BAND) {
-      first = 0;
-      count = h.dense_nodes[b];
-      code0 = h.codes_base[b] + 3 * item * count;
-    } else {
-      first = s.words[h.offsets_base[b] + item];
-      count = s.words[h.offsets_base[b] + item + 1] - first;
-      code0 = h.codes_base[b] + 3 * first;
-    }
-    for (uint32_t j = 0; j < count; ++j) {
+    const ItemEntries r = item_entries(s, b, item);
+    for (uint32_t j = 0; j < r.count; ++j) {
       Entry en;
-      en.node = s.words[h.nodes_base[b] + first + j];
+      en.node = s.words[h.nodes_base[b] + r.first + j];
       for (uint32_t l = 0; l < 3; ++l) {
-        en.d[l] = format::decode_code(e, bytes + size_t(code0 + 3 * j + l) * eb, detail_scale);
+        en.d[l] = format::decode_code(e, bytes + size_t(r.code0 + 3 * j + l) * eb, detail_scale);
       }
       entries.push_back(en);
     }
@@ -214,19 +226,10 @@ SparseSetLayout merge_bands(const SparseSetLayout& s) {
   for (uint32_t item = 0; item < h.item_count; ++item) {
     entries.clear();
     for (int b = 0; b < s.band_total; ++b) {
-      uint32_t first, count, code0;
-      if (h.offsets_base[b] == TRILLIUM_DENSE_BAND) {
-        first = 0;
-        count = h.dense_nodes[b];
-        code0 = h.codes_base[b] + 3 * item * count;
-      } else {
-        first = s.words[h.offsets_base[b] + item];
-        count = s.words[h.offsets_base[b] + item + 1] - first;
-        code0 = h.codes_base[b] + 3 * first;
-      }
-      for (uint32_t j = 0; j < count; ++j) {
+      const ItemEntries r = item_entries(s, static_cast<uint32_t>(b), item);
+      for (uint32_t j = 0; j < r.count; ++j) {
         entries.push_back(
-            {s.words[h.nodes_base[b] + first + j], bytes + size_t(code0 + 3 * j) * eb});
+            {s.words[h.nodes_base[b] + r.first + j], bytes + size_t(r.code0 + 3 * j) * eb});
       }
     }
     std::sort(entries.begin(), entries.end(),
