@@ -24,16 +24,9 @@ Result run(const std::string& command) {
   return {c.status, c.out};
 }
 
-TempDir::TempDir(const std::string& name) {
-  path_ = fs::temp_directory_path() / fmt::format("trillium-extremes-{}-{}", name, getpid());
-  fs::remove_all(path_);
-  fs::create_directories(path_);
-}
-
-TempDir::~TempDir() {
-  std::error_code ec;
-  if (!std::getenv("TRILLIUM_KEEP_TEMP")) fs::remove_all(path_, ec);
-}
+TempDir::TempDir(const std::string& name)
+    : ScratchDir(
+          At{fs::temp_directory_path() / fmt::format("trillium-extremes-{}-{}", name, getpid())}) {}
 
 void write_text(const fs::path& file, const std::string& text) {
   std::ofstream f(file, std::ios::binary);

@@ -11,6 +11,7 @@
 #include "format/image/image.h"
 #include "pipeline/metrics/metrics.h"
 #include "runtime/scene/shading_options.h"
+#include "tests/support/files.h"
 
 namespace trillium::extremes {
 
@@ -26,16 +27,11 @@ struct Result {
 Result run(const std::string& command);
 std::string tool(const std::string& name);  // full path of a built executable
 
-// A fresh, empty folder for one test, removed by the destructor.
-class TempDir {
+// A fresh, empty folder for one test under the system temporary directory, removed by the
+// destructor (kept with TRILLIUM_KEEP_TEMP set).
+class TempDir : public testing::ScratchDir {
  public:
   explicit TempDir(const std::string& name);
-  ~TempDir();
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const std::string& f) const { return path_ / f; }
-
- private:
-  fs::path path_;
 };
 
 void write_text(const fs::path& file, const std::string& text);

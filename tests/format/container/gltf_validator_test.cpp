@@ -2,7 +2,6 @@
 // no warnings, and only the informational messages format/spec/README.md documents. The
 // validator is found through TRILLIUM_GLTF_VALIDATOR_DIR (environment, else the CMake cache
 // variable of the same name); its absence is a failure, not a skip.
-#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <set>
@@ -12,6 +11,7 @@
 #include "format/container/archive_io.h"
 #include "tests/format/container/synthetic_archive.h"
 #include "tests/format/container/test_support.h"
+#include "tests/support/run_command.h"
 
 namespace trillium::format {
 namespace {
@@ -29,15 +29,12 @@ nlohmann::json run_validator(const std::filesystem::path& file) {
   const std::string cmd = "node \"" TRILLIUM_SOURCE_DIR
                           "/tests/format/container/run_gltf_validator.js\" \"" +
                           validator_dir().string() + "\" \"" + file.string() + "\"";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  EXPECT_NE(pipe, nullptr);
-  std::string out;
-  std::array<char, 4096> buf;
-  while (pipe && std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pipe ? pclose(pipe) : -1;
-  EXPECT_EQ(status, 0) << "gltf-validator did not run (" << cmd
-                       << "); install it with\n  npm install --prefix " << validator_dir()
-                       << " gltf-validator@2.0.0-dev.3.10\n(./run setup does this)";
+  const testing::CommandResult r = testing::run_command(cmd, testing::Stderr::kInherit);
+  EXPECT_TRUE(r.ran);
+  const std::string& out = r.out;
+  EXPECT_EQ(r.status, 0) << "gltf-validator did not run (" << cmd
+                         << "); install it with\n  npm install --prefix " << validator_dir()
+                         << " gltf-validator@2.0.0-dev.3.10\n(./run setup does this)";
   return out.empty() ? nlohmann::json() : nlohmann::json::parse(out, nullptr, false);
 }
 

@@ -1,5 +1,5 @@
 // Helpers shared by the container tests: geometry as a multiset of triangles (vertex order and
-// triangle rotation are Draco's to choose), and scratch directories.
+// triangle rotation are Draco's to choose), and file bytes (scratch directories: tests/support).
 #pragma once
 
 #include <algorithm>
@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "format/container/archive.h"
+#include "tests/support/files.h"  // ScratchDir
 
 namespace trillium::testing {
 
@@ -42,25 +43,6 @@ inline std::multiset<std::vector<float>> triangles(const format::Primitive& p) {
   }
   return out;
 }
-
-// A fresh directory under the build tree, removed with its contents at destruction.
-class ScratchDir {
- public:
-  explicit ScratchDir(const std::string& name)
-      : path_(std::filesystem::path(TRILLIUM_BINARY_DIR) / "tests" / "scratch" / name) {
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  const std::filesystem::path& path() const { return path_; }
-  std::filesystem::path operator/(const std::string& f) const { return path_ / f; }
-
- private:
-  std::filesystem::path path_;
-};
 
 inline std::vector<uint8_t> read_bytes(const std::filesystem::path& p) {
   FILE* f = std::fopen(p.c_str(), "rb");

@@ -20,29 +20,23 @@
 
 #include "format/image/atomic_file.h"
 #include "format/image/tonemap.h"
+#include "tests/support/files.h"
+#include "tests/support/scratch_test.h"
 
 namespace trillium::image {
 namespace {
 
 namespace fs = std::filesystem;
 
-class ImageFiles : public ::testing::Test {
+class ImageFiles : public testing::ScratchTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("trillium_image_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  ImageFiles() : ScratchTest("trillium_image_") {}
   // Files in dir_ other than the given one (leftover temporaries).
   int count_files() const {
     int n = 0;
     for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir_)) ++n;
     return n;
   }
-  fs::path dir_;
 };
 
 Image random_image(int w, int h, int c, float scale, unsigned seed) {
@@ -91,11 +85,7 @@ TEST_F(ImageFiles, ExrWritesAreDeterministic) {
   const Image img = random_image(64, 32, 3, 4.0f, 3);
   write_exr(dir_ / "a.exr", img);
   write_exr(dir_ / "b.exr", img);
-  auto slurp = [](const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  };
-  EXPECT_EQ(slurp(dir_ / "a.exr"), slurp(dir_ / "b.exr"));
+  EXPECT_EQ(testing::slurp(dir_ / "a.exr"), testing::slurp(dir_ / "b.exr"));
 }
 
 TEST_F(ImageFiles, ExrHalfChannelsAndLayouts) {

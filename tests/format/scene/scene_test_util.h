@@ -2,35 +2,27 @@
 #pragma once
 
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "format/scene/scene.h"
+#include "tests/support/scratch_test.h"
 
 namespace trillium::scene::testing {
 
-class ScratchDir : public ::testing::Test {
+class ScratchDir : public trillium::testing::ScratchTest {
  protected:
+  ScratchDir() : ScratchTest("trillium_scene_") {}
   void SetUp() override {
-    dir_ = std::filesystem::path(::testing::TempDir()) /
-           ("trillium_scene_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
+    ScratchTest::SetUp();
     old_cwd_ = std::filesystem::current_path();
     // Messages name the scene file as given; loading "scene.json" from here keeps them short.
     std::filesystem::current_path(dir_);
   }
   void TearDown() override {
     std::filesystem::current_path(old_cwd_);
-    std::filesystem::remove_all(dir_);
-  }
-  void write(const std::string& name, const std::string& text) {
-    const std::filesystem::path p = dir_ / name;
-    std::filesystem::create_directories(p.parent_path());
-    std::ofstream(p, std::ios::binary) << text;
+    ScratchTest::TearDown();
   }
   // The SceneError message of loading `name`, or "no error".
   std::string error_of(const std::string& name) {
@@ -41,7 +33,7 @@ class ScratchDir : public ::testing::Test {
     }
     return "no error";
   }
-  std::filesystem::path dir_, old_cwd_;
+  std::filesystem::path old_cwd_;
 };
 
 }  // namespace trillium::scene::testing

@@ -4,8 +4,6 @@
 #include <cstring>
 #include <functional>
 
-#include <sys/wait.h>
-
 #include <zstd.h>
 
 #include "format/container/archive_io.h"
@@ -13,6 +11,7 @@
 #include "format/container/glb.h"
 #include "format/container/limits.h"
 #include "tests/format/container/synthetic_archive.h"
+#include "tests/support/run_command.h"
 
 namespace trillium::testing {
 namespace {
@@ -84,15 +83,11 @@ std::string budget_flags(const Variant& v, bool runtime) {
 LimitedRun run_limited(const std::string& command, uint64_t address_space, int seconds) {
   const std::string cmd = "/bin/sh -c 'ulimit -v " + std::to_string(address_space / 1024) +
                           " && exec timeout -s KILL " + std::to_string(seconds) + " " + command +
-                          "' 2>&1";
+                          "'";
+  CommandResult c = run_command(cmd, Stderr::kMerge);
   LimitedRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n = 0;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int s = pclose(p);
-  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  r.status = c.status;
+  r.out = std::move(c.out);
   return r;
 }
 

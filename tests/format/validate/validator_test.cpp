@@ -2,17 +2,15 @@
 // trillium-validate tool's exit statuses.
 #include "format/validate/validator.h"
 
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include "format/container/archive_io.h"
 #include "tests/format/container/synthetic_archive.h"
 #include "tests/format/container/test_support.h"
+#include "tests/support/run_command.h"
 
 namespace trillium::validate {
 namespace {
@@ -111,13 +109,9 @@ TEST(Validator, JsonReportHasKhronosShape) {
 // The tool itself: exit statuses 0, 1, 2, and --json.
 std::pair<int, std::string> run_tool(const std::string& args) {
   std::string cmd(1, '"');  // appended piecewise: GCC 12 misreports operator+ here (-Wrestrict)
-  cmd.append(TRILLIUM_VALIDATE_TOOL).append("\" ").append(args).append(" 2>/dev/null");
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (pipe && std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pipe ? pclose(pipe) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  cmd.append(TRILLIUM_VALIDATE_TOOL).append("\" ").append(args);
+  testing::CommandResult r = testing::run_command(cmd, testing::Stderr::kDiscard);
+  return {r.status, std::move(r.out)};
 }
 
 TEST(Tool, ExitStatusesAndJson) {

@@ -12,27 +12,18 @@
 #include <glm/geometric.hpp>
 
 #include "pipeline/import/scene_import.h"
+#include "tests/support/scratch_test.h"
 
 namespace trillium::pipeline::testing {
 
-class Scratch : public ::testing::Test {
+class Scratch : public trillium::testing::ScratchTest {
  protected:
-  void SetUp() override {
-    dir_ =
-        std::filesystem::path(::testing::TempDir()) /
-        ("trillium_import_" +
-         std::string(::testing::UnitTest::GetInstance()->current_test_info()->test_suite_name()) +
-         "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::filesystem::path write(const std::string& name, const std::string& bytes) {
-    const std::filesystem::path p = dir_ / name;
-    std::filesystem::create_directories(p.parent_path());
-    std::ofstream(p, std::ios::binary) << bytes;
-    return p;
-  }
+  Scratch()
+      : ScratchTest(
+            "trillium_import_" +
+            std::string(
+                ::testing::UnitTest::GetInstance()->current_test_info()->test_suite_name()) +
+            "_") {}
   // data/meshes/<name> from libcgal-dev's data archive (a Debian package of the build). The
   // meshes the tests use are extracted once per process (the archive is read whole each time),
   // into a folder of the process's own, since ctest runs tests in parallel processes.
@@ -59,7 +50,6 @@ class Scratch : public ::testing::Test {
     static const Extracted extracted;
     return extracted.dir / "data/meshes" / name;
   }
-  std::filesystem::path dir_;
 };
 
 // The message of the SceneError that f throws, or "no error".

@@ -1,8 +1,6 @@
 // The `trillium compare` tool itself: exit status with and without --fail thresholds, the JSON
 // report, the error picture, and errors.
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -12,6 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "format/image/image.h"
+#include "tests/support/run_command.h"
+#include "tests/support/scratch_test.h"
 
 namespace trillium {
 namespace {
@@ -24,24 +24,16 @@ struct Outcome {
 };
 
 Outcome run(const std::string& args) {
-  const std::string cmd =
-      std::string(TRILLIUM_BINARY_DIR) + "/bin/trillium compare " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+  testing::CommandResult r = testing::run_command(
+      std::string(TRILLIUM_BINARY_DIR) + "/bin/trillium compare " + args, testing::Stderr::kMerge);
+  return {r.status, std::move(r.out)};
 }
 
-class CompareCommand : public ::testing::Test {
+class CompareCommand : public testing::ScratchTest {
  protected:
+  CompareCommand() : ScratchTest("trillium_compare_") {}
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("trillium_compare_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    ScratchTest::SetUp();
     image::Image ref(32, 32, 3), test(32, 32, 3);
     for (size_t i = 0; i < ref.data.size(); ++i) {
       ref.data[i] = 0.25f + 0.5f * float(i % 7) / 7.0f;
@@ -50,7 +42,6 @@ class CompareCommand : public ::testing::Test {
     image::write_exr(dir_ / "ref.exr", ref);
     image::write_exr(dir_ / "test.exr", test);
   }
-  void TearDown() override { fs::remove_all(dir_); }
   // A quoted path, built by appending (GCC 12 reports a false -Wrestrict for "'" + string).
   std::string f(const char* name) const {
     std::string q(1, '\'');
@@ -58,7 +49,6 @@ class CompareCommand : public ::testing::Test {
     q += '\'';
     return q;
   }
-  fs::path dir_;
 };
 
 TEST_F(CompareCommand, ReportsAndPassesWithoutThresholds) {

@@ -12,6 +12,7 @@
 
 #include "format/image/image.h"
 #include "tests/pipeline/reference/test_scenes.h"
+#include "tests/support/files.h"
 #include "tests/support/run_command.h"
 
 namespace trillium::testing {
@@ -25,11 +26,6 @@ using ToolRun = testing::CommandResult;  // stdout
 
 ToolRun run(const std::string& args) {
   return testing::run_command(kTool + " " + args, false);
-}
-
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 class ReferenceCli : public ::testing::Test {

@@ -25,6 +25,7 @@
 #include "format/image/image.h"
 #include "pipeline/sweep/tables.h"
 #include "tests/pipeline/sweep/xml_check.h"
+#include "tests/support/files.h"
 #include "tests/support/run_command.h"
 
 namespace trillium::sweep {
@@ -37,12 +38,7 @@ Result run(const std::string& cmd) {
   return testing::run_command(cmd, true);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using testing::slurp;
 
 const std::string kTrillium = TRILLIUM_BINARY_DIR "/bin/trillium";
 

@@ -34,6 +34,8 @@
 #include "pipeline/lighting/environment_source.h"
 #include "pipeline/reference/lighting.h"
 #include "pipeline/reference/renderer.h"
+#include "tests/support/files.h"
+#include "tests/support/run_command.h"
 
 namespace trillium::samples {
 namespace {
@@ -47,10 +49,7 @@ const std::string kPrefix = "../../assets/";
 // As they appear in the JSON text: the opening quote, then the prefix.
 const std::string kQuotedPrefix = "\"../../assets/", kQuotedCopyPrefix = "\"../";
 
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using testing::slurp;
 
 std::vector<std::string> scene_names() {
   std::vector<std::string> v;
@@ -114,15 +113,12 @@ TEST(SampleScenes, TheDocumentedSetIsThere) {
 }
 
 TEST(SampleScenes, AssetsScriptIsQuietWhenDone) {
-  const std::string cmd = assets_command();
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string out;
-  char buf[1024];
-  size_t k;
-  while ((k = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, k);
-  const int s = pclose(p);
-  EXPECT_TRUE(WIFEXITED(s) && WEXITSTATUS(s) == 0) << out;
+  // assets_command() merges stderr itself.
+  const testing::CommandResult r =
+      testing::run_command(assets_command(), testing::Stderr::kInherit);
+  ASSERT_TRUE(r.ran);
+  const std::string& out = r.out;
+  EXPECT_TRUE(r.status == 0) << out;
   EXPECT_EQ(out, "") << "a second run changed something";
 }
 
