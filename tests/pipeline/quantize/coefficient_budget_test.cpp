@@ -1,7 +1,11 @@
 #include "pipeline/quantize/coefficient_budget.h"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <numeric>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -38,12 +42,57 @@ TEST(CoefficientBudget, DenseLevelIsTheOrthogonalProjection) {
   EXPECT_NEAR(r.dropped_energy, d2, 1e-9 * r.energy);
 }
 
+// Each wavelet node's energy (the sum of its 3 squared coefficients), by wavelet id.
+std::vector<double> node_energies(const std::vector<float>& means, int level) {
+  const basis::HaarBasis& b = basis::HaarBasis::at_level(level);
+  const std::vector<double> dense =
+      b.analyse_means(std::vector<double>(means.begin(), means.end()));
+  std::vector<double> energy(b.wavelet_count(), 0.0);
+  for (uint32_t w = 0; w < b.wavelet_count(); ++w) {
+    for (int l = 0; l < 3; ++l) {
+      const double c = dense[basis::kRootCount + 3 * w + l];
+      energy[w] += c * c;
+    }
+  }
+  return energy;
+}
+
+// No node left out has more energy than a node kept.
+void expect_largest_by_energy(const std::vector<double>& energy,
+                              const std::vector<uint32_t>& kept) {
+  std::vector<bool> is_kept(energy.size(), false);
+  double least_kept = INFINITY;
+  for (uint32_t w : kept) {
+    is_kept[w] = true;
+    least_kept = std::min(least_kept, energy[w]);
+  }
+  double most_dropped = 0.0;
+  for (size_t w = 0; w < energy.size(); ++w) {
+    if (!is_kept[w]) most_dropped = std::max(most_dropped, energy[w]);
+  }
+  EXPECT_GE(least_kept, most_dropped);
+}
+
+// What coefficient_budget.h promises: --coeffs keeps the K nodes of largest energy, --error the
+// fewest nodes whose relative L2 error reaches the target. These fail if the budget ranks nodes
+// by anything but their energy (by id, by one coefficient, in the wrong order), and the last
+// fails if --error keeps one node more than it needs (its stop test off by one).
 TEST(CoefficientBudget, KeepAndErrorBudgets) {
   const auto means = smooth_function(5);
+  const std::vector<double> energy = node_energies(means, 5);
   const BudgetResult k = apply_budget(means, 5, {Budget::Kind::kKeep, 64});
   EXPECT_EQ(k.function.nodes.size(), 64u);
+  expect_largest_by_energy(energy, k.function.nodes);
   const BudgetResult e = apply_budget(means, 5, {Budget::Kind::kError, 0, 0.05});
   EXPECT_LE(std::sqrt(e.dropped_energy / e.energy), 0.05);
+  expect_largest_by_energy(energy, e.function.nodes);
+  // One node fewer (the best n - 1: the largest by energy) misses the target.
+  ASSERT_FALSE(e.function.nodes.empty());
+  std::vector<double> sorted = energy;
+  std::sort(sorted.begin(), sorted.end(), std::greater<>());
+  const size_t fewer = e.function.nodes.size() - 1;
+  const double dropped_by_fewer = std::accumulate(sorted.begin() + fewer, sorted.end(), 0.0);
+  EXPECT_GT(std::sqrt(dropped_by_fewer / e.energy), 0.05);
 }
 
 TEST(CoefficientBudget, LiftedIdsNameTheSameTriangle) {
