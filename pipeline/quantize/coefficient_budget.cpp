@@ -71,16 +71,11 @@ BudgetResult apply_budget(std::span<const float> leaf_means, int bake_level, con
   for (double c : dense) r.energy += c * c;
   basis::SparseWavelets kept;
   switch (budget.kind) {
-    case Budget::Kind::kKeep: {
-      basis::Truncation t;
-      kept = basis::keep_largest(b, dense, budget.keep, &t);
-      r.dropped_energy = t.dropped_energy;
-      drop_negligible(kept, r.energy, &r.dropped_energy);
-      break;
-    }
+    case Budget::Kind::kKeep:
     case Budget::Kind::kError: {
       basis::Truncation t;
-      kept = basis::keep_to_error(b, dense, budget.error, &t);
+      kept = budget.kind == Budget::Kind::kKeep ? basis::keep_largest(b, dense, budget.keep, &t)
+                                                : basis::keep_to_error(b, dense, budget.error, &t);
       r.dropped_energy = t.dropped_energy;
       drop_negligible(kept, r.energy, &r.dropped_energy);
       break;

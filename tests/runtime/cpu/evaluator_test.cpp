@@ -1,4 +1,4 @@
-// The CPU evaluator against the reference triple products of runtime/triple (double) and
+// The CPU evaluator against the reference triple products of tests/support (double) and
 // against scenes that know their answer.
 //
 //   fused traversal   at sampled pixels, every mode's B (float, one fused pass over the texel
@@ -266,7 +266,7 @@ TEST(Evaluator, PaperModeEqualsTheDenseScalingProduct) {
       }
       glm::dvec3 ref(0.0);
       for (uint32_t t = 0; t < hb.size(); ++t) ref += L[t] * (V[t] * R[t] * inv[t]);
-      // The same sum through runtime/triple, channel by channel.
+      // The same sum through tests/support's triple products, channel by channel.
       for (int c = 0; c < 3; ++c) {
         std::vector<double> lc(hb.size()), rc(hb.size());
         for (uint32_t t = 0; t < hb.size(); ++t) lc[t] = L[t][c], rc[t] = R[t][c];

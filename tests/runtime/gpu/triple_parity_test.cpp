@@ -1,4 +1,4 @@
-// GLSL triple products (shaders/triple_product.glsl) against the CPU forms of runtime/triple,
+// GLSL triple products (shaders/triple_product.glsl) against the CPU forms of tests/support,
 // in float and in double, on the same inputs.
 //
 // Inputs per level 1..6: V and rho random sparse functions (k log-uniform in 1..256 nodes each,
