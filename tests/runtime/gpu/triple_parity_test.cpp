@@ -1,4 +1,4 @@
-// GLSL triple products (shaders/triple_product.glsl) against the CPU forms of runtime/triple,
+// GLSL triple products (shaders/triple_product.glsl) against the CPU forms of tests/support,
 // in float and in double, on the same inputs.
 //
 // Inputs per level 1..6: V and rho random sparse functions (k log-uniform in 1..256 nodes each,
@@ -26,9 +26,9 @@
 #include "runtime/gl/program.h"
 #include "runtime/gpu/basis_tables.h"
 #include "runtime/gpu/sparse_set.h"
-#include "runtime/triple/triple_product.h"
 #include "tests/runtime/gl/gl_test_context.h"
 #include "tests/runtime/gpu/gpu_test_support.h"
+#include "tests/support/triple_product.h"
 
 namespace trillium::gpu {
 namespace {
