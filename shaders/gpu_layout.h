@@ -21,7 +21,7 @@
 //     i.e. the size of each child subtree in wavelet ids: the subtree of node n is
 //     [n, n + 4 * child_span + 1), child c of n is n + 1 + c * child_span (0 at depth L - 1).
 // TRILLIUM_BINDING_LOOKUP_NODES TrilliumLookupNode[wavelet_count]: the four children of each
-//   wavelet node for the per-pixel lookup strategy (../DESIGN.md section 4): child[i].xyz its
+//   wavelet node for the per-pixel lookup strategy (docs/design.md §4): child[i].xyz its
 //   centre direction (normalised vertex sum, local basis frame), child[i].w its solid angle a_i.
 // TRILLIUM_BINDING_BASIS_ROOTS  TrilliumBasisInfo, then TrilliumRootNode[20].
 // TRILLIUM_BINDING_SETS (+0: V, +1: rho) one sparse coefficient set each:

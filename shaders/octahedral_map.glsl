@@ -11,8 +11,10 @@
 //   trillium_octa_trilinear(env, uv, lod)    lod clamped to [0, levels - 1]
 //   trillium_octa_lod(env, solid_angle)      the level whose texels have that solid angle:
 //                                            0.5 log2(omega N^2 / 4 pi), N the base size
-//   trillium_octa_mean(env, d, solid_angle)  the lookup strategy's mean of L over a region of
-//                                            that solid angle around d (../DESIGN.md section 4)
+//   trillium_octa_mean(env, d, solid_angle)  a filtered mean of L over a region of that solid
+//                                            angle around d (the generic lookup form; the
+//                                            renderer's taps are render_light.glsl's,
+//                                            docs/design.md §4)
 #ifndef TRILLIUM_OCTAHEDRAL_MAP_GLSL
 #define TRILLIUM_OCTAHEDRAL_MAP_GLSL
 

@@ -1,4 +1,4 @@
-// The sparse triple products of runtime/triple/triple_product.h in GLSL: RGB lighting, scalar V
+// The sparse triple products of tests/support/triple_product.h in GLSL: RGB lighting, scalar V
 // (set TRILLIUM_SET_V) and rho (set TRILLIUM_SET_RHO), float. Same traversal as the CPU forms
 // (merge of the two sorted lists, a stack of the listed ancestors, depth <= 7) and the same
 // arithmetic order, term by term, so they agree to float rounding (drivers may still contract

@@ -1,4 +1,4 @@
-// The camera convention of ../DESIGN.md §1 (glTF world: right-handed, +Y up, metres).
+// The camera convention of docs/design.md §1 (glTF world: right-handed, +Y up, metres).
 //
 // The ray through the continuous image point (x, y), in pixels from the top-left corner with y
 // downwards, is

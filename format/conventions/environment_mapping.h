@@ -1,4 +1,4 @@
-// The environment convention of ../DESIGN.md §1.
+// The environment convention of docs/design.md §1.
 //
 // An equirectangular map (2:1) maps world direction d = (x, y, z) to
 //   u = 0.5 + atan2(z, x) / (2 pi),   v = acos(y) / pi,

@@ -1,4 +1,4 @@
-// Grids of rotations for the lighting table (the paper's strategy, ../DESIGN.md §4): the
+// Grids of rotations for the lighting table (the paper's strategy, docs/design.md §4): the
 // environment pre-rotated into sampled frames. A rotation R maps local directions (the texel's
 // frame, +Z the normal) to world directions; table entry s holds L_s(w) = L(R_s w).
 //

@@ -3,7 +3,7 @@
 // the image size and the lighting. The format is documented, with an example per feature, in
 // format/scene/README.md. A .gltf/.glb file can also be given directly as a scene.
 //
-// Conventions: ../DESIGN.md §1 (glTF world axes, metres). Paths are resolved relative to the
+// Conventions: docs/design.md §1 (glTF world axes, metres). Paths are resolved relative to the
 // scene file. Parsing only: no mesh or image is read here (pipeline/import does that).
 #pragma once
 

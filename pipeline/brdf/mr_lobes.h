@@ -1,5 +1,5 @@
 // The linear decomposition of the glTF metallic-roughness BRDF that the bake projects
-// (../shared/DESIGN.md §5). Splitting Schlick's F = F0 + (1 - F0) F_s into its two terms makes
+// (docs/design.md §5). Splitting Schlick's F = F0 + (1 - F0) F_s into its two terms makes
 // f_r linear in the base colour b and the metallic factor m:
 //
 //   f_r(wo, wi) = sum_k w_k(b, m) P_k(wo, wi; roughness)

@@ -139,7 +139,7 @@ RowFill direction_map(int width, int height) {
   check_size(width, height);
   return [width, height](int row, std::span<float> rgb) {
     for (int x = 0; x < width; ++x) {
-      // Written out from ../DESIGN.md §1 rather than taken from format/conventions, so that the
+      // Written out from docs/design.md §1 rather than taken from format/conventions, so that the
       // map is an independent statement of the convention the renderers are tested against.
       const double phi = 2.0 * kPi * ((x + 0.5) / width - 0.5);
       const double theta = kPi * (row + 0.5) / height;

@@ -1,4 +1,4 @@
-// Generated environment maps (equirectangular, ../DESIGN.md §1: u = 0.5 + atan2(z, x) / 2 pi,
+// Generated environment maps (equirectangular, docs/design.md §1: u = 0.5 + atan2(z, x) / 2 pi,
 // v = acos(y) / pi, row 0 at the top), as row producers for write_environment_exr, so any size
 // streams. Texel (col, row) covers u in [col, col + 1) / W and v in [row, row + 1) / H and is a
 // constant-radiance patch (the renderers look maps up nearest).

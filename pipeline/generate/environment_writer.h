@@ -1,4 +1,4 @@
-// Streams an equirectangular environment map (../DESIGN.md §1) to an OpenEXR file, a block of
+// Streams an equirectangular environment map (docs/design.md §1) to an OpenEXR file, a block of
 // rows at a time, so a 16384 x 8192 map never sits in memory: at most `rows_per_block` rows of
 // RGB float32 (W * rows * 12 bytes; 16384 wide and 64 rows: 12 MiB) are held at once.
 //

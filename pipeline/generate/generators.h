@@ -9,7 +9,7 @@
 //     direction-map   direction.exr (the colour-coded direction map of environment_maps.h), a
 //                     camera at the origin looking at +X (the map's centre; +Z to the right, +Y
 //                     up), and below the horizon a mirror sphere and a Lambert sphere of albedo 1,
-//                     no ground: the picture shows the conventions of ../DESIGN.md §1.
+//                     no ground: the picture shows the conventions of docs/design.md §1.
 //     furnace         the white furnace: constant environment 1, a faceted Lambert sphere of albedo
 //                     1 (shading normal = face normal, so the answer is exactly 1), no ground.
 //     textured-floor  a chrome sphere on a 16 m floor of the floor-tiles material (texture-driven

@@ -69,7 +69,7 @@ float slightly_negative_threshold(const image::Image& map) {
 void validate_environment_map(image::Image& map, const std::string& name,
                               const EnvironmentLoadOptions& opt) {
   // A single texel is a constant-radiance patch covering the whole sphere: a constant map, exact
-  // under the texel convention (../shared/DESIGN.md section 1), as `trillium generate constant
+  // under the texel convention (docs/design.md §1), as `trillium generate constant
   // --size 1x1` writes it and `trillium reference` reads it.
   const bool single_texel = map.width == 1 && map.height == 1;
   if (!single_texel && (map.width != 2 * map.height || map.height < 1)) {

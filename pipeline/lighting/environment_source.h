@@ -3,7 +3,7 @@
 //
 //   L(d) = map(d) + constant + sun(d)
 //
-//   map       an equirectangular image of constant-radiance texels (../DESIGN.md §1), RGB
+//   map       an equirectangular image of constant-radiance texels (docs/design.md §1), RGB
 //   constant  radiance in every direction
 //   sun       a disk of uniform radiance: directions within angular_radius of its direction
 //

@@ -1,4 +1,4 @@
-// The prefiltered environment of the per-pixel lookup strategy (../DESIGN.md §4): an equal-area
+// The prefiltered environment (docs/design.md §1, §4): an equal-area
 // octahedral map (format/conventions/octahedral_map.h) of base_size^2 texels, each the mean
 // radiance over its solid angle 4 pi / base_size^2, and its full mip chain of 2 x 2 means.
 //

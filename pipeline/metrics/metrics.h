@@ -10,7 +10,7 @@
 //   MSE      = mean (t - r)^2                      RMSE = sqrt(MSE)
 //   relMSE   = sum (t - r)^2 / sum r^2             (one ratio over the whole mask)
 //   PSNR     = 20 log10(P / RMSE), P = the 99.5th percentile of the reference's RGB values
-//              over M (linear interpolation between order statistics, as ../shared/golden's
+//              over M (linear interpolation between order statistics, as tests/data/golden's
 //              README defines it), or Options::peak when given. (The P values that README
 //              states, 0.8295 and 1.0665, are the percentiles over every pixel, not over the
 //              interior mask, which gives 0.7829 and 1.0250: pass them as `peak` to reproduce

@@ -1,5 +1,5 @@
 // The Monte Carlo reference renderer: camera rays through sample points of each pixel's square
-// (DESIGN.md §1: a pixel's value is the average over its square), each shaded by the
+// (docs/design.md §1: a pixel's value is the average over its square), each shaded by the
 // direct-lighting estimator of integrator.h with the uniforms of sampler.h.
 //
 // Output: a linear RGBA float image, row 0 at the top. RGB is the pixel's mean radiance (rays

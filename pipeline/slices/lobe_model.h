@@ -1,4 +1,4 @@
-// The scalar lobes a material is baked as (../DESIGN.md §5): B = sum_k weight_k B(L, V, P_k),
+// The scalar lobes a material is baked as (docs/design.md §5): B = sum_k weight_k B(L, V, P_k),
 // each P_k(wo, wi) a scalar, non-negative BRDF term projected (times cos) per view slice, each
 // weight_k RGB (constant, or per texel for spatially varying materials).
 //

@@ -7,7 +7,7 @@
 //
 // One sample: the camera ray through the continuous image point of sample (X, Y) of the
 // N x N-supersampled target (Y down): ((X + 0.5) / N, (Y + 0.5) / N) in output pixels
-// (../shared/DESIGN.md section 1). Where the id buffer names a triangle, the hit is the ray's
+// (docs/design.md §1). Where the id buffer names a triangle, the hit is the ray's
 // intersection with its plane (barycentrics clamped to the triangle), so the attributes are
 // perspective-correct by construction and both renderers compute them with the same formula;
 // the local frame is make_local_frame(interpolated normal, interpolated frame tangent), turned

@@ -7,9 +7,9 @@
 //                   pixel's rotation projected at level p: B = sum_t L_t V_t rho_t / sqrt(a_t)
 //                   over the level-p leaves (scaling coefficients).
 //   wavelet-lookup  sparse V and rho at the object's level with the sparse triple product;
-//                   L's coefficients at each visited node from the prefiltered octahedral map,
-//                   sampled at the rotated centres of the node's four children
-//                   (../shared/DESIGN.md section 4, per-pixel lookup).
+//                   L from the split light: the remainder's mass-conserving taps at each
+//                   visited node and the compact sources at their leaves, in occlusion form
+//                   (docs/design.md §4, per-pixel lookup).
 //   wavelet-table   sparse V and rho as above, L's dense coefficients from the table entry
 //                   (nearest or interpolated), re-indexed to the object's level.
 //
@@ -56,7 +56,7 @@ struct ShadingOptions {
   Background background = Background::kEnvironment;
   int paper_level = 1;  // 1 or 2
   int light = 0;        // index into ResidentScene::lights
-  // Environment rotation (degrees, about +Y, ../shared/DESIGN.md section 1) and intensity.
+  // Environment rotation (degrees, about +Y, docs/design.md §1) and intensity.
   double env_rotation_deg = 0.0;
   double intensity = 1.0;
   int band_limit = 8;  // V bands read (at most TRILLIUM_MAX_BANDS)

@@ -1,6 +1,6 @@
 // The shading integrals of one sample, mirrored line by line by runtime/cpu/triple_kernel.cpp:
 //
-//   trillium_shade_wavelet  the sparse triple product of ../shared/DESIGN.md section 3 fused over
+//   trillium_shade_wavelet  the sparse triple product of docs/design.md §3 fused over
 //                           the sample's blends: V = sum_i w_i V_texel_i (up to 4 texels, scalar
 //                           weights) and rho = sum_j c_j rho_slice_j (RGB weights), merged from
 //                           their sorted node lists in one depth-first pass, with L from the

@@ -7,9 +7,10 @@
 //   triple_sparse          three sparse wavelet functions
 //   triple_sparse_dense_light   lighting as a dense coefficient vector, V and rho sparse
 //   triple_sparse_lookup   lighting as a callback giving its mean on a tree node, V and rho sparse
-//                          (the per-pixel lookup strategy of ../DESIGN.md §4)
+//                          (the generic form of the per-pixel lookup, docs/design.md §3-§4;
+//                          the renderer's is runtime/cpu/light_tree.h)
 //
-// The sparse forms evaluate, after Ng et al. 2004 but exact for unequal areas (../DESIGN.md §3):
+// The sparse forms evaluate, after Ng et al. 2004 but exact for unequal areas (docs/design.md §3):
 //
 //   B = sum_roots A_r f_r g_r h_r
 //     + sum_nodes [ sum_l (F_l G_l h + F_l H_l g + G_l H_l f) + sum_lmn T_lmn F_l G_m H_n ]

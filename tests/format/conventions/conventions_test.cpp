@@ -1,4 +1,4 @@
-// The conventions of ../shared/DESIGN.md §1, checked against the lead's header-only
+// The conventions of docs/design.md §1, checked against the lead's header-only
 // format/conventions/{camera,environment_mapping}.h and against independent statements of the
 // same conventions: Blender's equirectangular lookup (Cycles' direction_to_equirectangular with
 // the default range) after the glTF importer's axis change, three.js's equirectUv, and the
@@ -145,7 +145,7 @@ TEST(Camera, RaysAtTheImageCornersAndCentre) {
   const double fov_y = 50;
   const glm::dvec3 pos(-2.4, 1.7, 2.2), target(0, 0.45, 0), up(0, 1, 0);
   const CameraFrame c = make_camera(pos, target, up, fov_y, w, h);
-  // The formula of DESIGN.md §1, written out here.
+  // The formula of docs/design.md §1, written out here.
   const glm::dvec3 f = glm::normalize(target - pos);
   const glm::dvec3 r = glm::normalize(glm::cross(f, up));
   const glm::dvec3 u = glm::cross(r, f);

@@ -1,6 +1,6 @@
 // Image files: round trips through every writer, every EXR channel layout the readers promise
 // (written here with OpenEXR directly), the files the project reads from Debian packages and
-// ../shared/golden, metadata, atomic writes and the errors.
+// tests/data/golden, metadata, atomic writes and the errors.
 #include "format/image/image.h"
 
 #include <OpenEXR/ImfChannelList.h>

@@ -1,5 +1,5 @@
 // The JSON scene format: every feature parsed to the documented values, every kind of error
-// reported with its file and JSON pointer, and the golden scenes of ../shared/golden unchanged.
+// reported with its file and JSON pointer, and the golden scenes of tests/data/golden unchanged.
 #include "format/scene/scene.h"
 
 #include <cmath>

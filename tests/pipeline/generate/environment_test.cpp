@@ -1,4 +1,4 @@
-// Generated environment maps: the direction map states ../DESIGN.md §1 at the axes, the sun-sky
+// Generated environment maps: the direction map states docs/design.md §1 at the axes, the sun-sky
 // map carries the sun disk's exact power at any resolution, and the streaming writer's bytes do
 // not depend on threads or block size, and an interrupted write leaves nothing behind.
 #include <cmath>

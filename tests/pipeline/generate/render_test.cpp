@@ -1,9 +1,9 @@
 // The generated scenes rendered by the Monte Carlo reference (pipeline/reference, called as a
 // library), at tiny sizes:
 //   - the white furnace gives 1 at every pixel;
-//   - the direction map proves ../DESIGN.md §1 end to end: each background pixel shows
+//   - the direction map proves docs/design.md §1 end to end: each background pixel shows
 //     0.5 + 0.5 d for the camera ray d through it, with d computed here from the camera formula
-//     of DESIGN.md (not from format/conventions), for views along every axis and with the
+//     of docs/design.md §1 (not from format/conventions), for views along every axis and with the
 //     environment rotated; and a Lambert sphere of albedo 1 under it shows 0.5 + n / 3 (the
 //     cosine-weighted mean of 0.5 + 0.5 d over the hemisphere of normal n), which checks that
 //     light sampling looks the map up the same way the camera does.
@@ -43,7 +43,7 @@ image::Image render(const pipeline::LoadedScene& s, int spp, uint64_t seed = 1) 
   return reference::render(s, lighting, o);
 }
 
-// DESIGN.md §1, written out: the ray through continuous image point (x, y).
+// docs/design.md §1, written out: the ray through continuous image point (x, y).
 glm::dvec3 design_ray(const scene::Camera& c, int w, int h, double x, double y) {
   const glm::dvec3 f = glm::normalize(c.target - c.position);
   const glm::dvec3 r = glm::normalize(glm::cross(f, c.up));
@@ -52,7 +52,7 @@ glm::dvec3 design_ray(const scene::Camera& c, int w, int h, double x, double y) 
   return glm::normalize(f + (2.0 * x / w - 1.0) * tx * r + (1.0 - 2.0 * y / h) * ty * u);
 }
 
-// R_y(phi) d by the right-hand rule (DESIGN.md §1: the map is looked up at R_y(phi) d).
+// R_y(phi) d by the right-hand rule (docs/design.md §1: the map is looked up at R_y(phi) d).
 glm::dvec3 rotate_y(const glm::dvec3& d, double phi_deg) {
   const double a = phi_deg * kPi / 180.0;
   return {std::cos(a) * d.x + std::sin(a) * d.z, d.y, -std::sin(a) * d.x + std::cos(a) * d.z};

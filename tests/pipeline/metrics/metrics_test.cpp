@@ -222,7 +222,7 @@ TEST(Compare, MaskAndCoverage) {
 }
 
 TEST(Compare, GoldenPeakDefinition) {
-  // ../shared/golden/README.md states P = 1.0665 (bunny-forest) and 0.8295 (sphere-sun); those
+  // tests/data/golden/README.md states P = 1.0665 (bunny-forest) and 0.8295 (sphere-sun); those
   // are the 99.5th percentiles over every pixel (mask channel R), which this reproduces.
   const std::filesystem::path golden =
       std::filesystem::path(TRILLIUM_SOURCE_DIR) / "tests/data/golden";

@@ -1,4 +1,4 @@
-// The distant lighting: the environment convention of DESIGN.md §1, the piecewise-constant
+// The distant lighting: the environment convention of docs/design.md §1, the piecewise-constant
 // texel distribution (chi-square over texels and inside a texel), its density, and the sun.
 #include "pipeline/reference/lighting.h"
 
@@ -49,7 +49,7 @@ TEST(Distribution1D, SamplesProportionallyAndSkipsZeros) {
   EXPECT_THROW(Distribution1D({1.0, NAN}), std::invalid_argument);
 }
 
-// DESIGN.md §1: the map's centre faces +X, u = 0.75 faces +Z, the top row is +Y; a rotation
+// docs/design.md §1: the map's centre faces +X, u = 0.75 faces +Z, the top row is +Y; a rotation
 // phi looks the map up at R_y(phi) d.
 TEST(EnvironmentMap, FollowsTheConvention) {
   const int w = 64, h = 32;
