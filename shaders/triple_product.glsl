@@ -65,25 +65,14 @@ vec3 trillium_node_term(uint node, vec3 f0, vec3 f1, vec3 f2, vec3 fm, vec3 G, f
   vec3 c11 = vec3(ta.w, tb.z, tb.w);
   vec3 c12 = vec3(tb.x, tb.w, t122);
   vec3 c22 = vec3(tb.y, t122, t222);
-  float gh;
-  gh = G.x * H.x;
-  if (gh != 0.0) s = s + (f0 * c00.x + f1 * c00.y + f2 * c00.z) * gh;
-  gh = G.x * H.y;
-  if (gh != 0.0) s = s + (f0 * c01.x + f1 * c01.y + f2 * c01.z) * gh;
-  gh = G.x * H.z;
-  if (gh != 0.0) s = s + (f0 * c02.x + f1 * c02.y + f2 * c02.z) * gh;
-  gh = G.y * H.x;
-  if (gh != 0.0) s = s + (f0 * c01.x + f1 * c01.y + f2 * c01.z) * gh;
-  gh = G.y * H.y;
-  if (gh != 0.0) s = s + (f0 * c11.x + f1 * c11.y + f2 * c11.z) * gh;
-  gh = G.y * H.z;
-  if (gh != 0.0) s = s + (f0 * c12.x + f1 * c12.y + f2 * c12.z) * gh;
-  gh = G.z * H.x;
-  if (gh != 0.0) s = s + (f0 * c02.x + f1 * c02.y + f2 * c02.z) * gh;
-  gh = G.z * H.y;
-  if (gh != 0.0) s = s + (f0 * c12.x + f1 * c12.y + f2 * c12.z) * gh;
-  gh = G.z * H.z;
-  if (gh != 0.0) s = s + (f0 * c22.x + f1 * c22.y + f2 * c22.z) * gh;
+  // T is symmetric in (m, k); the terms in the order m, then k.
+  vec3 c[3][3] = vec3[3][3](vec3[3](c00, c01, c02), vec3[3](c01, c11, c12), vec3[3](c02, c12, c22));
+  for (int m = 0; m < 3; ++m) {
+    for (int k = 0; k < 3; ++k) {
+      float gh = G[m] * H[k];
+      if (gh != 0.0) s = s + (f0 * c[m][k].x + f1 * c[m][k].y + f2 * c[m][k].z) * gh;
+    }
+  }
   return s;
 }
 

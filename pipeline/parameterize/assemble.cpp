@@ -10,22 +10,10 @@
 #include "format/conventions/local_frame.h"
 #include "pipeline/parameterize/atlas_internal.h"
 #include "pipeline/parameterize/geometry2d.h"
+#include "pipeline/parameterize/packer.h"
 
 namespace trillium::pipeline::parameterize {
 namespace {
-
-glm::ivec2 turn(int r, int x, int y, int w, int h) {
-  switch (r) {
-    case 0:
-      return {x, y};
-    case 1:
-      return {h - 1 - y, x};
-    case 2:
-      return {w - 1 - x, h - 1 - y};
-    default:
-      return {y, w - 1 - x};
-  }
-}
 
 glm::dvec2 turn(int r, const glm::dvec2& q, int w, int h) {
   switch (r) {
@@ -97,7 +85,8 @@ ChartTexels chart_texels(const ChartLayout& L, uint32_t c, double s, const Footp
       const int cx = x - pl.crop_x, cy = y - pl.crop_y;
       if (cx < 0 || cy < 0 || cx >= pl.w || cy >= pl.h)
         throw std::logic_error(fmt::format("chart {}: texel ({}, {}) outside its crop", c, x, y));
-      const glm::ivec2 a = glm::ivec2(pl.x, pl.y) + turn(pl.rotation, cx, cy, pl.w, pl.h);
+      const TurnedTexel t = turned_texel(cx, cy, pl.w, pl.h, pl.rotation);
+      const glm::ivec2 a = glm::ivec2(pl.x + t.x, pl.y + t.y);
       if (a.x < 0 || a.y < 0 || a.x >= width || a.y >= height)
         throw std::logic_error(fmt::format("chart {}: texel ({}, {}) outside the {}x{} atlas", c,
                                            a.x, a.y, width, height));

@@ -27,22 +27,8 @@ Variant make_variant(const PackItem& it, int r) {
   for (int y = 0; y < it.h; ++y) {
     for (int x = 0; x < it.w; ++x) {
       if (!it.bits[static_cast<size_t>(y) * it.w + x]) continue;
-      int X, Y;
-      switch (r) {
-        case 0:
-          X = x, Y = y;
-          break;
-        case 1:
-          X = it.h - 1 - y, Y = x;
-          break;
-        case 2:
-          X = it.w - 1 - x, Y = it.h - 1 - y;
-          break;
-        default:
-          X = y, Y = it.w - 1 - x;
-          break;
-      }
-      v.rows[static_cast<size_t>(Y) * v.words + (X >> 6)] |= uint64_t{1} << (X & 63);
+      const TurnedTexel t = turned_texel(x, y, it.w, it.h, r);
+      v.rows[static_cast<size_t>(t.y) * v.words + (t.x >> 6)] |= uint64_t{1} << (t.x & 63);
     }
   }
   v.run_offsets.assign(v.h + 1, 0);
@@ -197,6 +183,19 @@ bool pack_items(const std::vector<PackItem>& items, int width, int height,
     out[i] = best;
   }
   return true;
+}
+
+TurnedTexel turned_texel(int x, int y, int w, int h, int rotation) {
+  switch (rotation) {
+    case 0:
+      return {x, y};
+    case 1:
+      return {h - 1 - y, x};
+    case 2:
+      return {w - 1 - x, h - 1 - y};
+    default:
+      return {y, w - 1 - x};
+  }
 }
 
 }  // namespace trillium::pipeline::parameterize

@@ -31,6 +31,10 @@ struct Placement {
 //   0: (x, y)   1: (h-1-y, x)   2: (w-1-x, h-1-y)   3: (y, w-1-x)
 // and of continuous coordinates q in [0, w] x [0, h]:
 //   0: q   1: (h - q.y, q.x)   2: (w - q.x, h - q.y)   3: (q.y, w - q.x)
+struct TurnedTexel {
+  int x = 0, y = 0;
+};
+TurnedTexel turned_texel(int x, int y, int w, int h, int rotation);
 
 // Packs into width x height; returns false as soon as an item fits nowhere. On success `out[i]`
 // is item i's placement.

@@ -387,21 +387,18 @@ cpu::IdBuffer Renderer::read_ids() const {
 }
 
 std::optional<FrameTimes> Renderer::poll_times() {
-  // The GPU finishes a frame's passes in order: once the last is ready, so are the others.
-  const std::optional<double> r = resolve_timer_.poll();
-  if (!r) return std::nullopt;
-  FrameTimes f;
-  f.resolve_ms = *r;
-  f.ids_ms = ids_timer_.wait().value_or(0.0);
-  f.shade_ms = shade_timer_.wait().value_or(0.0);
-  return f;
+  return times_after_resolve(resolve_timer_.poll());
 }
 
 std::optional<FrameTimes> Renderer::wait_times() {
-  const std::optional<double> r = resolve_timer_.wait();
-  if (!r) return std::nullopt;
+  return times_after_resolve(resolve_timer_.wait());
+}
+
+std::optional<FrameTimes> Renderer::times_after_resolve(std::optional<double> resolve_ms) {
+  // The GPU finishes a frame's passes in order: once the last is ready, so are the others.
+  if (!resolve_ms) return std::nullopt;
   FrameTimes f;
-  f.resolve_ms = *r;
+  f.resolve_ms = *resolve_ms;
   f.ids_ms = ids_timer_.wait().value_or(0.0);
   f.shade_ms = shade_timer_.wait().value_or(0.0);
   return f;

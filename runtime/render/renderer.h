@@ -109,6 +109,8 @@ class Renderer {
   const gl::UploadStats& upload_stats() const { return ring_.stats(); }
 
  private:
+  // The frame's pass times once its resolve pass's time (nullopt: not ready) is known.
+  std::optional<FrameTimes> times_after_resolve(std::optional<double> resolve_ms);
   struct VisibilitySet;
   struct LightBuffers;
   struct Targets;

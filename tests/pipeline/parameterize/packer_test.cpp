@@ -31,29 +31,36 @@ void expect_disjoint(const std::vector<PackItem>& items, const std::vector<Place
     for (int y = 0; y < it.h; ++y) {
       for (int x = 0; x < it.w; ++x) {
         if (!it.bits[static_cast<size_t>(y) * it.w + x]) continue;
-        int X, Y;
-        switch (out[i].rotation) {
-          case 0:
-            X = x, Y = y;
-            break;
-          case 1:
-            X = it.h - 1 - y, Y = x;
-            break;
-          case 2:
-            X = it.w - 1 - x, Y = it.h - 1 - y;
-            break;
-          default:
-            X = y, Y = it.w - 1 - x;
-            break;
-        }
-        X += out[i].x;
-        Y += out[i].y;
+        const TurnedTexel t = turned_texel(x, y, it.w, it.h, out[i].rotation);
+        const int X = t.x + out[i].x, Y = t.y + out[i].y;
         ASSERT_TRUE(X >= 0 && Y >= 0 && X < width && Y < height) << "item " << i;
         int& o = owner[static_cast<size_t>(Y) * width + X];
         ASSERT_EQ(o, -1) << "items " << o << " and " << i << " overlap at " << X << ", " << Y;
         o = static_cast<int>(i);
       }
     }
+  }
+}
+
+// packer.h's table, by hand for texel (2, 0) of a 3 x 2 item, and each turn a bijection onto the
+// turned rectangle (2 x 3 for odd turns).
+TEST(Packer, QuarterTurnsFollowTheDocumentedTable) {
+  const int w = 3, h = 2;
+  const TurnedTexel want[4] = {{2, 0}, {1, 2}, {0, 1}, {0, 0}};
+  for (int r = 0; r < 4; ++r) {
+    const TurnedTexel t = turned_texel(2, 0, w, h, r);
+    EXPECT_EQ(t.x, want[r].x) << "turn " << r;
+    EXPECT_EQ(t.y, want[r].y) << "turn " << r;
+    const int tw = r % 2 == 0 ? w : h, th = r % 2 == 0 ? h : w;
+    std::vector<int> hits(size_t(tw) * th, 0);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const TurnedTexel q = turned_texel(x, y, w, h, r);
+        ASSERT_TRUE(q.x >= 0 && q.y >= 0 && q.x < tw && q.y < th) << "turn " << r;
+        ++hits[size_t(q.y) * tw + q.x];
+      }
+    }
+    for (int n : hits) EXPECT_EQ(n, 1) << "turn " << r;
   }
 }
 

@@ -135,6 +135,25 @@ class Parity : public gl::testing::GlTest {
                       << " values outside 1e-3 (first: " << a.first_failure << "), "
                       << 100.0 * a.compared << "% compared";
   }
+
+  // The GL renderer with `from` replaced by `to` in render_triple.glsl must fail parity in `mode`.
+  void expect_bug_caught(const char* what, const std::string& from, const std::string& to,
+                         ShadingMode mode) {
+    gl::ShaderLibrary lib = render_shader_library();
+    std::string src = lib.source("render_triple.glsl");
+    ASSERT_NE(src.find(from), std::string::npos) << what;
+    src.replace(src.find(from), from.size(), to);
+    lib.add("render_triple.glsl", src);
+    RendererOptions ro;
+    ro.library = &lib;
+    Renderer r(gl_scene(), ro);
+    r.finish_uploads();
+    ShadingOptions o;
+    o.mode = mode;
+    const Agreement a = run(r, o, spec());
+    std::printf("[parity] deliberate bug (%s): worst relative %.2e\n", what, a.worst);
+    EXPECT_FALSE(a.ok) << what;
+  }
 };
 
 TEST_F(Parity, EveryModeMatchesTheCpuEvaluator) {
@@ -287,41 +306,11 @@ TEST_F(Parity, TheMetricCatchesDeliberateBugs) {
     EXPECT_FALSE(run(r, o, spec(), &cpu_o).ok);
   }
   // The T_lmn terms dropped from the fused triple product.
-  {
-    gl::ShaderLibrary lib = render_shader_library();
-    std::string src = lib.source("render_triple.glsl");
-    const std::string from = "if (gh == vec3(0.0)) continue;";
-    ASSERT_NE(src.find(from), std::string::npos);
-    src.replace(src.find(from), from.size(), "continue;");
-    lib.add("render_triple.glsl", src);
-    RendererOptions ro;
-    ro.library = &lib;
-    Renderer r(gl_scene(), ro);
-    r.finish_uploads();
-    ShadingOptions o;
-    o.mode = ShadingMode::kWaveletLookup;
-    const Agreement a = run(r, o, spec());
-    std::printf("[parity] deliberate bug (no T_lmn): worst relative %.2e\n", a.worst);
-    EXPECT_FALSE(a.ok);
-  }
+  expect_bug_caught("no T_lmn", "if (gh == vec3(0.0)) continue;", "continue;",
+                    ShadingMode::kWaveletLookup);
   // The paper mode's 1 / sqrt(area) of neighbouring leaves swapped.
-  {
-    gl::ShaderLibrary lib = render_shader_library();
-    std::string src = lib.source("render_triple.glsl");
-    const std::string from = "paper[inv_base + t]";
-    ASSERT_NE(src.find(from), std::string::npos);
-    src.replace(src.find(from), from.size(), "paper[inv_base + (t ^ 1u)]");
-    lib.add("render_triple.glsl", src);
-    RendererOptions ro;
-    ro.library = &lib;
-    Renderer r(gl_scene(), ro);
-    r.finish_uploads();
-    ShadingOptions o;
-    o.mode = ShadingMode::kPaper;
-    const Agreement a = run(r, o, spec());
-    std::printf("[parity] deliberate bug (paper areas swapped): worst relative %.2e\n", a.worst);
-    EXPECT_FALSE(a.ok);
-  }
+  expect_bug_caught("paper areas swapped", "paper[inv_base + t]", "paper[inv_base + (t ^ 1u)]",
+                    ShadingMode::kPaper);
 }
 
 }  // namespace
