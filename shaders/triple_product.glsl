@@ -103,35 +103,74 @@ void trillium_means(inout TrilliumStack st, inout int top, uint id, uint g_item,
   }
 }
 
+// The walk both forms share: V's and rho's sparse lists read in id order (a tree's pre-order),
+// with the listed ancestors of the current node on a stack.
+struct TrilliumWalk {
+  uint g_item, h_item;
+  vec2 gf, hf;  // the sets' scales (trillium_set_scales)
+  TrilliumCursor gc, hc;
+  TrilliumStack st;
+  int top;
+};
+
+TrilliumWalk trillium_walk_begin(uint g_item, uint h_item) {
+  TrilliumWalk w;
+  w.g_item = g_item;
+  w.h_item = h_item;
+  w.gf = trillium_set_scales(TRILLIUM_SET_V, g_item);
+  w.hf = trillium_set_scales(TRILLIUM_SET_RHO, h_item);
+  trillium_cursor_init(TRILLIUM_SET_V, g_item, w.gc);
+  trillium_cursor_init(TRILLIUM_SET_RHO, h_item, w.hc);
+  w.st.id[0] = 0u;  // entries are written before they are read; this keeps compilers quiet
+  w.top = 0;
+  return w;
+}
+
+// V's and rho's scaling coefficients on root r.
+void trillium_walk_root(TrilliumWalk w, uint r, out float gr, out float hr) {
+  gr = trillium_set_root(TRILLIUM_SET_V, w.g_item, r, w.gf.x);
+  hr = trillium_set_root(TRILLIUM_SET_RHO, w.h_item, r, w.hf.x);
+}
+
+// The next node either function lists, with V's and rho's coefficients (G, H) and means (gm, hm)
+// on it; false at the end.
+bool trillium_next_node(inout TrilliumWalk w, out uint id, out vec3 G, out vec3 H, out float gm,
+                        out float hm) {
+  id = min(trillium_cursor_head(w.gc), trillium_cursor_head(w.hc));
+  if (id == TRILLIUM_END_OF_LIST) return false;
+  trillium_cursor_take(TRILLIUM_SET_V, w.gc, id, w.gf.y, G);
+  trillium_cursor_take(TRILLIUM_SET_RHO, w.hc, id, w.hf.y, H);
+  trillium_means(w.st, w.top, id, w.g_item, w.h_item, w.gf, w.hf, gm, hm);
+  return true;
+}
+
+// Lists node `id` (child span `span`) as an ancestor of the nodes that follow it.
+void trillium_walk_push(inout TrilliumWalk w, uint id, uint span, vec3 G, float gm, vec3 H,
+                        float hm) {
+  w.st.id[w.top] = id;
+  w.st.span[w.top] = span;
+  w.st.g[w.top] = vec4(G, gm);
+  w.st.h[w.top] = vec4(H, hm);
+  ++w.top;
+}
+
 #ifdef TRILLIUM_TRIPLE_LOOKUP
 vec3 trillium_triple_sparse_lookup(uint g_item, uint h_item) {
-  vec2 gf = trillium_set_scales(TRILLIUM_SET_V, g_item);
-  vec2 hf = trillium_set_scales(TRILLIUM_SET_RHO, h_item);
+  TrilliumWalk w = trillium_walk_begin(g_item, h_item);
   vec3 sum = vec3(0.0);
   for (uint r = 0u; r < 20u; ++r) {
     float inv = trillium_basis_roots[r].inv_sqrt_area;
     vec4 ca = trillium_basis_roots[r].centre_area;
-    float gr = trillium_set_root(TRILLIUM_SET_V, g_item, r, gf.x);
-    float hr = trillium_set_root(TRILLIUM_SET_RHO, h_item, r, hf.x);
+    float gr, hr;
+    trillium_walk_root(w, r, gr, hr);
     sum = sum + trillium_light_mean(trillium_basis_roots[r].tree_node, ca) *
                     (ca.w * (gr * inv) * (hr * inv));
   }
-  TrilliumCursor gc, hc;
-  trillium_cursor_init(TRILLIUM_SET_V, g_item, gc);
-  trillium_cursor_init(TRILLIUM_SET_RHO, h_item, hc);
-  TrilliumStack st;
-  st.id[0] = 0u;  // entries are written before they are read; this keeps compilers quiet
-  int top = 0;
   for (;;) {
-    uint gi = trillium_cursor_head(gc);
-    uint hi = trillium_cursor_head(hc);
-    uint id = min(gi, hi);
-    if (id == TRILLIUM_END_OF_LIST) break;
+    uint id;
     vec3 G, H;
-    trillium_cursor_take(TRILLIUM_SET_V, gc, id, gf.y, G);
-    trillium_cursor_take(TRILLIUM_SET_RHO, hc, id, hf.y, H);
     float gm, hm;
-    trillium_means(st, top, id, g_item, h_item, gf, hf, gm, hm);
+    if (!trillium_next_node(w, id, G, H, gm, hm)) break;
     uint tree_node = trillium_haar_nodes[id].tree_node;
     uint span = trillium_haar_nodes[id].child_span;
     uint tree_step = 4u * span + 1u;
@@ -150,11 +189,7 @@ vec3 trillium_triple_sparse_lookup(uint g_item, uint h_item) {
     vec3 f1 = cm[0] * (p0.y * a.x) + cm[1] * (p1.y * a.y) + cm[2] * (p2.y * a.z) + cm[3] * (p3.y * a.w);
     vec3 f2 = cm[0] * (p0.z * a.x) + cm[1] * (p1.z * a.y) + cm[2] * (p2.z * a.z) + cm[3] * (p3.z * a.w);
     sum = sum + trillium_node_term(id, f0, f1, f2, lm, G, gm, H, hm);
-    st.id[top] = id;
-    st.span[top] = span;
-    st.g[top] = vec4(G, gm);
-    st.h[top] = vec4(H, hm);
-    ++top;
+    trillium_walk_push(w, id, span, G, gm, H, hm);
   }
   return sum;
 }
@@ -162,32 +197,20 @@ vec3 trillium_triple_sparse_lookup(uint g_item, uint h_item) {
 
 #ifdef TRILLIUM_TRIPLE_DENSE_LIGHT
 vec3 trillium_triple_sparse_dense_light(uint g_item, uint h_item) {
-  vec2 gf = trillium_set_scales(TRILLIUM_SET_V, g_item);
-  vec2 hf = trillium_set_scales(TRILLIUM_SET_RHO, h_item);
+  TrilliumWalk w = trillium_walk_begin(g_item, h_item);
   vec3 sum = vec3(0.0);
   for (uint r = 0u; r < 20u; ++r) {
     float inv = trillium_basis_roots[r].inv_sqrt_area;
-    float gr = trillium_set_root(TRILLIUM_SET_V, g_item, r, gf.x);
-    float hr = trillium_set_root(TRILLIUM_SET_RHO, h_item, r, hf.x);
+    float gr, hr;
+    trillium_walk_root(w, r, gr, hr);
     sum = sum + trillium_light_coeff(r) * (gr * hr * inv);
   }
-  TrilliumCursor gc, hc;
-  trillium_cursor_init(TRILLIUM_SET_V, g_item, gc);
-  trillium_cursor_init(TRILLIUM_SET_RHO, h_item, hc);
-  TrilliumStack st;
-  st.id[0] = 0u;  // entries are written before they are read; this keeps compilers quiet
-  int top = 0;
   uint root_span = trillium_basis_info.wavelet_root_span;
   for (;;) {
-    uint gi = trillium_cursor_head(gc);
-    uint hi = trillium_cursor_head(hc);
-    uint id = min(gi, hi);
-    if (id == TRILLIUM_END_OF_LIST) break;
+    uint id;
     vec3 G, H;
-    trillium_cursor_take(TRILLIUM_SET_V, gc, id, gf.y, G);
-    trillium_cursor_take(TRILLIUM_SET_RHO, hc, id, hf.y, H);
     float gm, hm;
-    trillium_means(st, top, id, g_item, h_item, gf, hf, gm, hm);
+    if (!trillium_next_node(w, id, G, H, gm, hm)) break;
     // The light has detail everywhere: its mean comes down the whole path from the root.
     uint r = id / root_span;
     vec3 lm = trillium_light_coeff(r) * trillium_basis_roots[r].inv_sqrt_area;
@@ -203,11 +226,7 @@ vec3 trillium_triple_sparse_dense_light(uint g_item, uint h_item) {
     uint o = 20u + 3u * id;
     sum = sum + trillium_node_term(id, trillium_light_coeff(o), trillium_light_coeff(o + 1u),
                                    trillium_light_coeff(o + 2u), lm, G, gm, H, hm);
-    st.id[top] = id;
-    st.span[top] = trillium_haar_nodes[id].child_span;
-    st.g[top] = vec4(G, gm);
-    st.h[top] = vec4(H, hm);
-    ++top;
+    trillium_walk_push(w, id, trillium_haar_nodes[id].child_span, G, gm, H, hm);
   }
   return sum;
 }

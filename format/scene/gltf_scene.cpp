@@ -13,6 +13,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "format/container/glb.h"
 #include "format/scene/json_reader.h"
 #include "format/scene/scene_detail.h"
 
@@ -121,9 +122,11 @@ nlohmann::json read_gltf_json(const std::filesystem::path& file,
   ss << in.rdbuf();
   if (!in) throw SceneError(file, "", "cannot read the file");
   const std::string bytes = ss.str();
-  if (bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0) {
+  // The layout of format/container/glb.h; only its constants, as the scene reads a JSON chunk
+  // and needs none of the container's readers.
+  if (bytes.size() >= 4 && le32(bytes, 0) == format::kGlbMagic) {
     if (bytes.size() < 20) throw SceneError(file, "byte 0", "truncated GLB header");
-    if (le32(bytes, 4) != 2) {
+    if (le32(bytes, 4) != format::kGlbVersion) {
       throw SceneError(file, "byte 4",
                        "GLB version " + std::to_string(le32(bytes, 4)) + " (expected 2)");
     }
@@ -134,7 +137,7 @@ nlohmann::json read_gltf_json(const std::filesystem::path& file,
                            std::to_string(bytes.size()));
     }
     const uint32_t chunk = le32(bytes, 12);
-    if (le32(bytes, 16) != 0x4E4F534Au)
+    if (le32(bytes, 16) != format::kChunkJson)
       throw SceneError(file, "byte 16", "the first GLB chunk is not JSON");
     if (size_t(chunk) + 20 > length)
       throw SceneError(file, "byte 12", "the JSON chunk runs past the GLB length");

@@ -11,7 +11,8 @@ target_link_libraries(trillium_extremes_harness
 trillium_test(extremes_mesh_tests SOURCES mesh_input_test.cpp
   LINKS trillium_extremes_harness fmt::fmt LABELS extremes TIMEOUT 240)
 trillium_test(extremes_lighting_tests SOURCES lighting_test.cpp
-  LINKS trillium_extremes_harness trillium::lighting trillium::container trillium::image fmt::fmt
+  LINKS trillium_extremes_harness trillium_test_archives trillium::lighting trillium::container
+        trillium::image fmt::fmt
   LABELS extremes TIMEOUT 240)
 trillium_test(extremes_scene_tests SOURCES scene_test.cpp
   LINKS trillium_extremes_harness fmt::fmt LABELS extremes TIMEOUT 240)

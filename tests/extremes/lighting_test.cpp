@@ -17,6 +17,7 @@
 #include "format/container/half_float.h"
 #include "pipeline/lighting/prefilter.h"
 #include "tests/extremes/harness.h"
+#include "tests/format/container/synthetic_archive.h"
 
 namespace trillium::extremes {
 namespace {
@@ -73,33 +74,20 @@ TEST(ExtremeLighting, MillionTimesTheSkySunIsStoredWithAScale) {
   EXPECT_LE(worst, std::exp2(-11.0)) << "worst relative error " << worst;
 }
 
-// Reads a GLB's JSON chunk.
-nlohmann::json glb_json(const fs::path& file) {
+std::vector<uint8_t> file_bytes(const fs::path& file) {
   std::ifstream f(file, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  uint32_t n = 0;
-  std::memcpy(&n, bytes.data() + 12, 4);
-  return nlohmann::json::parse(bytes.substr(20, n));
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
 }
 
-// Rewrites a GLB's JSON chunk (padded with spaces), keeping the BIN chunk's bytes.
+// Reads a GLB's JSON chunk.
+nlohmann::json glb_json(const fs::path& file) {
+  return testing::glb_json(file_bytes(file));
+}
+
+// Rewrites a GLB's JSON chunk (format/container/glb.h's padding), keeping the BIN chunk's bytes.
 void set_glb_json(const fs::path& file, const nlohmann::json& j) {
-  std::ifstream f(file, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  f.close();
-  uint32_t n = 0;
-  std::memcpy(&n, bytes.data() + 12, 4);
-  std::string text = j.dump();
-  while (text.size() % 4) text += ' ';
-  const std::string rest = bytes.substr(20 + n);
-  std::string out = bytes.substr(0, 12);
-  const uint32_t len = uint32_t(text.size());
-  out.append(reinterpret_cast<const char*>(&len), 4);
-  out.append("JSON", 4);
-  out += text + rest;
-  const uint32_t total = uint32_t(out.size());
-  std::memcpy(out.data() + 8, &total, 4);
-  write_text(file, out);
+  const std::vector<uint8_t> out = testing::with_json(file_bytes(file), j);
+  write_text(file, std::string(out.begin(), out.end()));
 }
 
 // End to end: an upward Lambert quad under the sun at 60 degrees elevation and a sky of 1. The
