@@ -89,35 +89,40 @@ vec3 weight_texel(const KernelData& k, uint32_t at) {
   return vec3(rg.x, rg.y, ba.x);
 }
 
-// Bilinear with wrapping on one level (w x h texels of `lobes` lobes from word `base`).
-vec3 weight_bilinear(const KernelData& k, uint32_t base, int w, int h, uint32_t lobe, vec2 uv) {
+// Where a bilinear read with wrapping of one level (w x h texels from word `base`) lands.
+WeightBilinear weight_bilinear(uint32_t base, int w, int h, vec2 uv) {
   const float x = (uv.x - std::floor(uv.x)) * float(w) - 0.5f;
   const float y = (uv.y - std::floor(uv.y)) * float(h) - 0.5f;
   const float fx0 = std::floor(x), fy0 = std::floor(y);
-  const float fx = x - fx0, fy = y - fy0;
-  const int i0 = wrap(int(fx0), w), i1 = wrap(int(fx0) + 1, w);
-  const int j0 = wrap(int(fy0), h), j1 = wrap(int(fy0) + 1, h);
-  const uint32_t row0 = base + 2u * uint32_t((int(lobe) * h + j0) * w);
-  const uint32_t row1 = base + 2u * uint32_t((int(lobe) * h + j1) * w);
-  const vec3 t00 = weight_texel(k, row0 + 2u * uint32_t(i0)),
-             t10 = weight_texel(k, row0 + 2u * uint32_t(i1));
-  const vec3 t01 = weight_texel(k, row1 + 2u * uint32_t(i0)),
-             t11 = weight_texel(k, row1 + 2u * uint32_t(i1));
+  WeightBilinear r;
+  r.base = base;
+  r.lobe_stride = 2u * uint32_t(w * h);
+  r.column[0] = 2u * uint32_t(wrap(int(fx0), w));
+  r.column[1] = 2u * uint32_t(wrap(int(fx0) + 1, w));
+  r.row[0] = 2u * uint32_t(wrap(int(fy0), h) * w);
+  r.row[1] = 2u * uint32_t(wrap(int(fy0) + 1, h) * w);
+  r.fx = x - fx0;
+  r.fy = y - fy0;
+  return r;
+}
+
+vec3 bilinear_value(const KernelData& k, const WeightBilinear& r, uint32_t lobe) {
+  const uint32_t plane = r.base + lobe * r.lobe_stride;
+  const vec3 t00 = weight_texel(k, plane + r.row[0] + r.column[0]),
+             t10 = weight_texel(k, plane + r.row[0] + r.column[1]);
+  const vec3 t01 = weight_texel(k, plane + r.row[1] + r.column[0]),
+             t11 = weight_texel(k, plane + r.row[1] + r.column[1]);
+  const float fx = r.fx, fy = r.fy;
   return (t00 * (1.0f - fx) + t10 * fx) * (1.0f - fy) + (t01 * (1.0f - fx) + t11 * fx) * fy;
 }
 
-// One trilinear read of every level up to l1 (levels l0 and l1 blended by t) at uv.
-vec3 weight_trilinear(const KernelData& k, const gpu::WeightTextureRecord& rec, uint32_t lobe,
-                      vec2 uv, uint32_t l0, uint32_t l1, float t) {
+// The first word of level l of a weight texture (levels after the first are the box-mean mips).
+uint32_t level_base(const gpu::WeightTextureRecord& rec, uint32_t l) {
   uint32_t base = rec.texels;
-  vec3 sum(0.0f);
-  for (uint32_t l = 0; l <= l1; ++l) {
-    const int lw = std::max(1, int(rec.width >> l)), lh = std::max(1, int(rec.height >> l));
-    if (l == l0) sum = sum + weight_bilinear(k, base, lw, lh, lobe, uv) * (1.0f - t);
-    if (l == l1 && t > 0.0f) sum = sum + weight_bilinear(k, base, lw, lh, lobe, uv) * t;
-    base += 2u * uint32_t(lw * lh) * rec.lobe_count;
-  }
-  return sum;
+  for (uint32_t i = 0; i < l; ++i)
+    base += 2u * uint32_t(std::max(1, int(rec.width >> i)) * std::max(1, int(rec.height >> i))) *
+            rec.lobe_count;
+  return base;
 }
 
 // The mean weight over the sample's footprint, the parallelogram the texcoords' steps to the
@@ -125,8 +130,8 @@ vec3 weight_trilinear(const KernelData& k, const gpu::WeightTextureRecord& rec, 
 // at the level whose filter has the second moment of a box as wide as the footprint's shorter
 // side (a trilinear read at texel size h filters with variance h^2 / 4, a box of width F with
 // F^2 / 12: h = F / sqrt(3), TRILLIUM_WEIGHT_LOD_BIAS).
-vec3 material_weight(const KernelData& k, const gpu::WeightTextureRecord& rec, uint32_t levels,
-                     uint32_t lobe, const SurfaceSample& s) {
+void material_footprint(const gpu::WeightTextureRecord& rec, uint32_t levels,
+                        const SurfaceSample& s, WeightFootprint& f) {
   const vec2 size(float(rec.width), float(rec.height));
   vec2 ax = vec2(s.uv0_gradient.x, s.uv0_gradient.y) * size;
   vec2 ay = vec2(s.uv0_gradient.z, s.uv0_gradient.w) * size;
@@ -138,35 +143,55 @@ vec3 material_weight(const KernelData& k, const gpu::WeightTextureRecord& rec, u
   const float minor = std::max(minor_from_area, major / float(taps));
   const float lod = std::clamp(std::log2(std::max(minor, 1e-6f)) + TRILLIUM_WEIGHT_LOD_BIAS, 0.0f,
                                float(levels - 1u));
-  const uint32_t l0 = uint32_t(lod), l1 = std::min(l0 + 1u, levels - 1u);
-  const float t = lod - float(l0);
+  const uint32_t l[2] = {uint32_t(lod), std::min(uint32_t(lod) + 1u, levels - 1u)};
+  f.material = true;
+  f.taps = taps;
+  f.t = lod - float(l[0]);
   const vec2 step = ax / size / float(taps);
-  vec3 sum(0.0f);
-  for (int i = 0; i < taps; ++i) {
-    const vec2 uv = s.uv0 + step * (float(i) + 0.5f - 0.5f * float(taps));
-    sum = sum + weight_trilinear(k, rec, lobe, uv, l0, l1, t);
+  for (int e = 0; e < (f.t > 0.0f ? 2 : 1); ++e) {
+    const uint32_t base = level_base(rec, l[e]);
+    const int lw = std::max(1, int(rec.width >> l[e])), lh = std::max(1, int(rec.height >> l[e]));
+    for (int i = 0; i < taps; ++i) {
+      const vec2 uv = s.uv0 + step * (float(i) + 0.5f - 0.5f * float(taps));
+      f.level[i][e] = weight_bilinear(base, lw, lh, uv);
+    }
   }
-  return sum / float(taps);
 }
 
 }  // namespace
 
-vec3 weight_value(const KernelData& k, uint32_t texture, uint32_t lobe, const SurfaceSample& s) {
+WeightFootprint weight_footprint(const KernelData& k, uint32_t texture, const SurfaceSample& s) {
   const uint32_t at = k.frame->records_b.weight_textures + 2u * texture;
   const gpu::WeightTextureRecord rec = gpu::trillium_weight_texture_record(k.records[at]);
   const gpu::WeightLevelsRecord levels = gpu::trillium_weight_levels_record(k.records[at + 1u]);
-  if (levels.material_coordinates != 0u) return material_weight(k, rec, levels.levels, lobe, s);
-  int ti[4], tj[4];
-  float tw[4];
-  const int n = atlas_texels(rec.width, rec.height, s.atlas_uv, k.frame->mode.texel_bilinear != 0u,
-                             ti, tj, tw);
-  vec3 sum(0.0f);
-  for (int q = 0; q < n; ++q) {
-    const uint32_t t =
-        rec.texels + 2u * ((lobe * rec.height + uint32_t(tj[q])) * rec.width + uint32_t(ti[q]));
-    sum = sum + weight_texel(k, t) * tw[q];
+  WeightFootprint f;
+  if (levels.material_coordinates != 0u) {
+    material_footprint(rec, levels.levels, s, f);
+    return f;
   }
-  return sum;
+  int ti[4], tj[4];
+  f.texels = atlas_texels(rec.width, rec.height, s.atlas_uv, k.frame->mode.texel_bilinear != 0u, ti,
+                          tj, f.texel_weight);
+  f.base = rec.texels;
+  f.lobe_stride = 2u * rec.height * rec.width;
+  for (int q = 0; q < f.texels; ++q)
+    f.texel[q] = 2u * (uint32_t(tj[q]) * rec.width + uint32_t(ti[q]));
+  return f;
+}
+
+vec3 weight_value(const KernelData& k, const WeightFootprint& f, uint32_t lobe) {
+  vec3 sum(0.0f);
+  if (!f.material) {
+    for (int q = 0; q < f.texels; ++q)
+      sum = sum + weight_texel(k, f.base + lobe * f.lobe_stride + f.texel[q]) * f.texel_weight[q];
+    return sum;
+  }
+  for (int i = 0; i < f.taps; ++i) {
+    vec3 tap = bilinear_value(k, f.level[i][0], lobe) * (1.0f - f.t);
+    if (f.t > 0.0f) tap = tap + bilinear_value(k, f.level[i][1], lobe) * f.t;
+    sum = sum + tap;
+  }
+  return sum / float(f.taps);
 }
 
 namespace {
@@ -380,12 +405,13 @@ RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s) {
   // The view's place on the view grids and on the albedo samples: the same for every lobe.
   const vec2 uv = hemi_oct_coords(s.view);
   const float position = albedo_position(s.view);
+  WeightFootprint footprint;
+  if (mat.weight_texture != kNone) footprint = weight_footprint(k, mat.weight_texture, s);
   RhoBlend r;
   for (uint32_t q = 0; q < mat.lobe_count; ++q) {
     const gpu::MaterialLobeRecord ml = gpu::trillium_material_lobe_record(
         k.records[f.records_a.material_lobes + mat.first_lobe + q]);
-    const vec3 w =
-        mat.weight_texture == kNone ? ml.weight : weight_value(k, mat.weight_texture, q, s);
+    const vec3 w = mat.weight_texture == kNone ? ml.weight : weight_value(k, footprint, q);
     if (w == vec3(0.0f)) continue;
     const gpu::LobeRecord lobe = gpu::trillium_lobe_record(k.records[f.records_a.lobes + ml.lobe]);
     if (lobe.energy_base == TRILLIUM_LOBE_LAMBERT) {

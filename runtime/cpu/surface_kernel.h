@@ -71,12 +71,34 @@ glm::vec3 footprint_covariance(const KernelData& k, uint32_t triangle, const glm
 // texcoords is filtered over. 0 where a ray runs along the plane.
 glm::vec4 uv0_gradient(const KernelData& k, uint32_t triangle, const glm::vec2& uv0,
                        const glm::vec3& dx, const glm::vec3& dy);
-// Lobe `lobe`'s weight from weight texture `texture`: over the atlas, the texel (or bilinear
-// blend) the visibility uses; over the material's texcoords, the mean over the sample's
-// footprint (s.uv0_gradient): trilinear taps with wrapping along its longer side, at the mip
-// level of its shorter (runtime/scene/weight_texture.h, TRILLIUM_WEIGHT_TAPS).
-glm::vec3 weight_value(const KernelData& k, uint32_t texture, uint32_t lobe,
-                       const SurfaceSample& s);
+// Where a sample reads a weight texture, for every lobe at once: lobe q's texel at offset o is
+// word base + q * lobe_stride + o. Over the atlas, `texels` texels (the visibility's texel or
+// bilinear blend) with weights; over the material's texcoords, `taps` trilinear taps, each a
+// bilinear read of level l0 weighted 1 - t and, where t > 0, of level l1 weighted t.
+struct WeightBilinear {
+  uint32_t base = 0, lobe_stride = 0;
+  uint32_t row[2] = {0u, 0u}, column[2] = {0u, 0u};  // word offsets of rows j0, j1, columns i0, i1
+  float fx = 0.0f, fy = 0.0f;
+};
+
+struct WeightFootprint {
+  bool material = false;
+  int texels = 0;  // over the atlas
+  uint32_t base = 0, lobe_stride = 0;
+  uint32_t texel[4] = {};
+  float texel_weight[4] = {};
+  int taps = 0;  // over the material's texcoords
+  float t = 0.0f;
+  WeightBilinear level[TRILLIUM_WEIGHT_TAPS][2];
+};
+
+// Weight texture `texture`'s footprint for sample s, computed once per sample: over the atlas,
+// the texel (or bilinear blend) the visibility uses; over the material's texcoords, the mean over
+// the sample's footprint (s.uv0_gradient), trilinear taps with wrapping along its longer side at
+// the mip level of its shorter (runtime/scene/weight_texture.h, TRILLIUM_WEIGHT_TAPS).
+WeightFootprint weight_footprint(const KernelData& k, uint32_t texture, const SurfaceSample& s);
+// Lobe `lobe`'s weight read through the footprint.
+glm::vec3 weight_value(const KernelData& k, const WeightFootprint& f, uint32_t lobe);
 TexelBlend texel_blend(const KernelData& k, const SurfaceSample& s);
 RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s);
 

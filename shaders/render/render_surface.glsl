@@ -133,37 +133,62 @@ vec3 trillium_weight_texel(uint at) {
   return vec3(rg.x, rg.y, ba.x);
 }
 
-vec3 trillium_weight_bilinear(uint base, int w, int h, uint lobe, vec2 uv) {
+// Where a sample reads a weight texture, for every lobe at once (surface_kernel.h
+// WeightFootprint): lobe q's texel at offset o is word base + q * lobe_stride + o.
+struct TrilliumWeightBilinear {
+  uint base, lobe_stride;
+  uint row0, row1, column0, column1;
+  float fx, fy;
+};
+
+struct TrilliumWeightFootprint {
+  bool material;
+  int texels;
+  uint base, lobe_stride;
+  uint texel[4];
+  float texel_weight[4];
+  int taps;
+  float t;
+  TrilliumWeightBilinear level0[TRILLIUM_WEIGHT_TAPS];
+  TrilliumWeightBilinear level1[TRILLIUM_WEIGHT_TAPS];
+};
+
+TrilliumWeightBilinear trillium_weight_bilinear(uint base, int w, int h, vec2 uv) {
   float x = (uv.x - floor(uv.x)) * float(w) - 0.5;
   float y = (uv.y - floor(uv.y)) * float(h) - 0.5;
   float fx0 = floor(x), fy0 = floor(y);
-  float fx = x - fx0, fy = y - fy0;
-  int i0 = trillium_wrap(int(fx0), w), i1 = trillium_wrap(int(fx0) + 1, w);
-  int j0 = trillium_wrap(int(fy0), h), j1 = trillium_wrap(int(fy0) + 1, h);
-  uint row0 = base + 2u * uint((int(lobe) * h + j0) * w);
-  uint row1 = base + 2u * uint((int(lobe) * h + j1) * w);
-  vec3 t00 = trillium_weight_texel(row0 + 2u * uint(i0)),
-       t10 = trillium_weight_texel(row0 + 2u * uint(i1));
-  vec3 t01 = trillium_weight_texel(row1 + 2u * uint(i0)),
-       t11 = trillium_weight_texel(row1 + 2u * uint(i1));
+  TrilliumWeightBilinear r;
+  r.base = base;
+  r.lobe_stride = 2u * uint(w * h);
+  r.column0 = 2u * uint(trillium_wrap(int(fx0), w));
+  r.column1 = 2u * uint(trillium_wrap(int(fx0) + 1, w));
+  r.row0 = 2u * uint(trillium_wrap(int(fy0), h) * w);
+  r.row1 = 2u * uint(trillium_wrap(int(fy0) + 1, h) * w);
+  r.fx = x - fx0;
+  r.fy = y - fy0;
+  return r;
+}
+
+vec3 trillium_bilinear_value(TrilliumWeightBilinear r, uint lobe) {
+  uint plane = r.base + lobe * r.lobe_stride;
+  vec3 t00 = trillium_weight_texel(plane + r.row0 + r.column0),
+       t10 = trillium_weight_texel(plane + r.row0 + r.column1);
+  vec3 t01 = trillium_weight_texel(plane + r.row1 + r.column0),
+       t11 = trillium_weight_texel(plane + r.row1 + r.column1);
+  float fx = r.fx, fy = r.fy;
   return (t00 * (1.0 - fx) + t10 * fx) * (1.0 - fy) + (t01 * (1.0 - fx) + t11 * fx) * fy;
 }
 
-vec3 trillium_weight_trilinear(WeightTextureRecord rec, uint lobe, vec2 uv, uint l0, uint l1,
-                               float t) {
+uint trillium_weight_level_base(WeightTextureRecord rec, uint l) {
   uint base = rec.texels;
-  vec3 sum = vec3(0.0);
-  for (uint l = 0u; l <= l1; ++l) {
-    int lw = max(1, int(rec.width >> l)), lh = max(1, int(rec.height >> l));
-    if (l == l0) sum = sum + trillium_weight_bilinear(base, lw, lh, lobe, uv) * (1.0 - t);
-    if (l == l1 && t > 0.0) sum = sum + trillium_weight_bilinear(base, lw, lh, lobe, uv) * t;
-    base += 2u * uint(lw * lh) * rec.lobe_count;
-  }
-  return sum;
+  for (uint i = 0u; i < l; ++i)
+    base += 2u * uint(max(1, int(rec.width >> i)) * max(1, int(rec.height >> i))) * rec.lobe_count;
+  return base;
 }
 
-// The mean weight over the sample's footprint (shading_kernel.cpp material_weight).
-vec3 trillium_material_weight(WeightTextureRecord rec, uint levels, uint lobe, TrilliumSurface s) {
+// The mean weight over the sample's footprint (surface_kernel.cpp material_footprint).
+void trillium_material_footprint(WeightTextureRecord rec, uint levels, TrilliumSurface s,
+                                 inout TrilliumWeightFootprint f) {
   vec2 size = vec2(float(rec.width), float(rec.height));
   vec2 ax = s.uv0_gradient.xy * size;
   vec2 ay = s.uv0_gradient.zw * size;
@@ -178,32 +203,56 @@ vec3 trillium_material_weight(WeightTextureRecord rec, uint levels, uint lobe, T
   float minor = max(minor_from_area, major / float(taps));
   float lod = clamp(log2(max(minor, 1e-6)) + TRILLIUM_WEIGHT_LOD_BIAS, 0.0, float(levels - 1u));
   uint l0 = uint(lod), l1 = min(l0 + 1u, levels - 1u);
-  float t = lod - float(l0);
+  f.material = true;
+  f.taps = taps;
+  f.t = lod - float(l0);
   vec2 step_ = ax / size / float(taps);
-  vec3 sum = vec3(0.0);
+  uint base0 = trillium_weight_level_base(rec, l0), base1 = trillium_weight_level_base(rec, l1);
+  int w0 = max(1, int(rec.width >> l0)), h0 = max(1, int(rec.height >> l0));
+  int w1 = max(1, int(rec.width >> l1)), h1 = max(1, int(rec.height >> l1));
   for (int i = 0; i < taps; ++i) {
     vec2 uv = s.uv0 + step_ * (float(i) + 0.5 - 0.5 * float(taps));
-    sum = sum + trillium_weight_trilinear(rec, lobe, uv, l0, l1, t);
+    f.level0[i] = trillium_weight_bilinear(base0, w0, h0, uv);
+    if (f.t > 0.0) f.level1[i] = trillium_weight_bilinear(base1, w1, h1, uv);
   }
-  return sum / float(taps);
 }
 
-vec3 trillium_weight_value(uint texture_, uint lobe, TrilliumSurface s) {
+TrilliumWeightFootprint trillium_weight_footprint(uint texture_, TrilliumSurface s) {
   uint at = frame.records_b.weight_textures + 2u * texture_;
   WeightTextureRecord rec = trillium_weight_texture_record(records[at]);
   WeightLevelsRecord levels = trillium_weight_levels_record(records[at + 1u]);
-  if (levels.material_coordinates != 0u)
-    return trillium_material_weight(rec, levels.levels, lobe, s);
-  ivec2 tx[4];
-  float tw[4];
-  int n = trillium_atlas_texels(rec.width, rec.height, s.atlas_uv, frame.mode.texel_bilinear != 0u,
-                                tx, tw);
-  vec3 sum = vec3(0.0);
-  for (int q = 0; q < n; ++q) {
-    uint t = rec.texels + 2u * ((lobe * rec.height + uint(tx[q].y)) * rec.width + uint(tx[q].x));
-    sum = sum + trillium_weight_texel(t) * tw[q];
+  TrilliumWeightFootprint f;
+  f.material = false;
+  f.texels = 0;
+  f.taps = 0;
+  f.t = 0.0;
+  if (levels.material_coordinates != 0u) {
+    trillium_material_footprint(rec, levels.levels, s, f);
+    return f;
   }
-  return sum;
+  ivec2 tx[4];
+  f.texels = trillium_atlas_texels(rec.width, rec.height, s.atlas_uv,
+                                   frame.mode.texel_bilinear != 0u, tx, f.texel_weight);
+  f.base = rec.texels;
+  f.lobe_stride = 2u * rec.height * rec.width;
+  for (int q = 0; q < 4; ++q) f.texel[q] = 2u * (uint(tx[q].y) * rec.width + uint(tx[q].x));
+  return f;
+}
+
+vec3 trillium_weight_value(TrilliumWeightFootprint f, uint lobe) {
+  vec3 sum = vec3(0.0);
+  if (!f.material) {
+    for (int q = 0; q < f.texels; ++q)
+      sum = sum + trillium_weight_texel(f.base + lobe * f.lobe_stride + f.texel[q]) *
+                      f.texel_weight[q];
+    return sum;
+  }
+  for (int i = 0; i < f.taps; ++i) {
+    vec3 tap = trillium_bilinear_value(f.level0[i], lobe) * (1.0 - f.t);
+    if (f.t > 0.0) tap = tap + trillium_bilinear_value(f.level1[i], lobe) * f.t;
+    sum = sum + tap;
+  }
+  return sum / float(f.taps);
 }
 
 vec2 trillium_hemi_oct_coords(vec3 w) {
@@ -381,12 +430,15 @@ TrilliumRho trillium_rho_blend(TrilliumSurface s) {
   r.analytic = true;
   r.lambert_weight = vec3(0.0);
   r.glossy = 0;
+  TrilliumWeightFootprint footprint;
+  if (mat.weight_texture != TRILLIUM_RENDER_NONE)
+    footprint = trillium_weight_footprint(mat.weight_texture, s);
   for (uint q = 0u; q < mat.lobe_count; ++q) {
     MaterialLobeRecord ml =
         trillium_material_lobe_record(records[frame.records_a.material_lobes + mat.first_lobe + q]);
     vec3 w = mat.weight_texture == TRILLIUM_RENDER_NONE
                  ? ml.weight
-                 : trillium_weight_value(mat.weight_texture, q, s);
+                 : trillium_weight_value(footprint, q);
     if (w == vec3(0.0)) continue;
     LobeRecord lobe = trillium_lobe_record(records[frame.records_a.lobes + ml.lobe]);
     if (lobe.energy_base == TRILLIUM_LOBE_LAMBERT) {
