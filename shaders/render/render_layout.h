@@ -101,8 +101,12 @@ using uvec4 = glm::uvec4;
 // Glossy occlusion form (runtime/cpu/glossy.h): the unoccluded light a lobe with an analytic
 // form receives is the compact sources' power times the exact lobe at each, plus the
 // remainder R integrated by this many lobe-distributed samples, each reading R's chain at the
-// mip whose texels have the sample's share of the sphere, 1 / (N pdf), plus this bias.
-#define TRILLIUM_GLOSSY_SAMPLES 64
+// mip whose texels have the sample's share of the sphere, 1 / (N pdf), plus this bias. 256, not
+// 64: at 64 a sample's mip is two levels coarser, and on a floor under a sunset its texels mix
+// the bright glow above the horizon with the dark ground below it, where the lobe is cut off
+// (tiles-city under sunset.exr: ground 36.07 -> 38.59 dB, 2.4 % -> 1.2 % dark; frame 1.67 x on
+// its 10 lobes, 1.10 x on the metal bunny's one; docs/glossy.md).
+#define TRILLIUM_GLOSSY_SAMPLES 256
 #define TRILLIUM_GLOSSY_LOD_BIAS (-0.5f)
 // The view a lobe is evaluated at is lifted to at most 89.9 degrees from the normal, like the
 // bake's horizon slices (format/conventions/view_grid.h): cos(89.9 degrees).

@@ -6,16 +6,17 @@
 //              (pipeline/slices/lobe_model.h, double precision) times the cosine, to float
 //              rounding (1e-3 relative), at views up to 89.9 degrees and roughnesses 0.1 to 1
 //   unoccluded what a lobe receives from the whole light (sources exactly, the remainder by the
-//              64-sample filtered quadrature) against brute force over the stored map (every base
+//              256-sample filtered quadrature) against brute force over the stored map (every base
 //              texel, 4 x 4 sub-points), for a metal of base colour 1 at roughness 0.1, 0.3 and
 //              0.6, views of 0, 45 and 80 degrees and three rotations, under a 0.5-degree sun over
 //              a sky and under forest.exr. The figure is the worst error per channel in units of
 //              what the lobe receives from a constant light of the map's mean radiance (a dark
 //              view of a bright map is judged by the light, not by its own small value). The
 //              bounds are the worst measured (printed) rounded up by about a quarter: under the
-//              sun 0.07 % / 0.42 % / 0.45 %, under forest.exr 3.7 % / 3.6 % / 2.2 %, where the
-//              map's texel-scale contrast (sky through leaves, up to the split's cap of 8 x the
-//              mean) meets a fixed lattice
+//              sun 0.07 % / 0.05 % / 0.03 %, under forest.exr 1.24 % / 1.07 % / 1.53 %, where
+//              the map's texel-scale contrast (sky through leaves, up to the split's cap of 8 x
+//              the mean) meets a fixed lattice (at 64 samples: 0.07 / 0.42 / 0.45 % and 3.7 /
+//              3.6 / 2.2 %)
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -174,7 +175,7 @@ TEST(GlossyLobe, UnoccludedLightMatchesBruteForce) {
   std::normal_distribution<double> g;
   // Worst error by roughness 0.1, 0.3, 0.6 (see the header).
   const std::vector<double> roughnesses = {0.1, 0.3, 0.6};
-  const std::vector<std::vector<double>> bounds = {{0.002, 0.006, 0.006}, {0.05, 0.045, 0.03}};
+  const std::vector<std::vector<double>> bounds = {{0.0009, 0.0007, 0.0004}, {0.016, 0.014, 0.019}};
   for (size_t k = 0; k < envs.size(); ++k) {
     const Case& e = envs[k];
     const lighting::SplitEnvironment split = lighting::split_environment(e.chain);

@@ -236,9 +236,10 @@ TEST(GoldenGlossy, MetalBunnyIsWithinThreeDecibelsOfTheNoiseFloor) {
       "[golden] bunny-metal-forest mesh, wavelet-lookup: %.2f dB, mean ratio %.4f %.4f %.4f\n",
       s.psnr, s.channel_ratio[0], s.channel_ratio[1], s.channel_ratio[2]);
   // The target is the noise floor less 3 dB; the threshold sits a little under the measured
-  // 34.17 dB (32.78 dB before the footprint widening of docs/glossy.md).
+  // 34.41 dB, mean ratios 0.991 / 0.991 / 0.993, with the remainder's 256 samples (34.17 dB and
+  // 0.986 at 64; 32.78 dB before the footprint widening of docs/glossy.md).
   EXPECT_GE(s.psnr, mesh_floor - 3.0);
-  EXPECT_GE(s.psnr, 33.9);
+  EXPECT_GE(s.psnr, 34.2);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(s.channel_ratio[c], 1.0, 0.02) << "channel " << c;
   fs::remove_all(dir);
 }
@@ -297,12 +298,14 @@ VariantScores score_metal_variant(double roughness, int ssaa) {
   return v;
 }
 
-// Roughness 0.6: measured 39.25 dB against the reference's 40.69 dB of noise, mean ratios
-// 0.988 / 0.987 / 0.987. Target: within 3 dB of the reference's noise, every channel within 2 %.
+// Roughness 0.6: measured 41.24 dB against the reference's 40.69 dB of noise, mean ratios
+// 0.993 / 0.993 / 0.993, with the remainder's 256 samples (39.25 dB, 0.988 at 64). Target: within
+// 3 dB of the reference's noise, every channel within 2 %.
 TEST(GoldenGlossy, RoughMetalVariantMatchesTheReference) {
   const VariantScores v = score_metal_variant(0.6, 2);
   ASSERT_FALSE(HasFatalFailure());
   EXPECT_GE(v.render.psnr, v.noise.psnr - 3.0);
+  EXPECT_GE(v.render.psnr, v.noise.psnr) << "a little under the measured 0.55 dB above the noise";
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(v.render.channel_ratio[c], 1.0, 0.02) << "channel " << c;
 }
 
