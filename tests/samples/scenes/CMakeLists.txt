@@ -7,3 +7,12 @@ trillium_test(samples_scenes_tests
         trillium::image nlohmann_json::nlohmann_json
   LABELS samples)
 add_dependencies(samples_scenes_tests trillium_cli)
+
+# tiles-city end to end (bake, light, player) against `trillium reference` under its own map and
+# under sunset.exr: the textured 10-lobe floor and the glossy bunny (issue 16).
+trillium_test(samples_tiles_city_tests
+  SOURCES tiles_city_test.cpp
+  LINKS trillium::image fmt::fmt nlohmann_json::nlohmann_json
+  TIMEOUT 1800
+  LABELS samples golden)
+add_dependencies(samples_tiles_city_tests trillium_cli trillium_player)

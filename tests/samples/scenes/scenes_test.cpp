@@ -9,8 +9,6 @@
 //   - the environments' negative texels (DWAB compression) change their mean radiance by less
 //     than 1e-3 when clamped, so the reference (raw maps) and `trillium light --clamp` (clamped)
 //     integrate the same lighting to that tolerance (the policy of samples/README.md).
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -34,6 +32,7 @@
 #include "pipeline/lighting/environment_source.h"
 #include "pipeline/reference/lighting.h"
 #include "pipeline/reference/renderer.h"
+#include "tests/samples/scenes/sample_assets.h"
 #include "tests/support/files.h"
 #include "tests/support/run_command.h"
 
@@ -44,7 +43,7 @@ namespace fs = std::filesystem;
 
 const fs::path kSource = TRILLIUM_SOURCE_DIR;
 const fs::path kScenes = kSource / "samples" / "scenes";
-const fs::path kAssets = fs::path(TRILLIUM_BINARY_DIR) / "samples-assets";
+const fs::path kAssets = kSampleAssets;
 const std::string kPrefix = "../../assets/";
 // As they appear in the JSON text: the opening quote, then the prefix.
 const std::string kQuotedPrefix = "\"../../assets/", kQuotedCopyPrefix = "\"../";
@@ -81,29 +80,6 @@ size_t off_faces(const fs::path& f) {
   return faces;
 }
 
-// samples/assets.sh <build>/samples-assets --trillium <build>/bin/trillium, stderr to stdout.
-// (Built piece by piece: GCC 12 reports a false -Wrestrict for "\"" + std::string.)
-std::string assets_command() {
-  std::string cmd = "'";
-  cmd += (kSource / "samples" / "assets.sh").string();
-  cmd += "' '";
-  cmd += kAssets.string();
-  cmd += "' --trillium '";
-  cmd += TRILLIUM_BINARY_DIR;
-  cmd += "/bin/trillium' 2>&1";
-  return cmd;
-}
-
-class AssetsScript : public ::testing::Environment {
- public:
-  void SetUp() override {
-    const std::string cmd = assets_command();
-    const int s = std::system(cmd.c_str());
-    ASSERT_TRUE(WIFEXITED(s) && WEXITSTATUS(s) == 0)
-        << "samples/assets.sh failed (" << cmd << "): are libcgal-demo and blender-data "
-        << "installed? ./run setup installs them";
-  }
-};
 const auto* const kAssetsEnvironment = ::testing::AddGlobalTestEnvironment(new AssetsScript);
 
 TEST(SampleScenes, TheDocumentedSetIsThere) {

@@ -1,0 +1,201 @@
+// The sample scene tiles-city against `trillium reference` (issue 16: a textured 10-lobe floor
+// and a glossy ceramic bunny match the exact renderer within 3 dB of its own noise). One bake
+// at the all-frequency preset, lit by the scene's own city.exr and by blender-data's sunset.exr
+// (the issue's map). Each is rendered by the CPU evaluator in the lookup mode at 256², SSAA 2,
+// and scored against a 256-spp reference (seed 0) on two masks, 2 px in from their edges: the
+// ground off the bunny (the reference's coverage less the bunny's, from --no-ground) and the
+// bunny. The noise is the seed-1 reference against seed 0, with the same peak (the mask's 99.5th
+// percentile of the seed-0 reference).
+//
+// Measured (CPU, 256 remainder samples; docs/glossy.md):
+//   city    ground 37.70 dB against 39.96 dB of noise, mean ratios 0.995 / 0.996 / 0.998;
+//           bunny  40.93 dB against 42.52 dB, 0.996 / 0.993 / 0.994
+//   sunset  ground 38.59 dB against 40.30 dB, 0.984 / 0.988 / 0.993;
+//           bunny  38.39 dB against 39.75 dB, 0.988 / 0.988 / 0.989
+// Targets: within 3 dB of the noise and every channel within 2 %; the thresholds sit a little
+// under the measured figures. At the former 64 remainder samples the sunset's ground measured
+// 36.07 dB, 2.4 % dark, and fails them.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "format/image/image.h"
+#include "tests/samples/scenes/sample_assets.h"
+#include "tests/support/files.h"
+#include "tests/support/run_command.h"
+
+namespace trillium::samples {
+namespace {
+
+namespace fs = std::filesystem;
+
+const auto* const kAssetsEnvironment = ::testing::AddGlobalTestEnvironment(new AssetsScript);
+
+std::string tool(const char* name) {
+  return std::string(TRILLIUM_BINARY_DIR) + "/bin/" + name;
+}
+
+void run_ok(const std::string& cmd) {
+  const testing::CommandResult r = testing::run_command(cmd);
+  ASSERT_EQ(r.status, 0) << cmd << "\n" << r.out;
+}
+
+// A mask of width x height pixels.
+struct Mask {
+  int width = 0, height = 0;
+  std::vector<char> in;
+  bool at(int x, int y) const { return in[size_t(y) * size_t(width) + size_t(x)] != 0; }
+};
+
+// The mask shrunk by `n` pixels (4-neighbourhood), with the image border left out.
+Mask erode(Mask m, int n) {
+  for (int step = 0; step < n; ++step) {
+    Mask e = m;
+    for (int y = 0; y < m.height; ++y)
+      for (int x = 0; x < m.width; ++x) {
+        const bool border = x == 0 || y == 0 || x == m.width - 1 || y == m.height - 1;
+        e.in[size_t(y) * size_t(m.width) + size_t(x)] = !border && m.at(x, y) && m.at(x - 1, y) &&
+                                                        m.at(x + 1, y) && m.at(x, y - 1) &&
+                                                        m.at(x, y + 1);
+      }
+    m = std::move(e);
+  }
+  return m;
+}
+
+// Pixels where `keep(reference alpha, bunny alpha)` holds, eroded by 2 px.
+template <class Keep>
+Mask mask_of(const image::Image& ref, const image::Image& bunny, Keep keep) {
+  Mask m{ref.width, ref.height, std::vector<char>(size_t(ref.width) * size_t(ref.height), 0)};
+  for (int y = 0; y < ref.height; ++y)
+    for (int x = 0; x < ref.width; ++x)
+      m.in[size_t(y) * size_t(ref.width) + size_t(x)] = keep(ref.at(x, y, 3), bunny.at(x, y, 3));
+  return erode(m, 2);
+}
+
+struct Score {
+  double psnr = 0;
+  double channel_ratio[3] = {0, 0, 0};
+};
+
+double peak_of(const image::Image& ref, const Mask& m) {
+  std::vector<float> v;
+  for (int y = 0; y < ref.height; ++y)
+    for (int x = 0; x < ref.width; ++x)
+      if (m.at(x, y))
+        for (int c = 0; c < 3; ++c) v.push_back(ref.at(x, y, c));
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 1.0 : double(v[size_t(0.995 * double(v.size() - 1))]);
+}
+
+Score score(const image::Image& ref, const image::Image& img, const Mask& m, double peak) {
+  double se = 0, sum[3] = {0, 0, 0}, sum_ref[3] = {0, 0, 0};
+  size_t n = 0;
+  for (int y = 0; y < ref.height; ++y)
+    for (int x = 0; x < ref.width; ++x) {
+      if (!m.at(x, y)) continue;
+      for (int c = 0; c < 3; ++c, ++n) {
+        const double v = img.at(x, y, c), r = ref.at(x, y, c);
+        se += (v - r) * (v - r);
+        sum[c] += v;
+        sum_ref[c] += r;
+      }
+    }
+  Score s;
+  s.psnr = 20.0 * std::log10(peak / std::sqrt(se / double(std::max<size_t>(n, 1))));
+  for (int c = 0; c < 3; ++c) s.channel_ratio[c] = sum[c] / sum_ref[c];
+  return s;
+}
+
+// The installed tiles-city scene with every asset path absolute and the environment `env`.
+fs::path scene_lit_by(const fs::path& dir, const std::string& env) {
+  const fs::path scenes = kSampleAssets / "scenes";
+  nlohmann::json j = nlohmann::json::parse(testing::slurp(scenes / "tiles-city.json"));
+  const auto absolute = [&](nlohmann::json& v) {
+    v = fs::weakly_canonical(scenes / v.get<std::string>()).string();
+  };
+  for (auto& m : j.at("meshes")) absolute(m.at("file"));
+  for (auto& [name, m] : j.at("materials").items())
+    for (const char* k : {"base_color_texture", "metallic_roughness_texture"})
+      if (m.contains(k)) absolute(m[k]);
+  j["environment"]["file"] = (kSampleAssets / "environments" / (env + ".exr")).string();
+  const fs::path out = dir / fmt::format("tiles-{}.json", env);
+  std::ofstream(out) << j.dump(2);
+  return out;
+}
+
+struct Expected {
+  const char* env;
+  double ground_psnr, bunny_psnr;  // thresholds, a little under the measured figures
+};
+
+TEST(TilesCity, TexturedFloorAndGlossyBunnyMatchTheReferenceUnderCityAndSunset) {
+  const fs::path dir =
+      fs::temp_directory_path() / fmt::format("trillium-tiles-city-{}", ::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path object = dir / "object.glb";
+  ASSERT_NO_FATAL_FAILURE(run_ok(
+      fmt::format("{} bake {} --preset all-frequency -o {} -q", tool("trillium"),
+                  (kSampleAssets / "scenes" / "tiles-city.json").string(), object.string())));
+  for (const Expected& e : {Expected{"city", 37.4, 40.7}, Expected{"sunset", 38.3, 38.1}}) {
+    SCOPED_TRACE(e.env);
+    const fs::path scene = scene_lit_by(dir, e.env);
+    const std::string size = "--size 256x256";
+    const auto reference = [&](const std::string& name, const std::string& flags) {
+      const fs::path out = dir / fmt::format("{}-{}.exr", e.env, name);
+      run_ok(fmt::format("{} reference {} {} {} -o {} -q", tool("trillium"), scene.string(), size,
+                         flags, out.string()));
+      return image::read_image(out, false);
+    };
+    const image::Image ref0 = reference("ref0", "--spp 256 --seed 0");
+    const image::Image ref1 = reference("ref1", "--spp 256 --seed 1");
+    const image::Image bunny = reference("bunny", "--spp 1 --no-ground");
+    ASSERT_FALSE(HasFatalFailure());
+    const fs::path light = dir / fmt::format("{}-light.glb", e.env);
+    const fs::path out = dir / fmt::format("{}-lookup.exr", e.env);
+    ASSERT_NO_FATAL_FAILURE(run_ok(
+        fmt::format("{} light {} --strategy lookup -o {} -q", tool("trillium"),
+                    (kSampleAssets / "environments" / (std::string(e.env) + ".exr")).string(),
+                    light.string())));
+    ASSERT_NO_FATAL_FAILURE(run_ok(fmt::format(
+        "{} {} --light {} --scene {} --headless --cpu --ssaa 2 {} --mode wavelet-lookup --out {} "
+        "--no-stream -q",
+        tool("trillium-player"), object.string(), light.string(), scene.string(), size,
+        out.string())));
+    const image::Image img = image::read_image(out, false);
+    ASSERT_EQ(ref0.channels, 4);
+    ASSERT_EQ(bunny.channels, 4);
+    ASSERT_EQ(img.width, ref0.width);
+    ASSERT_EQ(img.height, ref0.height);
+    const Mask ground =
+        mask_of(ref0, bunny, [](float full, float mesh) { return full >= 0.999f && mesh <= 0.0f; });
+    const Mask mesh = mask_of(ref0, bunny, [](float, float mesh) { return mesh >= 1.0f; });
+    for (const auto& [part, m, threshold] :
+         {std::tuple{"ground", &ground, e.ground_psnr}, std::tuple{"bunny", &mesh, e.bunny_psnr}}) {
+      const double peak = peak_of(ref0, *m);
+      const Score noise = score(ref0, ref1, *m, peak), s = score(ref0, img, *m, peak);
+      std::printf(
+          "[tiles-city] %s %s: %.2f dB against %.2f dB of noise, mean ratio %.4f %.4f %.4f\n",
+          e.env, part, s.psnr, noise.psnr, s.channel_ratio[0], s.channel_ratio[1],
+          s.channel_ratio[2]);
+      EXPECT_GE(s.psnr, noise.psnr - 3.0) << part;
+      EXPECT_GE(s.psnr, threshold) << part;
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(s.channel_ratio[c], 1.0, 0.02) << part << " channel " << c;
+    }
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace trillium::samples
