@@ -35,6 +35,7 @@
 #include <nlohmann/json.hpp>
 
 #include "format/image/image.h"
+#include "tests/support/image_score.h"
 #include "tests/support/run_command.h"
 
 namespace trillium {
@@ -42,34 +43,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Score {
-  double psnr = 0, ratio = 0;
-  double channel_ratio[3] = {0, 0, 0};
-};
+using Score = testing::ImageScore;
 
 // Against `ref` over the interior mask of `masks`, or with `mesh_only` over its mesh pixels
 // (masks.exr B = 1).
 Score score_against(const image::Image& ref, const image::Image& masks, const image::Image& img,
                     double peak, bool mesh_only) {
-  double se = 0, sum[3] = {0, 0, 0}, sum_ref[3] = {0, 0, 0};
-  size_t n = 0;
-  for (int y = 0; y < ref.height; ++y) {
-    for (int x = 0; x < ref.width; ++x) {
-      if (masks.at(x, y, 1) < 0.5f) continue;
-      if (mesh_only && std::fabs(masks.at(x, y, 2) - 1.0f) > 0.5f) continue;
-      for (int c = 0; c < 3; ++c, ++n) {
-        const double v = img.at(x, y, c), r = ref.at(x, y, c);
-        se += (v - r) * (v - r);
-        sum[c] += v;
-        sum_ref[c] += r;
-      }
-    }
-  }
-  Score s;
-  s.psnr = 20.0 * std::log10(peak / std::sqrt(se / double(n)));
-  s.ratio = (sum[0] + sum[1] + sum[2]) / (sum_ref[0] + sum_ref[1] + sum_ref[2]);
-  for (int c = 0; c < 3; ++c) s.channel_ratio[c] = sum[c] / sum_ref[c];
-  return s;
+  return testing::score_image(ref, img, peak, [&](int x, int y) {
+    return masks.at(x, y, 1) >= 0.5f && !(mesh_only && std::fabs(masks.at(x, y, 2) - 1.0f) > 0.5f);
+  });
 }
 
 // Against the golden's Cycles render.
@@ -80,13 +62,7 @@ Score score(const fs::path& golden, const image::Image& img, double peak, bool m
 
 // The 99.5th percentile of an image's R, G, B values over the interior mask (the goldens' peak).
 double peak_of(const image::Image& img, const image::Image& masks) {
-  std::vector<float> v;
-  for (int y = 0; y < img.height; ++y)
-    for (int x = 0; x < img.width; ++x)
-      if (masks.at(x, y, 1) >= 0.5f)
-        for (int c = 0; c < 3; ++c) v.push_back(img.at(x, y, c));
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 1.0 : double(v[size_t(0.995 * double(v.size() - 1))]);
+  return testing::peak_over(img, [&](int x, int y) { return masks.at(x, y, 1) >= 0.5f; });
 }
 
 struct Golden {

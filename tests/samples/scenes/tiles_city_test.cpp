@@ -31,6 +31,7 @@
 #include "format/image/image.h"
 #include "tests/samples/scenes/sample_assets.h"
 #include "tests/support/files.h"
+#include "tests/support/image_score.h"
 #include "tests/support/run_command.h"
 
 namespace trillium::samples {
@@ -80,40 +81,6 @@ Mask mask_of(const image::Image& ref, const image::Image& bunny, Keep keep) {
     for (int x = 0; x < ref.width; ++x)
       m.in[size_t(y) * size_t(ref.width) + size_t(x)] = keep(ref.at(x, y, 3), bunny.at(x, y, 3));
   return erode(m, 2);
-}
-
-struct Score {
-  double psnr = 0;
-  double channel_ratio[3] = {0, 0, 0};
-};
-
-double peak_of(const image::Image& ref, const Mask& m) {
-  std::vector<float> v;
-  for (int y = 0; y < ref.height; ++y)
-    for (int x = 0; x < ref.width; ++x)
-      if (m.at(x, y))
-        for (int c = 0; c < 3; ++c) v.push_back(ref.at(x, y, c));
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 1.0 : double(v[size_t(0.995 * double(v.size() - 1))]);
-}
-
-Score score(const image::Image& ref, const image::Image& img, const Mask& m, double peak) {
-  double se = 0, sum[3] = {0, 0, 0}, sum_ref[3] = {0, 0, 0};
-  size_t n = 0;
-  for (int y = 0; y < ref.height; ++y)
-    for (int x = 0; x < ref.width; ++x) {
-      if (!m.at(x, y)) continue;
-      for (int c = 0; c < 3; ++c, ++n) {
-        const double v = img.at(x, y, c), r = ref.at(x, y, c);
-        se += (v - r) * (v - r);
-        sum[c] += v;
-        sum_ref[c] += r;
-      }
-    }
-  Score s;
-  s.psnr = 20.0 * std::log10(peak / std::sqrt(se / double(std::max<size_t>(n, 1))));
-  for (int c = 0; c < 3; ++c) s.channel_ratio[c] = sum[c] / sum_ref[c];
-  return s;
 }
 
 // The installed tiles-city scene with every asset path absolute and the environment `env`.
@@ -182,8 +149,10 @@ TEST(TilesCity, TexturedFloorAndGlossyBunnyMatchTheReferenceUnderCityAndSunset) 
     const Mask mesh = mask_of(ref0, bunny, [](float, float mesh) { return mesh >= 1.0f; });
     for (const auto& [part, m, threshold] :
          {std::tuple{"ground", &ground, e.ground_psnr}, std::tuple{"bunny", &mesh, e.bunny_psnr}}) {
-      const double peak = peak_of(ref0, *m);
-      const Score noise = score(ref0, ref1, *m, peak), s = score(ref0, img, *m, peak);
+      const auto in = [m](int x, int y) { return m->at(x, y); };
+      const double peak = testing::peak_over(ref0, in);
+      const testing::ImageScore noise = testing::score_image(ref0, ref1, peak, in),
+                                s = testing::score_image(ref0, img, peak, in);
       std::printf(
           "[tiles-city] %s %s: %.2f dB against %.2f dB of noise, mean ratio %.4f %.4f %.4f\n",
           e.env, part, s.psnr, noise.psnr, s.channel_ratio[0], s.channel_ratio[1],
