@@ -84,17 +84,19 @@ void run_bake(const BakeArgs& a) {
   //   paper          level 1, dense (the paper's 80 coefficients): on the default sample's
   //                  speed/accuracy front (trillium sweep), the most accurate per ms and per MB
   //   all-frequency  level 4, 64 kept wavelet nodes per texel: sharp shadows of small lights
-  // The all-frequency preset slices glossy lobes over 16 x 16 views: where V occludes, the
+  // The all-frequency preset slices glossy lobes over 32 x 32 views: where V occludes, the
   // runtime's occlusion form still blends slices, and 8 x 8 (25 degrees apart) smears a
   // roughness-0.3 lobe across the ground's horizon (bunny-metal-forest's mesh: 29.8 dB at 8,
-  // 32.2 at 16, 32.4 at 32; docs/glossy.md).
+  // 32.2 at 16, 32.4 at 32). A glossy floor reflecting an occluder needs the 32: the metal floor
+  // in front of the bunny under sunset.exr, 32.83 dB at 16 and 41.05 dB at 32, for 1.5 % more
+  // archive (docs/glossy.md).
   int preset_level = 1, preset_dense = 1, preset_views = 8;
   size_t preset_coeffs = 0;
   if (preset == pipeline::Preset::kAllFrequency) {
     preset_level = 4;
     preset_dense = -1;
     preset_coeffs = 64;
-    preset_views = 16;
+    preset_views = 32;
   }
   s.level = a.level_given ? a.level : preset_level;
   s.rays_per_side = a.rays_per_side;
@@ -258,7 +260,7 @@ void register_bake(CLI::App& app) {
   cmd->add_option("--views", a->views,
                   "View slices per side for view-dependent lobes (n x n over the hemisphere; "
                   "an odd n has one at the normal, n = 2 horizon ones only; 0: the preset's, "
-                  "8 for paper and 16 for all-frequency)")
+                  "8 for paper and 32 for all-frequency)")
       ->check(CLI::Range(0, 32))
       ->capture_default_str();
   cmd->add_flag("--no-lossless", a->no_lossless, "Skip the zstd stage");

@@ -182,7 +182,7 @@ TEST(GoldenPrtConvergence, LookupGainsWithEveryLevelOnTheMapScene) {
 }
 
 // The rough metal bunny (issue 16): glossy lobes in occlusion form, the exact lobe against the
-// unoccluded light and the preset's 16 x 16 view slices where V occludes. The mesh pixels
+// unoccluded light and the preset's 32 x 32 view slices where V occludes. The mesh pixels
 // against the golden's mesh noise floor of 34.9 dB (two Cycles seeds): the lookup mode measured
 // 32.78 dB, mean ratios 0.986 / 0.985 / 0.986 (R, G, B), with each source's lobe widened by its
 // spread (32.15 dB before); the slices alone (--sliced-lobes)
@@ -212,10 +212,11 @@ TEST(GoldenGlossy, MetalBunnyIsWithinThreeDecibelsOfTheNoiseFloor) {
       "[golden] bunny-metal-forest mesh, wavelet-lookup: %.2f dB, mean ratio %.4f %.4f %.4f\n",
       s.psnr, s.channel_ratio[0], s.channel_ratio[1], s.channel_ratio[2]);
   // The target is the noise floor less 3 dB; the threshold sits a little under the measured
-  // 34.41 dB, mean ratios 0.991 / 0.991 / 0.993, with the remainder's 256 samples (34.17 dB and
-  // 0.986 at 64; 32.78 dB before the footprint widening of docs/glossy.md).
+  // 34.79 dB, mean ratios 0.991 / 0.991 / 0.993, with the remainder's 256 samples and the
+  // preset's 32 views (34.41 dB at 16 views; 34.17 dB and 0.986 at 64 samples; 32.78 dB before
+  // the footprint widening of docs/glossy.md).
   EXPECT_GE(s.psnr, mesh_floor - 3.0);
-  EXPECT_GE(s.psnr, 34.2);
+  EXPECT_GE(s.psnr, 34.5);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(s.channel_ratio[c], 1.0, 0.02) << "channel " << c;
   fs::remove_all(dir);
 }
@@ -274,8 +275,9 @@ VariantScores score_metal_variant(double roughness, int ssaa) {
   return v;
 }
 
-// Roughness 0.6: measured 41.24 dB against the reference's 40.69 dB of noise, mean ratios
-// 0.993 / 0.993 / 0.993, with the remainder's 256 samples (39.25 dB, 0.988 at 64). Target: within
+// Roughness 0.6: measured 41.31 dB against the reference's 40.69 dB of noise, mean ratios
+// 0.993 / 0.993 / 0.993, with the remainder's 256 samples and 32 views (41.24 dB at 16 views;
+// 39.25 dB, 0.988 at 64 samples). Target: within
 // 3 dB of the reference's noise, every channel within 2 %.
 TEST(GoldenGlossy, RoughMetalVariantMatchesTheReference) {
   const VariantScores v = score_metal_variant(0.6, 2);
@@ -287,8 +289,9 @@ TEST(GoldenGlossy, RoughMetalVariantMatchesTheReference) {
 
 // Roughness 0.1, the same target, at SSAA 4: a lobe about 1 degree wide, narrower than the normal's
 // turn across a sample, so its highlights need the footprint widening (docs/glossy.md) and more
-// than 2 x 2 samples. Measured 20.48 dB against 23.14 dB of noise, mean ratios 0.996 / 0.994 /
-// 0.994. At SSAA 2 it is 0.33 dB short of the target (issue 16, docs/glossy.md).
+// than 2 x 2 samples. Measured 20.58 dB against 23.14 dB of noise, mean ratios 1.003 / 1.001 /
+// 1.001, at the preset's 32 views (20.48 dB, 0.996 / 0.994 / 0.994 at 16). At SSAA 2 it is 0.33 dB
+// short of the target (issue 16, docs/glossy.md).
 TEST(GoldenGlossy, SharpMetalVariantMatchesTheReferenceAtSsaa4) {
   const VariantScores v = score_metal_variant(0.1, 4);
   ASSERT_FALSE(HasFatalFailure());

@@ -7,14 +7,14 @@
 // bunny. The noise is the seed-1 reference against seed 0, with the same peak (the mask's 99.5th
 // percentile of the seed-0 reference).
 //
-// Measured (CPU, 256 remainder samples; docs/glossy.md):
-//   city    ground 37.70 dB against 39.96 dB of noise, mean ratios 0.995 / 0.996 / 0.998;
-//           bunny  40.93 dB against 42.52 dB, 0.996 / 0.993 / 0.994
-//   sunset  ground 38.59 dB against 40.30 dB, 0.984 / 0.988 / 0.993;
-//           bunny  38.39 dB against 39.75 dB, 0.988 / 0.988 / 0.989
+// Measured (CPU, 256 remainder samples, the preset's 32 views; docs/glossy.md):
+//   city    ground 38.40 dB against 39.96 dB of noise, mean ratios 0.994 / 0.995 / 0.997;
+//           bunny  40.97 dB against 42.52 dB, 0.997 / 0.994 / 0.994
+//   sunset  ground 39.93 dB against 40.30 dB, 0.985 / 0.988 / 0.992;
+//           bunny  38.67 dB against 39.75 dB, 0.988 / 0.989 / 0.990
 // Targets: within 3 dB of the noise and every channel within 2 %; the thresholds sit a little
-// under the measured figures. At the former 64 remainder samples the sunset's ground measured
-// 36.07 dB, 2.4 % dark, and fails them.
+// under the measured figures. At 16 views the grounds measured 37.70 and 38.59 dB; at the former
+// 64 remainder samples the sunset's ground measured 36.07 dB, 2.4 % dark, and fails the targets.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -114,7 +114,7 @@ TEST(TilesCity, TexturedFloorAndGlossyBunnyMatchTheReferenceUnderCityAndSunset) 
   ASSERT_NO_FATAL_FAILURE(run_ok(
       fmt::format("{} bake {} --preset all-frequency -o {} -q", tool("trillium"),
                   (kSampleAssets / "scenes" / "tiles-city.json").string(), object.string())));
-  for (const Expected& e : {Expected{"city", 37.4, 40.7}, Expected{"sunset", 38.3, 38.1}}) {
+  for (const Expected& e : {Expected{"city", 38.1, 40.7}, Expected{"sunset", 39.6, 38.4}}) {
     SCOPED_TRACE(e.env);
     const fs::path scene = scene_lit_by(dir, e.env);
     const std::string size = "--size 256x256";
