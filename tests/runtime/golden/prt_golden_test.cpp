@@ -36,7 +36,7 @@
 
 #include "format/image/image.h"
 #include "tests/support/image_score.h"
-#include "tests/support/run_command.h"
+#include "tests/support/tools.h"
 
 namespace trillium {
 namespace {
@@ -79,14 +79,8 @@ void PrintTo(const Golden& g, std::ostream* os) {
 
 class GoldenPrt : public ::testing::TestWithParam<Golden> {};
 
-std::string tool(const char* name) {
-  return std::string(TRILLIUM_BINARY_DIR) + "/bin/" + name;
-}
-
-void run_ok(const std::string& cmd) {
-  const testing::CommandResult r = testing::run_command(cmd);
-  ASSERT_EQ(r.status, 0) << cmd << "\n" << r.out;
-}
+using testing::run_ok;
+using testing::tool;
 
 TEST_P(GoldenPrt, AllFrequencyPresetMatchesTheIndependentRenderer) {
   const Golden& g = GetParam();

@@ -15,13 +15,12 @@
 // Targets: within 3 dB of the noise and every channel within 2 %; the thresholds sit a little
 // under the measured figures. At 16 views the grounds measured 37.70 and 38.59 dB; at the former
 // 64 remainder samples the sunset's ground measured 36.07 dB, 2.4 % dark, and fails the targets.
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -32,7 +31,7 @@
 #include "tests/samples/scenes/sample_assets.h"
 #include "tests/support/files.h"
 #include "tests/support/image_score.h"
-#include "tests/support/run_command.h"
+#include "tests/support/tools.h"
 
 namespace trillium::samples {
 namespace {
@@ -41,14 +40,8 @@ namespace fs = std::filesystem;
 
 const auto* const kAssetsEnvironment = ::testing::AddGlobalTestEnvironment(new AssetsScript);
 
-std::string tool(const char* name) {
-  return std::string(TRILLIUM_BINARY_DIR) + "/bin/" + name;
-}
-
-void run_ok(const std::string& cmd) {
-  const testing::CommandResult r = testing::run_command(cmd);
-  ASSERT_EQ(r.status, 0) << cmd << "\n" << r.out;
-}
+using testing::run_ok;
+using testing::tool;
 
 // A mask of width x height pixels.
 struct Mask {
