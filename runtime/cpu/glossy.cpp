@@ -141,14 +141,16 @@ float lobe_value(const LobeShape& p, const vec3& wo, const vec3& wi, float sprea
 }
 
 vec3 lobe_from_source(const LobeShape& p, const glm::mat3& rotation, const vec3& wo,
-                      const glm::vec4& d, const vec3& power, const vec3& footprint) {
+                      const glm::vec4& d, const vec3& power, const vec3& footprint,
+                      const vec3& horizon) {
   const vec3 wi(glm::dot(rotation[0], vec3(d)), glm::dot(rotation[1], vec3(d)),
                 glm::dot(rotation[2], vec3(d)));
+  if (glm::dot(wi, horizon) <= 0.0f) return vec3(0.0f);
   return power * lobe_value(p, wo, wi, d.w, footprint);
 }
 
 vec3 lobe_remainder(const LightView& l, const glm::mat3& rotation, const LobeShape& p,
-                    const vec3& wo, const vec3& footprint) {
+                    const vec3& wo, const vec3& footprint, const vec3& horizon) {
   const int n = TRILLIUM_GLOSSY_SAMPLES;
   const int cosine = int(std::round(p.cosine_fraction * float(n)));
   const float q = float(cosine) / float(n);
@@ -159,7 +161,7 @@ vec3 lobe_remainder(const LightView& l, const glm::mat3& rotation, const LobeSha
         i < cosine ? cosine_direction(lattice(i, cosine))
                    : visible_normal_direction(std::sqrt(a2), wo, lattice(i - cosine, n - cosine));
     const float pdf = mixture_pdf(a2, q, wo, wi);
-    if (!(pdf > 0.0f)) continue;
+    if (!(pdf > 0.0f) || glm::dot(wi, horizon) <= 0.0f) continue;
     const vec3 m = rotation[0] * wi.x + rotation[1] * wi.y + rotation[2] * wi.z;
     const float lod = l.remainder->lod(1.0f / (float(n) * pdf)) + TRILLIUM_GLOSSY_LOD_BIAS;
     r = r + l.remainder->trilinear(conventions::octahedral_uv(m), lod) *

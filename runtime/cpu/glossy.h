@@ -56,8 +56,11 @@ float lobe_value(const LobeShape& p, const glm::vec3& wo, const glm::vec3& wi, f
 // read a lobe narrower than the patch it stands for at one direction, a spike or nothing (a
 // roughness-0.1 lobe is 3 degrees wide, a forest.exr source a 5-degree patch).
 // `footprint` as lobe_value has it.
+// `horizon` is V's normal in the local frame (SurfaceSample::visibility_normal): nothing arrives
+// from below its plane.
 glm::vec3 lobe_from_source(const LobeShape& p, const glm::mat3& rotation, const glm::vec3& wo,
-                           const glm::vec4& d, const glm::vec3& power, const glm::vec3& footprint);
+                           const glm::vec4& d, const glm::vec3& power, const glm::vec3& footprint,
+                           const glm::vec3& horizon);
 
 // U's remainder part, the lobe-distributed quadrature of R (the light's stored units); U is this
 // plus lobe_from_source() over every source, which the kernel computes once per source and shares
@@ -65,6 +68,6 @@ glm::vec3 lobe_from_source(const LobeShape& p, const glm::mat3& rotation, const 
 // The lobe is widened by `footprint` there too, and the samples are drawn from the isotropic
 // GGX of the widened trace, alpha^2 + xx + yy, which covers it.
 glm::vec3 lobe_remainder(const LightView& l, const glm::mat3& rotation, const LobeShape& p,
-                         const glm::vec3& wo, const glm::vec3& footprint);
+                         const glm::vec3& wo, const glm::vec3& footprint, const glm::vec3& horizon);
 
 }  // namespace trillium::cpu

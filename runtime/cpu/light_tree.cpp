@@ -167,7 +167,8 @@ uint32_t locate_child(const gpu::BasisTables& bt, uint32_t w, const vec3& p) {
   return 3u;
 }
 
-SourceLeaves locate_sources(const LightView& l, const glm::mat3& rotation) {
+SourceLeaves locate_sources(const LightView& l, const glm::mat3& rotation,
+                            const glm::mat3& lambert_rotation) {
   const gpu::BasisTables& bt = *l.basis;
   SourceLeaves s;
   const int n = std::min(int(l.sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
@@ -203,7 +204,7 @@ SourceLeaves locate_sources(const LightView& l, const glm::mat3& rotation) {
     }
     s.leaf[i] = at;
     s.power[at] = s.power[at] + power;
-    s.lambert[at] = s.lambert[at] + lambert_from_source(rotation, d, power);
+    s.lambert[at] = s.lambert[at] + lambert_from_source(lambert_rotation, d, power);
   }
   return s;
 }
@@ -218,7 +219,7 @@ LightProjection project_light(const LightView& l, const basis::HaarBasis& hb,
   std::vector<vec3> mean(tree.node_count(), vec3(0.0f));
   vec3 roots[20];
   root_light_means(l, rotation, roots);
-  const SourceLeaves src = locate_sources(l, rotation);
+  const SourceLeaves src = locate_sources(l, rotation, rotation);
   const int level = hb.level();
   struct Item {
     uint32_t wavelet, node;

@@ -87,7 +87,10 @@ struct SourceLeaves {
   glm::vec3 h[TRILLIUM_MAX_LIGHT_SOURCES] = {};
   int leaf[TRILLIUM_MAX_LIGHT_SOURCES] = {};  // by source (packed order): the leaf holding it
 };
-SourceLeaves locate_sources(const LightView& l, const glm::mat3& rotation);
+// `lambert_rotation` is the frame whose normal the Lambert sums take (the sample's, where the
+// sources are located in V's frame: triple_kernel.cpp).
+SourceLeaves locate_sources(const LightView& l, const glm::mat3& rotation,
+                            const glm::mat3& lambert_rotation);
 
 // Every node's integral of L as the lookup mode defines it at `rotation`, by node id of the
 // basis's tree (its depth-L geodesic tree): the remainder's (mean x area) and the source power

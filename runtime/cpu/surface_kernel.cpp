@@ -336,6 +336,7 @@ SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const vec3&
   const float len = std::sqrt(glm::dot(tt, tt));
   vec3 T = len > 1e-6f ? tt / len : any_perpendicular(N);
   vec3 B = glm::cross(N, T);
+  const vec3 T0 = T, B0 = B, N0 = N;
   // Normal map: rotate the frame by the rotation taking N to the perturbed normal.
   if (f.target.normal_maps != 0u && prim.normal_map != kNone &&
       (prim.flags & kUv0AndTangents) == kUv0AndTangents) {
@@ -358,6 +359,7 @@ SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const vec3&
         T = T * cosang + glm::cross(ax, T) + ax * (glm::dot(ax, T) * inv);
         B = B * cosang + glm::cross(ax, B) + ax * (glm::dot(ax, B) * inv);
         N = np;
+        s.normal_mapped = true;
       }
     }
   }
@@ -370,6 +372,18 @@ SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const vec3&
   s.rotation[0] = r0 * T.x + r1 * T.y + r2 * T.z;
   s.rotation[1] = r0 * B.x + r1 * B.y + r2 * B.z;
   s.rotation[2] = r0 * N.x + r1 * N.y + r2 * N.z;
+  if (s.normal_mapped) {
+    s.visibility_rotation[0] = r0 * T0.x + r1 * T0.y + r2 * T0.z;
+    s.visibility_rotation[1] = r0 * B0.x + r1 * B0.y + r2 * B0.z;
+    s.visibility_rotation[2] = r0 * N0.x + r1 * N0.y + r2 * N0.z;
+    // The turned lobe's mirror direction, in V's frame, and the view that mirrors to it there.
+    const vec3 r = (2.0f * glm::dot(wo, N)) * N - wo;
+    s.visibility_view = vec3(-glm::dot(r, T0), -glm::dot(r, B0), glm::dot(r, N0));
+    s.visibility_normal = vec3(glm::dot(N0, T), glm::dot(N0, B), glm::dot(N0, N));
+  } else {
+    s.visibility_rotation = s.rotation;
+    s.visibility_view = s.view;
+  }
   return s;
 }
 
@@ -399,11 +413,15 @@ TexelBlend texel_blend(const KernelData& k, const SurfaceSample& s) {
 }
 
 RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s) {
+  return rho_blend(k, s, s.view);
+}
+
+RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s, const vec3& slice_view) {
   const gpu::RenderFrame& f = *k.frame;
   const gpu::MaterialRecord mat =
       gpu::trillium_material_record(k.records[f.records_a.materials + s.material]);
   // The view's place on the view grids and on the albedo samples: the same for every lobe.
-  const vec2 uv = hemi_oct_coords(s.view);
+  const vec2 uv = hemi_oct_coords(slice_view);
   const float position = albedo_position(s.view);
   WeightFootprint footprint;
   if (mat.weight_texture != kNone) footprint = weight_footprint(k, mat.weight_texture, s);

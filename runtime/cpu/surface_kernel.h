@@ -24,6 +24,16 @@ struct SurfaceSample {
   glm::vec2 uv0{0.0f};
   glm::vec4 uv0_gradient{0.0f};
   glm::mat3 rotation{1.0f};  // local -> map frame: R_y(phi) (t, b, n)
+  // Where a normal map turned the frame: V's own frame (the interpolated normal's, the one the
+  // bake traced V in) and the view whose sliced lobe peaks, in that frame, where the turned
+  // lobe does (visibility_view). The occlusion form's triple product meets V there, so that an
+  // occluder's reflection lands where the geometry puts it (triple_kernel.cpp).
+  bool normal_mapped = false;
+  glm::mat3 visibility_rotation{1.0f};  // V's frame -> map frame
+  glm::vec3 visibility_view{0, 0, 1};
+  // V's normal in the local frame: no light arrives from below its plane (the surface itself
+  // is there), which the turned lobe's exact side must not count either.
+  glm::vec3 visibility_normal{0, 0, 1};
   // How the interpolated normal spreads over the sample's footprint, as a covariance of slopes
   // (xx, xy, yy) in (t, b) (footprint_covariance): what the analytic lobes widen by.
   glm::vec3 footprint{0.0f};
@@ -101,5 +111,8 @@ WeightFootprint weight_footprint(const KernelData& k, uint32_t texture, const Su
 glm::vec3 weight_value(const KernelData& k, const WeightFootprint& f, uint32_t lobe);
 TexelBlend texel_blend(const KernelData& k, const SurfaceSample& s);
 RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s);
+// The same lobes and weights with their slices read at `slice_view` and their energy still at
+// the sample's view (the normal-mapped occlusion form's blend, in V's frame).
+RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s, const glm::vec3& slice_view);
 
 }  // namespace trillium::cpu

@@ -194,6 +194,9 @@ struct WaveletPass {
   const RhoBlend& rb;
   const gpu::SparseSetLayout& V;
   const gpu::BasisTables& bt;
+  // The frame the triple product meets L, V and rho in (local -> map): the sample's, or V's own
+  // where a normal map turned the sample's (SurfaceSample::visibility_rotation).
+  glm::mat3 rotation{1.0f};
   bool table = false;      // L from the blended table entries, else the lookup mode's split light
   bool occlusion = false;  // the sum is the occlusion form's O L rho (see shade_wavelet)
   // The sorted streams the traversal merges: V per texel, rho per slice.
@@ -267,14 +270,16 @@ vec3 unoccluded_light(WaveletPass& p) {
   for (int g = 0; g < p.rb.glossy; ++g) {
     const LobeShape shape =
         lobe_shape(k.records, k.frame->words_a.lobe_models, p.rb.glossy_lobe[g]);
-    const vec3 u = lobe_remainder(k.lookup_light, s.rotation, shape, wo, s.footprint);
+    const vec3 u =
+        lobe_remainder(k.lookup_light, s.rotation, shape, wo, s.footprint, s.visibility_normal);
     unoccluded = unoccluded + p.rb.glossy_weight[g] * (u * irradiance_factor);
     for (int i = 0; i < sources; ++i) {
       glossy_source[i] =
           glossy_source[i] +
-          p.rb.glossy_weight[g] *
-              lobe_from_source(shape, s.rotation, wo, k.lookup_light.sources[size_t(1 + 2 * i)],
-                               vec3(k.lookup_light.sources[size_t(2 + 2 * i)]), s.footprint);
+          p.rb.glossy_weight[g] * lobe_from_source(shape, s.rotation, wo,
+                                                   k.lookup_light.sources[size_t(1 + 2 * i)],
+                                                   vec3(k.lookup_light.sources[size_t(2 + 2 * i)]),
+                                                   s.footprint, s.visibility_normal);
     }
   }
   for (int i = 0; i < sources; ++i) unoccluded = unoccluded + glossy_source[i] * irradiance_factor;
@@ -295,10 +300,10 @@ bool occludes(const WaveletPass& p) {
 // the leaves holding its compact sources.
 void locate_light(WaveletPass& p) {
   if (p.table) {
-    p.tb = table_blend(p.k, p.s.rotation);
+    p.tb = table_blend(p.k, p.rotation);
   } else {
-    root_light_means(p.k.lookup_light, p.s.rotation, p.root_lm);
-    p.src = locate_sources(p.k.lookup_light, p.s.rotation);
+    root_light_means(p.k.lookup_light, p.rotation, p.root_lm);
+    p.src = locate_sources(p.k.lookup_light, p.rotation, p.s.rotation);
   }
 }
 
@@ -445,10 +450,10 @@ vec3 light_on_node(const WaveletPass& p, uint32_t id, vec3& f0, vec3& f1, vec3& 
   while (at != id) {
     const uint32_t ns = bt.nodes[at].child_span;
     const uint32_t c = (id - at - 1u) / ns;
-    lm = node_light(p.k.lookup_light, p.s.rotation, at, lm, c).picked;
+    lm = node_light(p.k.lookup_light, p.rotation, at, lm, c).picked;
     at = at + 1u + c * ns;
   }
-  const NodeLight nl = node_light(p.k.lookup_light, p.s.rotation, id, lm, 0u);
+  const NodeLight nl = node_light(p.k.lookup_light, p.rotation, id, lm, 0u);
   f0 = nl.f0;
   f1 = nl.f1;
   f2 = nl.f2;
@@ -522,14 +527,23 @@ void add_source_terms(const WaveletPass& p, vec3& sum) {
 vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend& tx,
                    const RhoBlend& rb) {
   const gpu::RenderFrame& f = *k.frame;
-  WaveletPass p{k, s, tx, rb, *k.visibility[s.atlas], *k.basis};
-  p.table = f.mode.shading == TRILLIUM_MODE_WAVELET_TABLE;
-  open_streams(p);
   // Occlusion form (every lobe Lambert or analytic, and a prefiltered map to take the exact
   // unoccluded light from): the sample receives what its lobes receive unoccluded minus the
   // triple product of L, O = 1 - V and rho, which is 0 wherever nothing occludes. Both wavelet
   // modes use it: they differ only in where L's coefficients come from.
-  p.occlusion = f.light.z > 0.0f && rb.analytic && rb.count > 0;
+  const bool occlusion = f.light.z > 0.0f && rb.analytic && rb.count > 0;
+  // Under a normal map the exact side follows the turned lobe, and the triple product meets V in
+  // V's own frame: L turned there, rho's slices at the view that puts their peak where the turned
+  // lobe's is. V turned with the lobe would move an occluder's reflection by the bump's tilt.
+  const bool in_visibility_frame = occlusion && s.normal_mapped;
+  RhoBlend rb_visibility;
+  if (in_visibility_frame) rb_visibility = rho_blend(k, s, s.visibility_view);
+  WaveletPass p{k,       s, tx, in_visibility_frame ? rb_visibility : rb, *k.visibility[s.atlas],
+                *k.basis};
+  p.rotation = in_visibility_frame ? s.visibility_rotation : s.rotation;
+  p.table = f.mode.shading == TRILLIUM_MODE_WAVELET_TABLE;
+  open_streams(p);
+  p.occlusion = occlusion;
   p.sources = p.occlusion && rb.glossy > 0
                   ? std::min(int(k.lookup_light.sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES)
                   : 0;

@@ -123,14 +123,17 @@ float trillium_lobe_value(TrilliumLobeShape p, vec3 wo, vec3 wi, float spread, v
   return f * wi.z;
 }
 
+// `horizon`: V's normal in the local frame; nothing arrives from below its plane (glossy.h).
 vec3 trillium_lobe_from_source(TrilliumLobeShape p, mat3 rotation, vec3 wo, vec4 d, vec3 power,
-                               vec3 footprint) {
+                               vec3 footprint, vec3 horizon) {
   vec3 wi = vec3(dot(rotation[0], d.xyz), dot(rotation[1], d.xyz), dot(rotation[2], d.xyz));
+  if (dot(wi, horizon) <= 0.0) return vec3(0.0);
   return power * trillium_lobe_value(p, wo, wi, d.w, footprint);
 }
 
 // U's remainder part (the sources' terms the caller computes once per source).
-vec3 trillium_lobe_remainder(mat3 rotation, TrilliumLobeShape p, vec3 wo, vec3 footprint) {
+vec3 trillium_lobe_remainder(mat3 rotation, TrilliumLobeShape p, vec3 wo, vec3 footprint,
+                             vec3 horizon) {
   int n = TRILLIUM_GLOSSY_SAMPLES;
   int cosine = int(round(p.cosine_fraction * float(n)));
   float q = float(cosine) / float(n);
@@ -141,7 +144,7 @@ vec3 trillium_lobe_remainder(mat3 rotation, TrilliumLobeShape p, vec3 wo, vec3 f
                          : trillium_visible_normal_direction(
                                sqrt(a2), wo, trillium_lattice(i - cosine, n - cosine));
     float pdf = trillium_mixture_pdf(a2, q, wo, wi);
-    if (!(pdf > 0.0)) continue;
+    if (!(pdf > 0.0) || dot(wi, horizon) <= 0.0) continue;
     vec3 m = rotation[0] * wi.x + rotation[1] * wi.y + rotation[2] * wi.z;
     float lod = trillium_octa_lod(u_remainder, 1.0 / (float(n) * pdf)) + TRILLIUM_GLOSSY_LOD_BIAS;
     r = r + trillium_octa_trilinear(u_remainder, trillium_octa_uv(m), lod) *

@@ -137,7 +137,8 @@ struct TrilliumSourceLeaves {
   int leaf[TRILLIUM_MAX_LIGHT_SOURCES];  // by source (packed order): the leaf holding it
 };
 
-void trillium_locate_sources(mat3 rotation, out TrilliumSourceLeaves s) {
+// `lambert_rotation`: the frame whose normal the Lambert sums take (light_tree.h).
+void trillium_locate_sources(mat3 rotation, mat3 lambert_rotation, out TrilliumSourceLeaves s) {
   s.count = 0;
   int n = min(int(light_sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES);
   uint level = trillium_basis_info.level;
@@ -171,7 +172,7 @@ void trillium_locate_sources(mat3 rotation, out TrilliumSourceLeaves s) {
     }
     s.leaf[i] = at;
     s.power[at] = s.power[at] + power;
-    s.lambert[at] = s.lambert[at] + trillium_lambert_from_source(rotation, d, power);
+    s.lambert[at] = s.lambert[at] + trillium_lambert_from_source(lambert_rotation, d, power);
   }
 }
 

@@ -15,6 +15,13 @@ struct TrilliumSurface {
   vec4 uv0_gradient;  // their change to the next samples (trillium_uv0_gradient)
   mat3 rotation;  // local -> map frame
   vec3 footprint;  // the normal's slope covariance over the footprint (trillium_footprint)
+  // Where a normal map turned the frame (surface_kernel.h SurfaceSample): V's frame -> map
+  // frame, the view whose sliced lobe peaks there where the turned lobe does, and V's normal in
+  // the local frame.
+  bool normal_mapped;
+  mat3 visibility_rotation;
+  vec3 visibility_view;
+  vec3 visibility_normal;
 };
 
 struct TrilliumTexels {
@@ -284,6 +291,8 @@ TrilliumSurface trillium_surface(uint tri, vec3 dir) {
   float len = sqrt(dot(tt, tt));
   vec3 T = len > 1e-6 ? tt / len : trillium_any_perpendicular(N);
   vec3 B = cross(N, T);
+  vec3 T0 = T, B0 = B, N0 = N;
+  s.normal_mapped = false;
   const uint uv0_and_tangents = TRILLIUM_PRIMITIVE_HAS_UV0 | TRILLIUM_PRIMITIVE_HAS_TANGENTS;
   if (frame.target.normal_maps != 0u && prim.normal_map != TRILLIUM_RENDER_NONE &&
       (prim.flags & uv0_and_tangents) == uv0_and_tangents) {
@@ -306,6 +315,7 @@ TrilliumSurface trillium_surface(uint tri, vec3 dir) {
         T = T * cosang + cross(ax, T) + ax * (dot(ax, T) * inv);
         B = B * cosang + cross(ax, B) + ax * (dot(ax, B) * inv);
         N = np;
+        s.normal_mapped = true;
       }
     }
   }
@@ -319,6 +329,19 @@ TrilliumSurface trillium_surface(uint tri, vec3 dir) {
   s.rotation[1] = r0 * B.x + r1 * B.y + r2 * B.z;
   s.rotation[2] = r0 * N.x + r1 * N.y + r2 * N.z;
   s.footprint = vec3(0.0);
+  s.visibility_normal = vec3(0.0, 0.0, 1.0);
+  if (s.normal_mapped) {
+    s.visibility_rotation[0] = r0 * T0.x + r1 * T0.y + r2 * T0.z;
+    s.visibility_rotation[1] = r0 * B0.x + r1 * B0.y + r2 * B0.z;
+    s.visibility_rotation[2] = r0 * N0.x + r1 * N0.y + r2 * N0.z;
+    // The turned lobe's mirror direction, in V's frame, and the view that mirrors to it there.
+    vec3 r = (2.0 * dot(wo, N)) * N - wo;
+    s.visibility_view = vec3(-dot(r, T0), -dot(r, B0), dot(r, N0));
+    s.visibility_normal = vec3(dot(N0, T), dot(N0, B), dot(N0, N));
+  } else {
+    s.visibility_rotation = s.rotation;
+    s.visibility_view = s.view;
+  }
   return s;
 }
 
@@ -420,10 +443,12 @@ float trillium_energy_correction(LobeRecord lobe, uint slice[4], float beta[4], 
   return e / blended;
 }
 
-TrilliumRho trillium_rho_blend(TrilliumSurface s) {
+// The lobes and weights of the sample, their slices read at `slice_view` and their energy at the
+// sample's view (surface_kernel.h rho_blend).
+TrilliumRho trillium_rho_blend_at(TrilliumSurface s, vec3 slice_view) {
   MaterialRecord mat = trillium_material_record(records[frame.records_a.materials + s.material]);
   // The view's place on the view grids and on the albedo samples: the same for every lobe.
-  vec2 uv = trillium_hemi_oct_coords(s.view);
+  vec2 uv = trillium_hemi_oct_coords(slice_view);
   float position = trillium_albedo_position(s.view);
   TrilliumRho r;
   r.count = 0;
@@ -473,6 +498,10 @@ TrilliumRho trillium_rho_blend(TrilliumSurface s) {
     }
   }
   return r;
+}
+
+TrilliumRho trillium_rho_blend(TrilliumSurface s) {
+  return trillium_rho_blend_at(s, s.view);
 }
 
 #endif  // TRILLIUM_RENDER_SURFACE_GLSL

@@ -220,14 +220,15 @@ vec3 trillium_unoccluded_light(TrilliumSurface s) {
   for (int i = 0; i < sources; ++i) g_trillium_pass.glossy_source[i] = vec3(0.0);
   for (int g = 0; g < g_trillium_pass.rb.glossy; ++g) {
     TrilliumLobeShape shape = trillium_lobe_shape(g_trillium_pass.rb.glossy_lobe[g]);
-    vec3 u = trillium_lobe_remainder(s.rotation, shape, wo, s.footprint);
+    vec3 u = trillium_lobe_remainder(s.rotation, shape, wo, s.footprint, s.visibility_normal);
     unoccluded = unoccluded + g_trillium_pass.rb.glossy_weight[g] * (u * irradiance_factor);
     for (int i = 0; i < sources; ++i) {
       g_trillium_pass.glossy_source[i] =
           g_trillium_pass.glossy_source[i] +
           g_trillium_pass.rb.glossy_weight[g] *
               trillium_lobe_from_source(shape, s.rotation, wo, light_sources[1 + 2 * i],
-                                        light_sources[2 + 2 * i].xyz, s.footprint);
+                                        light_sources[2 + 2 * i].xyz, s.footprint,
+                                        s.visibility_normal);
     }
   }
   for (int i = 0; i < sources; ++i) {
@@ -249,15 +250,15 @@ bool trillium_occludes() {
   return any;
 }
 
-// L at the sample's rotation: the blended table entries, or the split light's root means and
-// the leaves holding its compact sources.
+// L at the triple product's rotation (g_trillium_rotation): the blended table entries, or the
+// split light's root means and the leaves holding its compact sources.
 void trillium_locate_light(TrilliumSurface s) {
   g_trillium_pass.tb.count = 0;
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_TABLE
-  g_trillium_pass.tb = trillium_table_blend(s.rotation);
+  g_trillium_pass.tb = trillium_table_blend(g_trillium_rotation);
 #else
   trillium_root_light_means(g_trillium_pass.root_lm);
-  trillium_locate_sources(s.rotation, g_trillium_pass.src);
+  trillium_locate_sources(g_trillium_rotation, s.rotation, g_trillium_pass.src);
 #endif
 }
 
@@ -516,16 +517,19 @@ void trillium_add_source_terms(inout vec3 sum) {
 #endif
 
 vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb) {
-  g_trillium_rotation = s.rotation;
-  g_trillium_pass.tx = tx;
-  g_trillium_pass.rb = rb;
-  g_trillium_pass.top = 0;
-  trillium_open_streams();
   // Occlusion form (every lobe Lambert or analytic, and a prefiltered map to take the exact
   // unoccluded light from): the sample receives what its lobes receive unoccluded minus the
   // triple product of L, O = 1 - V and rho, which is 0 wherever nothing occludes. Both wavelet
   // modes use it: they differ only in where L's coefficients come from.
-  g_trillium_pass.occlusion = frame.light.z > 0.0 && rb.analytic && rb.count > 0;
+  bool occlusion = frame.light.z > 0.0 && rb.analytic && rb.count > 0;
+  // Under a normal map the triple product meets V in V's own frame (triple_kernel.cpp).
+  bool in_visibility_frame = occlusion && s.normal_mapped;
+  g_trillium_rotation = in_visibility_frame ? s.visibility_rotation : s.rotation;
+  g_trillium_pass.tx = tx;
+  g_trillium_pass.rb = in_visibility_frame ? trillium_rho_blend_at(s, s.visibility_view) : rb;
+  g_trillium_pass.top = 0;
+  trillium_open_streams();
+  g_trillium_pass.occlusion = occlusion;
   g_trillium_pass.sources = g_trillium_pass.occlusion && rb.glossy > 0
                                 ? min(int(light_sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES)
                                 : 0;

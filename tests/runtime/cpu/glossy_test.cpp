@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -106,7 +107,8 @@ lighting::OctahedralMipChain stored_chain(const pipeline::EnvironmentSource& env
 // integral of L P over the sphere in the local frame of `rot`: every base texel of the stored
 // map, 4 x 4 equal-area sub-points each.
 glm::dvec3 brute_force(const lighting::OctahedralMipChain& chain, const LobeShape& p,
-                       const glm::mat3& rot, const glm::vec3& wo) {
+                       const glm::mat3& rot, const glm::vec3& wo,
+                       const glm::vec3& horizon = glm::vec3(0.0f, 0.0f, 1.0f)) {
   const int n = chain.base_size(), s = 4;
   const double w = kFourPi / (double(n) * n * s * s);
   return tbb::parallel_reduce(
@@ -120,6 +122,7 @@ glm::dvec3 brute_force(const lighting::OctahedralMipChain& chain, const LobeShap
                 const glm::dvec2 uv((i + (a + 0.5) / s) / n, (j + (b + 0.5) / s) / n);
                 const glm::vec3 d(conventions::octahedral_direction(uv));
                 const glm::vec3 l(glm::dot(rot[0], d), glm::dot(rot[1], d), glm::dot(rot[2], d));
+                if (glm::dot(l, horizon) <= 0.0f) continue;
                 sum += value * (w * double(lobe_value(p, wo, l)));
               }
             }
@@ -169,6 +172,21 @@ std::vector<Case> environments() {
   return v;
 }
 
+// U of the metal's two lobes (colored + white) at view wo: the remainder's quadrature and every
+// source, nothing from below `horizon`.
+glm::vec3 metal_unoccluded(const LightView& view, std::span<const glm::vec4> packed,
+                           const LobeShape& colored, const LobeShape& white, const glm::mat3& rot,
+                           const glm::vec3& wo, const glm::vec3& horizon) {
+  glm::vec3 u = lobe_remainder(view, rot, colored, wo, glm::vec3(0.0f), horizon) +
+                lobe_remainder(view, rot, white, wo, glm::vec3(0.0f), horizon);
+  for (int i = 0; i < int(packed[0].w); ++i) {
+    for (const LobeShape* p : {&colored, &white})
+      u += lobe_from_source(*p, rot, wo, packed[size_t(1 + 2 * i)],
+                            glm::vec3(packed[size_t(2 + 2 * i)]), glm::vec3(0.0f), horizon);
+  }
+  return u;
+}
+
 TEST(GlossyLobe, UnoccludedLightMatchesBruteForce) {
   const std::vector<Case> envs = environments();
   std::mt19937_64 rng(11);
@@ -193,13 +211,8 @@ TEST(GlossyLobe, UnoccludedLightMatchesBruteForce) {
             glm::mat3_cast(glm::normalize(glm::dquat(g(rng), g(rng), g(rng), g(rng)))));
         for (double theta : {0.0, 45.0, 80.0}) {
           const glm::vec3 wo = lobe_view(glm::vec3(direction(theta, 30.0 * r)));
-          glm::vec3 got = lobe_remainder(view, rot, colored, wo, glm::vec3(0.0f)) +
-                          lobe_remainder(view, rot, white, wo, glm::vec3(0.0f));
-          for (int i = 0; i < int(packed[0].w); ++i) {
-            for (const LobeShape* p : {&colored, &white})
-              got += lobe_from_source(*p, rot, wo, packed[size_t(1 + 2 * i)],
-                                      glm::vec3(packed[size_t(2 + 2 * i)]), glm::vec3(0.0f));
-          }
+          const glm::vec3 got =
+              metal_unoccluded(view, packed, colored, white, rot, wo, glm::vec3(0, 0, 1));
           const glm::dvec3 want =
               brute_force(e.chain, colored, rot, wo) + brute_force(e.chain, white, rot, wo);
           // In units of what the lobe receives from a constant light of the map's mean radiance.
@@ -213,6 +226,57 @@ TEST(GlossyLobe, UnoccludedLightMatchesBruteForce) {
       EXPECT_LT(worst, bound) << e.name << " at roughness " << roughness;
     }
   }
+}
+
+// Under a normal map nothing arrives from below V's plane (the surface is there), which the
+// sample's turned frame sees tilted: the horizon 9 degrees off the local normal, grazing views
+// leaning towards and away from the tilt, where the cut-off part is largest. U must match the
+// brute force clipped there as closely as the unclipped U matches the unclipped brute force
+// (forest.exr, roughness 0.3).
+// Measured: worst error 0.0155 against the clipped brute force, where the unclipped U's against
+// the unclipped brute force is 0.0169 (the quadrature's own error at 85 degrees); the cut-off
+// part is up to 0.049 of what the lobe receives from a constant light, so the test fails without
+// the clip.
+TEST(GlossyLobe, UnoccludedLightStopsAtTheVisibilityHorizon) {
+  const Case forest = environments()[1];
+  const lighting::SplitEnvironment split = lighting::split_environment(forest.chain);
+  const std::vector<glm::vec4> packed = split.packed();
+  const LightView view{&split.remainder, packed, nullptr, nullptr};
+  const glm::dvec3 mean = lighting::base_integral(forest.chain) / kFourPi;
+  const LobeShape colored = packed_shape("mr-uniform-colored", 0.3, 1.0);
+  const LobeShape white = packed_shape("mr-uniform-white", 0.3, 1.0);
+  const float tilt = float(9.0 * kPi / 180.0);
+  const glm::vec3 horizon(std::sin(tilt), 0.0f, std::cos(tilt));
+  double worst = 0, cut = 0, worst_whole = 0;
+  for (int r = 0; r < 2; ++r) {
+    const glm::mat3 rot = glm::mat3_cast(
+        glm::angleAxis(0.7f + 1.9f * float(r), glm::normalize(glm::vec3(0.3f, 1.0f, 0.2f))));
+    for (double theta : {60.0, 80.0, 85.0}) {
+      for (double phi : {0.0, 180.0}) {
+        const glm::vec3 wo = lobe_view(glm::vec3(direction(theta, phi)));
+        const glm::vec3 got = metal_unoccluded(view, packed, colored, white, rot, wo, horizon);
+        const glm::dvec3 want = brute_force(forest.chain, colored, rot, wo, horizon) +
+                                brute_force(forest.chain, white, rot, wo, horizon);
+        const glm::dvec3 whole =
+            brute_force(forest.chain, colored, rot, wo) + brute_force(forest.chain, white, rot, wo);
+        const glm::vec3 unclipped =
+            metal_unoccluded(view, packed, colored, white, rot, wo, glm::vec3(0, 0, 1));
+        const glm::dvec3 scale = mean * (albedo(colored, wo) + albedo(white, wo));
+        for (int c = 0; c < 3; ++c) {
+          worst = std::max(worst, std::fabs(got[c] - want[c]) / scale[c]);
+          cut = std::max(cut, (whole[c] - want[c]) / scale[c]);
+          worst_whole = std::max(worst_whole, std::fabs(unclipped[c] - whole[c]) / scale[c]);
+        }
+      }
+    }
+  }
+  std::printf(
+      "[glossy] horizon tilted 9 degrees: worst error %.4f (unclipped against unclipped %.4f), "
+      "largest cut-off part %.4f\n",
+      worst, worst_whole, cut);
+  EXPECT_GT(cut, 0.03);  // so that a missing clip shows
+  EXPECT_LT(worst, 0.018);
+  EXPECT_LT(worst, worst_whole + 0.002);  // the clip adds nothing to the quadrature's own error
 }
 
 }  // namespace

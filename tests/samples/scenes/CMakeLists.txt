@@ -16,3 +16,12 @@ trillium_test(samples_tiles_city_tests
   TIMEOUT 1800
   LABELS samples golden)
 add_dependencies(samples_tiles_city_tests trillium_cli trillium_player)
+
+# A normal-mapped metal floor reflecting the bunny under sunset.exr, end to end against
+# `trillium reference` (issue 16).
+trillium_test(samples_normal_map_tests
+  SOURCES normal_map_test.cpp
+  LINKS trillium::image fmt::fmt nlohmann_json::nlohmann_json
+  TIMEOUT 900
+  LABELS samples golden)
+add_dependencies(samples_normal_map_tests trillium_cli trillium_player)

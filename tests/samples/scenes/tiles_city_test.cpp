@@ -20,14 +20,13 @@
 #include <fstream>
 #include <string>
 #include <tuple>
-#include <utility>
-#include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "format/image/image.h"
+#include "tests/samples/scenes/reference_masks.h"
 #include "tests/samples/scenes/sample_assets.h"
 #include "tests/support/files.h"
 #include "tests/support/image_score.h"
@@ -42,39 +41,6 @@ const auto* const kAssetsEnvironment = ::testing::AddGlobalTestEnvironment(new A
 
 using testing::run_ok;
 using testing::tool;
-
-// A mask of width x height pixels.
-struct Mask {
-  int width = 0, height = 0;
-  std::vector<char> in;
-  bool at(int x, int y) const { return in[size_t(y) * size_t(width) + size_t(x)] != 0; }
-};
-
-// The mask shrunk by `n` pixels (4-neighbourhood), with the image border left out.
-Mask erode(Mask m, int n) {
-  for (int step = 0; step < n; ++step) {
-    Mask e = m;
-    for (int y = 0; y < m.height; ++y)
-      for (int x = 0; x < m.width; ++x) {
-        const bool border = x == 0 || y == 0 || x == m.width - 1 || y == m.height - 1;
-        e.in[size_t(y) * size_t(m.width) + size_t(x)] = !border && m.at(x, y) && m.at(x - 1, y) &&
-                                                        m.at(x + 1, y) && m.at(x, y - 1) &&
-                                                        m.at(x, y + 1);
-      }
-    m = std::move(e);
-  }
-  return m;
-}
-
-// Pixels where `keep(reference alpha, bunny alpha)` holds, eroded by 2 px.
-template <class Keep>
-Mask mask_of(const image::Image& ref, const image::Image& bunny, Keep keep) {
-  Mask m{ref.width, ref.height, std::vector<char>(size_t(ref.width) * size_t(ref.height), 0)};
-  for (int y = 0; y < ref.height; ++y)
-    for (int x = 0; x < ref.width; ++x)
-      m.in[size_t(y) * size_t(ref.width) + size_t(x)] = keep(ref.at(x, y, 3), bunny.at(x, y, 3));
-  return erode(m, 2);
-}
 
 // The installed tiles-city scene with every asset path absolute and the environment `env`.
 fs::path scene_lit_by(const fs::path& dir, const std::string& env) {
@@ -137,9 +103,8 @@ TEST(TilesCity, TexturedFloorAndGlossyBunnyMatchTheReferenceUnderCityAndSunset) 
     ASSERT_EQ(bunny.channels, 4);
     ASSERT_EQ(img.width, ref0.width);
     ASSERT_EQ(img.height, ref0.height);
-    const Mask ground =
-        mask_of(ref0, bunny, [](float full, float mesh) { return full >= 0.999f && mesh <= 0.0f; });
-    const Mask mesh = mask_of(ref0, bunny, [](float, float mesh) { return mesh >= 1.0f; });
+    const Mask ground = ground_mask(ref0, bunny);
+    const Mask mesh = mesh_mask(ref0, bunny);
     for (const auto& [part, m, threshold] :
          {std::tuple{"ground", &ground, e.ground_psnr}, std::tuple{"bunny", &mesh, e.bunny_psnr}}) {
       const auto in = [m](int x, int y) { return m->at(x, y); };
