@@ -28,12 +28,14 @@ glm::vec4 shade_sample(const KernelData& k, uint32_t id, uint32_t x, uint32_t y_
   SurfaceSample s = surface_sample(k, id - 1u, dir);
   const vec3 dx = camera_ray(f, (float(x) + 1.5f) / n, (float(y_down) + 0.5f) / n);
   const vec3 dy = camera_ray(f, (float(x) + 0.5f) / n, (float(y_down) + 1.5f) / n);
-  // A weight texture over the material's texcoords is filtered over the sample's footprint.
+  // A weight texture over the material's texcoords is filtered over the sample's footprint, and
+  // a minified normal map averaged over it (footprint_frames).
   const uint32_t weights =
       gpu::trillium_material_record(k.records[f.records_a.materials + s.material]).weight_texture;
-  if (weights != TRILLIUM_RENDER_NONE &&
-      gpu::trillium_weight_levels_record(k.records[f.records_b.weight_textures + 2u * weights + 1u])
-              .material_coordinates != 0u)
+  if (s.normal_mapped || (weights != TRILLIUM_RENDER_NONE &&
+                          gpu::trillium_weight_levels_record(
+                              k.records[f.records_b.weight_textures + 2u * weights + 1u])
+                                  .material_coordinates != 0u))
     s.uv0_gradient = uv0_gradient(k, id - 1u, s.uv0, dx, dy);
   const TexelBlend tx = texel_blend(k, s);
   const RhoBlend rb = rho_blend(k, s);

@@ -315,6 +315,32 @@ vec4 uv0_gradient(const KernelData& k, uint32_t triangle, const vec2& uv0, const
   return vec4(d[0], d[1]);
 }
 
+namespace {
+
+// V's frame (s.visibility_frame) turned by the rotation taking its normal to the normal map's
+// normal at uv, into T, B, N; false (T, B, N left as they are) where the map's normal points
+// straight back.
+bool turn_frame(const KernelData& k, const SurfaceSample& s, vec2 uv, vec3& T, vec3& B, vec3& N) {
+  const gpu::NormalMapRecord rec =
+      gpu::trillium_normal_map_record(k.records[k.frame->records_b.normal_maps + s.normal_map]);
+  const float scale = rec.scale;
+  const vec3 c8 = normal_texel(k, rec, uv);
+  const vec3 nts((2.0f * c8.x - 1.0f) * scale, (2.0f * c8.y - 1.0f) * scale, 2.0f * c8.z - 1.0f);
+  const vec3 N0 = s.visibility_frame[2];
+  const vec3 np = unit(nts.x * s.tangents[0] + nts.y * s.tangents[1] + nts.z * N0);
+  const float cosang = glm::dot(N0, np);
+  if (!(cosang > -0.999f)) return false;
+  const vec3 ax = glm::cross(N0, np);
+  const float inv = 1.0f / (1.0f + cosang);
+  const vec3 T0 = s.visibility_frame[0], B0 = s.visibility_frame[1];
+  T = T0 * cosang + glm::cross(ax, T0) + ax * (glm::dot(ax, T0) * inv);
+  B = B0 * cosang + glm::cross(ax, B0) + ax * (glm::dot(ax, B0) * inv);
+  N = np;
+  return true;
+}
+
+}  // namespace
+
 SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const vec3& dir) {
   const gpu::RenderFrame& f = *k.frame;
   SurfaceSample s;
@@ -340,27 +366,15 @@ SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const vec3&
   // Normal map: rotate the frame by the rotation taking N to the perturbed normal.
   if (f.target.normal_maps != 0u && prim.normal_map != kNone &&
       (prim.flags & kUv0AndTangents) == kUv0AndTangents) {
-    const gpu::NormalMapRecord rec =
-        gpu::trillium_normal_map_record(k.records[f.records_b.normal_maps + prim.normal_map]);
-    const float scale = rec.scale;
-    const vec3 c8 = normal_texel(k, rec, vec2(uv.z, uv.w));
-    const vec3 nts((2.0f * c8.x - 1.0f) * scale, (2.0f * c8.y - 1.0f) * scale, 2.0f * c8.z - 1.0f);
     const vec4 tg = interp(w, a.tangent, b.tangent, c.tangent);
     const vec3 tgx = vec3(tg) - glm::dot(vec3(tg), N) * N;
     const float tl = std::sqrt(glm::dot(tgx, tgx));
     if (tl > 1e-6f) {
       const vec3 Tg = tgx / tl;
-      const vec3 Bg = (tg.w < 0.0f ? -1.0f : 1.0f) * glm::cross(N, Tg);
-      const vec3 np = unit(nts.x * Tg + nts.y * Bg + nts.z * N);
-      const float cosang = glm::dot(N, np);
-      if (cosang > -0.999f) {
-        const vec3 ax = glm::cross(N, np);
-        const float inv = 1.0f / (1.0f + cosang);
-        T = T * cosang + glm::cross(ax, T) + ax * (glm::dot(ax, T) * inv);
-        B = B * cosang + glm::cross(ax, B) + ax * (glm::dot(ax, B) * inv);
-        N = np;
-        s.normal_mapped = true;
-      }
+      s.normal_map = prim.normal_map;
+      s.tangents = glm::mat3(Tg, (tg.w < 0.0f ? -1.0f : 1.0f) * glm::cross(N, Tg), N);
+      s.visibility_frame = glm::mat3(T0, B0, N0);
+      s.normal_mapped = turn_frame(k, s, vec2(uv.z, uv.w), T, B, N);
     }
   }
   s.t = T;
@@ -380,6 +394,7 @@ SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const vec3&
     const vec3 r = (2.0f * glm::dot(wo, N)) * N - wo;
     s.visibility_view = vec3(-glm::dot(r, T0), -glm::dot(r, B0), glm::dot(r, N0));
     s.visibility_normal = vec3(glm::dot(N0, T), glm::dot(N0, B), glm::dot(N0, N));
+    s.dir = dir;
   } else {
     s.visibility_rotation = s.rotation;
     s.visibility_view = s.view;
@@ -414,6 +429,36 @@ TexelBlend texel_blend(const KernelData& k, const SurfaceSample& s) {
 
 RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s) {
   return rho_blend(k, s, s.view);
+}
+
+FootprintFrames footprint_frames(const KernelData& k, const SurfaceSample& s) {
+  FootprintFrames fr;
+  if (!s.normal_mapped) return fr;
+  const gpu::RenderFrame& f = *k.frame;
+  const vec2 gx(s.uv0_gradient.x, s.uv0_gradient.y), gy(s.uv0_gradient.z, s.uv0_gradient.w);
+  const vec2 axis = glm::dot(gx, gx) >= glm::dot(gy, gy) ? gx : gy;
+  const gpu::NormalMapRecord rec =
+      gpu::trillium_normal_map_record(k.records[f.records_b.normal_maps + s.normal_map]);
+  const float texels = std::sqrt(axis.x * axis.x * float(rec.width) * float(rec.width) +
+                                 axis.y * axis.y * float(rec.height) * float(rec.height));
+  const int n = std::clamp(int(std::ceil(texels / TRILLIUM_NORMAL_FOOTPRINT_TEXELS)), 1,
+                           TRILLIUM_NORMAL_FOOTPRINT_FRAMES);
+  if (n < 2) return fr;
+  const vec3 r0 = vec3(f.env_rotation0), r1 = vec3(f.env_rotation1), r2 = vec3(f.env_rotation2);
+  const vec3 wo = -s.dir;
+  const vec3 N0 = s.visibility_frame[2];
+  for (int i = 0; i < n; ++i) {
+    vec3 T, B, N;
+    const vec2 uv = s.uv0 + ((float(i) + 0.5f) / float(n) - 0.5f) * axis;
+    if (!turn_frame(k, s, uv, T, B, N)) continue;
+    const int at = fr.count++;
+    fr.rotation[at][0] = r0 * T.x + r1 * T.y + r2 * T.z;
+    fr.rotation[at][1] = r0 * B.x + r1 * B.y + r2 * B.z;
+    fr.rotation[at][2] = r0 * N.x + r1 * N.y + r2 * N.z;
+    fr.view[at] = vec3(glm::dot(wo, T), glm::dot(wo, B), glm::dot(wo, N));
+    fr.horizon[at] = vec3(glm::dot(N0, T), glm::dot(N0, B), glm::dot(N0, N));
+  }
+  return fr;
 }
 
 RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s, const vec3& slice_view) {

@@ -34,6 +34,11 @@ struct SurfaceSample {
   // V's normal in the local frame: no light arrives from below its plane (the surface itself
   // is there), which the turned lobe's exact side must not count either.
   glm::vec3 visibility_normal{0, 0, 1};
+  // The normal map (TRILLIUM_RENDER_NONE: none), its tangent basis (T_g, B_g, N) and V's frame
+  // (T, B, N before the map), world; and the sample's ray (footprint_frames reads the map again).
+  uint32_t normal_map = TRILLIUM_RENDER_NONE;
+  glm::mat3 tangents{1.0f}, visibility_frame{1.0f};
+  glm::vec3 dir{0.0f};
   // How the interpolated normal spreads over the sample's footprint, as a covariance of slopes
   // (xx, xy, yy) in (t, b) (footprint_covariance): what the analytic lobes widen by.
   glm::vec3 footprint{0.0f};
@@ -110,6 +115,21 @@ WeightFootprint weight_footprint(const KernelData& k, uint32_t texture, const Su
 // Lobe `lobe`'s weight read through the footprint.
 glm::vec3 weight_value(const KernelData& k, const WeightFootprint& f, uint32_t lobe);
 TexelBlend texel_blend(const KernelData& k, const SurfaceSample& s);
+
+// A normal-mapped sample's footprint as the normal map sees it: where the footprint's longer
+// side (s.uv0_gradient) spans TRILLIUM_NORMAL_FOOTPRINT_TEXELS texels of the map or more, up to
+// TRILLIUM_NORMAL_FOOTPRINT_FRAMES frames turned by the map at evenly spaced points along it, each
+// with its rotation, view and V's normal (SurfaceSample's meanings). What the sample's lobes
+// receive unoccluded is their mean, a frame turned away from the camera adding nothing
+// (triple_kernel.cpp): a far floor's pixel spans many bumps, some hidden, and the mean of their
+// responses is not the response of their mean normal. count 0: the sample's own frame alone.
+struct FootprintFrames {
+  int count = 0;
+  glm::mat3 rotation[TRILLIUM_NORMAL_FOOTPRINT_FRAMES];
+  glm::vec3 view[TRILLIUM_NORMAL_FOOTPRINT_FRAMES];
+  glm::vec3 horizon[TRILLIUM_NORMAL_FOOTPRINT_FRAMES];
+};
+FootprintFrames footprint_frames(const KernelData& k, const SurfaceSample& s);
 RhoBlend rho_blend(const KernelData& k, const SurfaceSample& s);
 // The same lobes and weights with their slices read at `slice_view` and their energy still at
 // the sample's view (the normal-mapped occlusion form's blend, in V's frame).

@@ -209,6 +209,7 @@ struct WaveletPass {
   SourceLeaves src;
   // What the glossy lobes receive from each of the first `sources` sources (occlusion form).
   int sources = 0;
+  FootprintFrames frames;  // a minified normal map's frames (unoccluded_light)
   vec3 glossy_source[TRILLIUM_MAX_LIGHT_SOURCES];
   // The listed ancestors of the current node, nearest last.
   StackEntry st[TRILLIUM_TRAVERSAL_STACK];
@@ -253,36 +254,60 @@ float occluded(const WaveletPass& p, float v) {
   return p.occlusion ? 1.0f - v : v;
 }
 
-// What the sample's lobes receive unoccluded, in the surface factor's units (Lambert: the
-// irradiance; the others: glossy.h), and in p.glossy_source what the glossy lobes receive from
-// each source (U adds them all; in lookup mode each source's leaf takes its own back where O
-// occludes it).
-vec3 unoccluded_light(WaveletPass& p) {
-  const int sources = p.sources;
-  vec3* glossy_source = p.glossy_source;
+// What the sample's lobes receive unoccluded in one turned frame (rotation, view, V's normal),
+// times `share`, in the surface factor's units (Lambert: the irradiance; the others: glossy.h);
+// adds to p.glossy_source what the glossy lobes receive from each source, times `share`.
+vec3 unoccluded_in_frame(WaveletPass& p, const glm::mat3& rotation, const vec3& view,
+                         const vec3& horizon, float share) {
   const KernelData& k = p.k;
-  const SurfaceSample& s = p.s;
   const float irradiance_factor = k.frame->light.z;
-  vec3 unoccluded =
-      p.rb.lambert_weight * (unoccluded_irradiance(k.lookup_light, s.rotation) * irradiance_factor);
-  const vec3 wo = lobe_view(s.view);
-  for (int i = 0; i < sources; ++i) glossy_source[i] = vec3(0.0f);
+  vec3 unoccluded = p.rb.lambert_weight *
+                    (unoccluded_irradiance(k.lookup_light, rotation) * (irradiance_factor * share));
+  const vec3 wo = lobe_view(view);
   for (int g = 0; g < p.rb.glossy; ++g) {
     const LobeShape shape =
         lobe_shape(k.records, k.frame->words_a.lobe_models, p.rb.glossy_lobe[g]);
-    const vec3 u =
-        lobe_remainder(k.lookup_light, s.rotation, shape, wo, s.footprint, s.visibility_normal);
-    unoccluded = unoccluded + p.rb.glossy_weight[g] * (u * irradiance_factor);
-    for (int i = 0; i < sources; ++i) {
-      glossy_source[i] =
-          glossy_source[i] +
-          p.rb.glossy_weight[g] * lobe_from_source(shape, s.rotation, wo,
-                                                   k.lookup_light.sources[size_t(1 + 2 * i)],
-                                                   vec3(k.lookup_light.sources[size_t(2 + 2 * i)]),
-                                                   s.footprint, s.visibility_normal);
+    const vec3 u = lobe_remainder(k.lookup_light, rotation, shape, wo, p.s.footprint, horizon);
+    unoccluded = unoccluded + p.rb.glossy_weight[g] * (u * (irradiance_factor * share));
+    for (int i = 0; i < p.sources; ++i) {
+      p.glossy_source[i] =
+          p.glossy_source[i] +
+          p.rb.glossy_weight[g] *
+              (lobe_from_source(shape, rotation, wo, k.lookup_light.sources[size_t(1 + 2 * i)],
+                                vec3(k.lookup_light.sources[size_t(2 + 2 * i)]), p.s.footprint,
+                                horizon) *
+               share);
     }
   }
-  for (int i = 0; i < sources; ++i) unoccluded = unoccluded + glossy_source[i] * irradiance_factor;
+  return unoccluded;
+}
+
+// What the sample's lobes receive unoccluded, and in p.glossy_source what the glossy lobes
+// receive from each source (U adds them all; in lookup mode each source's leaf takes its own back
+// where O occludes it): in the sample's frame, or the mean over its footprint's frames where a
+// normal map is minified (surface_kernel.h footprint_frames).
+vec3 unoccluded_light(WaveletPass& p) {
+  const SurfaceSample& s = p.s;
+  for (int i = 0; i < p.sources; ++i) p.glossy_source[i] = vec3(0.0f);
+  vec3 unoccluded(0.0f);
+  if (p.frames.count == 0) {
+    unoccluded = unoccluded_in_frame(p, s.rotation, s.view, s.visibility_normal, 1.0f);
+  } else {
+    const float share = 1.0f / float(p.frames.count);
+    for (int j = 0; j < p.frames.count; ++j) {
+      // A frame turned away from the camera is a facet it cannot see: it adds nothing (as the
+      // reference's samples of such a facet return black), so the mean darkens by the share of
+      // hidden facets under the footprint. The cut ramps over the views that lobe_view lifts,
+      // so that rounding cannot flip a frame in or out.
+      const float seen = std::clamp(p.frames.view[j].z / TRILLIUM_MIN_VIEW_COS, 0.0f, 1.0f);
+      if (seen == 0.0f) continue;
+      unoccluded = unoccluded + unoccluded_in_frame(p, p.frames.rotation[j], p.frames.view[j],
+                                                    p.frames.horizon[j], share * seen);
+    }
+  }
+  const float irradiance_factor = p.k.frame->light.z;
+  for (int i = 0; i < p.sources; ++i)
+    unoccluded = unoccluded + p.glossy_source[i] * irradiance_factor;
   return unoccluded;
 }
 
@@ -544,6 +569,7 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
   p.table = f.mode.shading == TRILLIUM_MODE_WAVELET_TABLE;
   open_streams(p);
   p.occlusion = occlusion;
+  if (in_visibility_frame && s.uv0_gradient != vec4(0.0f)) p.frames = footprint_frames(k, s);
   p.sources = p.occlusion && rb.glossy > 0
                   ? std::min(int(k.lookup_light.sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES)
                   : 0;

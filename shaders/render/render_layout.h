@@ -121,6 +121,12 @@ using uvec4 = glm::uvec4;
 // shorter side: log2(width) + this bias, 0.5 log2(1 / 3).
 #define TRILLIUM_WEIGHT_TAPS 8
 #define TRILLIUM_WEIGHT_LOD_BIAS (-0.79f)
+// A normal-mapped sample whose footprint's longer side spans this many texels of the normal map
+// or more receives, unoccluded, the mean over up to TRILLIUM_NORMAL_FOOTPRINT_FRAMES frames the
+// map turns at points along that side, one per this many texels (runtime/cpu/surface_kernel.h
+// footprint_frames; docs/glossy.md).
+#define TRILLIUM_NORMAL_FOOTPRINT_TEXELS 8.0f
+#define TRILLIUM_NORMAL_FOOTPRINT_FRAMES 8
 
 #define TRILLIUM_RENDER_BINDING_VERTICES 5
 #define TRILLIUM_RENDER_BINDING_TRIANGLES 6

@@ -21,12 +21,14 @@ vec4 trillium_shade_sample(uint id, uint x, uint y_down) {
   TrilliumSurface s = trillium_surface(id - 1u, dir);
   vec3 dx = trillium_camera_ray((float(x) + 1.5) / n, (float(y_down) + 0.5) / n);
   vec3 dy = trillium_camera_ray((float(x) + 0.5) / n, (float(y_down) + 1.5) / n);
-  // A weight texture over the material's texcoords is filtered over the sample's footprint.
+  // A weight texture over the material's texcoords is filtered over the sample's footprint, and
+  // a minified normal map averaged over it (trillium_footprint_frames).
   uint weights =
       trillium_material_record(records[frame.records_a.materials + s.material]).weight_texture;
-  if (weights != TRILLIUM_RENDER_NONE &&
-      trillium_weight_levels_record(records[frame.records_b.weight_textures + 2u * weights + 1u])
-              .material_coordinates != 0u)
+  if (s.normal_mapped ||
+      (weights != TRILLIUM_RENDER_NONE &&
+       trillium_weight_levels_record(records[frame.records_b.weight_textures + 2u * weights + 1u])
+               .material_coordinates != 0u))
     s.uv0_gradient = trillium_uv0_gradient(id - 1u, s.uv0, dx, dy);
   TrilliumTexels tx = trillium_texel_blend(s);
   TrilliumRho rb = trillium_rho_blend(s);

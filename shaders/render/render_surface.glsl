@@ -22,6 +22,18 @@ struct TrilliumSurface {
   mat3 visibility_rotation;
   vec3 visibility_view;
   vec3 visibility_normal;
+  // The normal map, its tangent basis and V's frame (world), and the sample's ray.
+  uint normal_map;
+  mat3 tangents, visibility_frame;
+  vec3 dir;
+};
+
+// A minified normal map's frames over the sample's footprint (surface_kernel.h FootprintFrames).
+struct TrilliumFootprintFrames {
+  int count;
+  mat3 rotation[TRILLIUM_NORMAL_FOOTPRINT_FRAMES];
+  vec3 view[TRILLIUM_NORMAL_FOOTPRINT_FRAMES];
+  vec3 horizon[TRILLIUM_NORMAL_FOOTPRINT_FRAMES];
 };
 
 struct TrilliumTexels {
@@ -270,6 +282,26 @@ vec2 trillium_hemi_oct_coords(vec3 w) {
   return vec2(clamp((x - y + 1.0) / 2.0, 0.0, 1.0), clamp((x + y + 1.0) / 2.0, 0.0, 1.0));
 }
 
+// V's frame turned to the normal map's normal at uv (surface_kernel.cpp turn_frame).
+bool trillium_turn_frame(TrilliumSurface s, vec2 uv, inout vec3 T, inout vec3 B, inout vec3 N) {
+  NormalMapRecord rec =
+      trillium_normal_map_record(records[frame.records_b.normal_maps + s.normal_map]);
+  float scale = rec.scale;
+  vec3 c8 = trillium_normal_texel(rec, uv);
+  vec3 nts = vec3((2.0 * c8.x - 1.0) * scale, (2.0 * c8.y - 1.0) * scale, 2.0 * c8.z - 1.0);
+  vec3 N0 = s.visibility_frame[2];
+  vec3 np = trillium_unit(nts.x * s.tangents[0] + nts.y * s.tangents[1] + nts.z * N0);
+  float cosang = dot(N0, np);
+  if (!(cosang > -0.999)) return false;
+  vec3 ax = cross(N0, np);
+  float inv = 1.0 / (1.0 + cosang);
+  vec3 T0 = s.visibility_frame[0], B0 = s.visibility_frame[1];
+  T = T0 * cosang + cross(ax, T0) + ax * (dot(ax, T0) * inv);
+  B = B0 * cosang + cross(ax, B0) + ax * (dot(ax, B0) * inv);
+  N = np;
+  return true;
+}
+
 TrilliumSurface trillium_surface(uint tri, vec3 dir) {
   TrilliumSurface s;
   uvec4 t = triangles[tri];
@@ -293,30 +325,22 @@ TrilliumSurface trillium_surface(uint tri, vec3 dir) {
   vec3 B = cross(N, T);
   vec3 T0 = T, B0 = B, N0 = N;
   s.normal_mapped = false;
+  s.normal_map = TRILLIUM_RENDER_NONE;
+  s.tangents = mat3(1.0);
+  s.visibility_frame = mat3(1.0);
+  s.dir = vec3(0.0);
   const uint uv0_and_tangents = TRILLIUM_PRIMITIVE_HAS_UV0 | TRILLIUM_PRIMITIVE_HAS_TANGENTS;
   if (frame.target.normal_maps != 0u && prim.normal_map != TRILLIUM_RENDER_NONE &&
       (prim.flags & uv0_and_tangents) == uv0_and_tangents) {
-    NormalMapRecord rec =
-        trillium_normal_map_record(records[frame.records_b.normal_maps + prim.normal_map]);
-    float scale = rec.scale;
-    vec3 c8 = trillium_normal_texel(rec, uv.zw);
-    vec3 nts = vec3((2.0 * c8.x - 1.0) * scale, (2.0 * c8.y - 1.0) * scale, 2.0 * c8.z - 1.0);
     vec4 tg = w.x * vertices[t.x].tangent + w.y * vertices[t.y].tangent + w.z * vertices[t.z].tangent;
     vec3 tgx = tg.xyz - dot(tg.xyz, N) * N;
     float tl = sqrt(dot(tgx, tgx));
     if (tl > 1e-6) {
       vec3 Tg = tgx / tl;
-      vec3 Bg = (tg.w < 0.0 ? -1.0 : 1.0) * cross(N, Tg);
-      vec3 np = trillium_unit(nts.x * Tg + nts.y * Bg + nts.z * N);
-      float cosang = dot(N, np);
-      if (cosang > -0.999) {
-        vec3 ax = cross(N, np);
-        float inv = 1.0 / (1.0 + cosang);
-        T = T * cosang + cross(ax, T) + ax * (dot(ax, T) * inv);
-        B = B * cosang + cross(ax, B) + ax * (dot(ax, B) * inv);
-        N = np;
-        s.normal_mapped = true;
-      }
+      s.normal_map = prim.normal_map;
+      s.tangents = mat3(Tg, (tg.w < 0.0 ? -1.0 : 1.0) * cross(N, Tg), N);
+      s.visibility_frame = mat3(T0, B0, N0);
+      s.normal_mapped = trillium_turn_frame(s, uv.zw, T, B, N);
     }
   }
   s.t = T;
@@ -338,6 +362,7 @@ TrilliumSurface trillium_surface(uint tri, vec3 dir) {
     vec3 r = (2.0 * dot(wo, N)) * N - wo;
     s.visibility_view = vec3(-dot(r, T0), -dot(r, B0), dot(r, N0));
     s.visibility_normal = vec3(dot(N0, T), dot(N0, B), dot(N0, N));
+    s.dir = dir;
   } else {
     s.visibility_rotation = s.rotation;
     s.visibility_view = s.view;
@@ -502,6 +527,37 @@ TrilliumRho trillium_rho_blend_at(TrilliumSurface s, vec3 slice_view) {
 
 TrilliumRho trillium_rho_blend(TrilliumSurface s) {
   return trillium_rho_blend_at(s, s.view);
+}
+
+TrilliumFootprintFrames trillium_footprint_frames(TrilliumSurface s) {
+  TrilliumFootprintFrames fr;
+  fr.count = 0;
+  if (!s.normal_mapped) return fr;
+  vec2 gx = s.uv0_gradient.xy, gy = s.uv0_gradient.zw;
+  vec2 axis = dot(gx, gx) >= dot(gy, gy) ? gx : gy;
+  NormalMapRecord rec =
+      trillium_normal_map_record(records[frame.records_b.normal_maps + s.normal_map]);
+  float texels = sqrt(axis.x * axis.x * float(rec.width) * float(rec.width) +
+                      axis.y * axis.y * float(rec.height) * float(rec.height));
+  int n = clamp(int(ceil(texels / TRILLIUM_NORMAL_FOOTPRINT_TEXELS)), 1,
+                TRILLIUM_NORMAL_FOOTPRINT_FRAMES);
+  if (n < 2) return fr;
+  vec3 r0 = frame.env_rotation0.xyz, r1 = frame.env_rotation1.xyz, r2 = frame.env_rotation2.xyz;
+  vec3 wo = -s.dir;
+  vec3 N0 = s.visibility_frame[2];
+  for (int i = 0; i < n; ++i) {
+    vec3 T = vec3(0.0), B = vec3(0.0), N = vec3(0.0);
+    vec2 uv = s.uv0 + ((float(i) + 0.5) / float(n) - 0.5) * axis;
+    if (!trillium_turn_frame(s, uv, T, B, N)) continue;
+    int at = fr.count;
+    fr.count += 1;
+    fr.rotation[at][0] = r0 * T.x + r1 * T.y + r2 * T.z;
+    fr.rotation[at][1] = r0 * B.x + r1 * B.y + r2 * B.z;
+    fr.rotation[at][2] = r0 * N.x + r1 * N.y + r2 * N.z;
+    fr.view[at] = vec3(dot(wo, T), dot(wo, B), dot(wo, N));
+    fr.horizon[at] = vec3(dot(N0, T), dot(N0, B), dot(N0, N));
+  }
+  return fr;
 }
 
 #endif  // TRILLIUM_RENDER_SURFACE_GLSL

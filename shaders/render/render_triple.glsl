@@ -163,6 +163,7 @@ struct TrilliumWaveletPass {
   // What the glossy lobes receive from each of the first `sources` sources (occlusion form).
   int sources;
   vec3 glossy_source[TRILLIUM_MAX_LIGHT_SOURCES];
+  TrilliumFootprintFrames frames;  // a minified normal map's frames (unoccluded_light)
   // The listed ancestors of the current node, nearest last.
   TrilliumFusedEntry st[TRILLIUM_TRAVERSAL_STACK];
   int top;
@@ -207,31 +208,54 @@ vec3 trillium_rho_root(uint r) {
 // V's mean as the sum reads it: V's, or in occlusion form O's = 1 - V's.
 float trillium_occluded(float v) { return g_trillium_pass.occlusion ? 1.0 - v : v; }
 
-// What the sample's lobes receive unoccluded, in the surface factor's units (Lambert: the
-// irradiance; the others: render_glossy.glsl), and in glossy_source what the glossy lobes receive
-// from each source (U adds them all; in lookup mode each source's leaf takes its own back where
-// O occludes it).
-vec3 trillium_unoccluded_light(TrilliumSurface s) {
-  int sources = g_trillium_pass.sources;
+// What the sample's lobes receive unoccluded in one turned frame, times `share`, in the surface
+// factor's units; adds to glossy_source what the glossy lobes receive from each source, times
+// `share` (triple_kernel.cpp unoccluded_in_frame).
+vec3 trillium_unoccluded_in_frame(TrilliumSurface s, mat3 rotation, vec3 view, vec3 horizon,
+                                  float share) {
   float irradiance_factor = frame.light.z;
   vec3 unoccluded = g_trillium_pass.rb.lambert_weight *
-                    (trillium_unoccluded_irradiance(s.rotation) * irradiance_factor);
-  vec3 wo = trillium_lobe_view(s.view);
-  for (int i = 0; i < sources; ++i) g_trillium_pass.glossy_source[i] = vec3(0.0);
+                    (trillium_unoccluded_irradiance(rotation) * (irradiance_factor * share));
+  vec3 wo = trillium_lobe_view(view);
   for (int g = 0; g < g_trillium_pass.rb.glossy; ++g) {
     TrilliumLobeShape shape = trillium_lobe_shape(g_trillium_pass.rb.glossy_lobe[g]);
-    vec3 u = trillium_lobe_remainder(s.rotation, shape, wo, s.footprint, s.visibility_normal);
-    unoccluded = unoccluded + g_trillium_pass.rb.glossy_weight[g] * (u * irradiance_factor);
-    for (int i = 0; i < sources; ++i) {
+    vec3 u = trillium_lobe_remainder(rotation, shape, wo, s.footprint, horizon);
+    unoccluded = unoccluded + g_trillium_pass.rb.glossy_weight[g] * (u * (irradiance_factor * share));
+    for (int i = 0; i < g_trillium_pass.sources; ++i) {
       g_trillium_pass.glossy_source[i] =
           g_trillium_pass.glossy_source[i] +
           g_trillium_pass.rb.glossy_weight[g] *
-              trillium_lobe_from_source(shape, s.rotation, wo, light_sources[1 + 2 * i],
-                                        light_sources[2 + 2 * i].xyz, s.footprint,
-                                        s.visibility_normal);
+              (trillium_lobe_from_source(shape, rotation, wo, light_sources[1 + 2 * i],
+                                         light_sources[2 + 2 * i].xyz, s.footprint, horizon) *
+               share);
     }
   }
-  for (int i = 0; i < sources; ++i) {
+  return unoccluded;
+}
+
+// What the sample's lobes receive unoccluded, and in glossy_source what the glossy lobes receive
+// from each source: in the sample's frame, or the mean over its footprint's frames where a normal
+// map is minified (triple_kernel.cpp unoccluded_light).
+vec3 trillium_unoccluded_light(TrilliumSurface s) {
+  for (int i = 0; i < g_trillium_pass.sources; ++i) g_trillium_pass.glossy_source[i] = vec3(0.0);
+  vec3 unoccluded = vec3(0.0);
+  if (g_trillium_pass.frames.count == 0) {
+    unoccluded = trillium_unoccluded_in_frame(s, s.rotation, s.view, s.visibility_normal, 1.0);
+  } else {
+    float share = 1.0 / float(g_trillium_pass.frames.count);
+    for (int j = 0; j < g_trillium_pass.frames.count; ++j) {
+      // A frame turned away from the camera is a facet it cannot see: it adds nothing (the cut
+      // ramps over the views that lobe_view lifts; triple_kernel.cpp).
+      float seen = clamp(g_trillium_pass.frames.view[j].z / TRILLIUM_MIN_VIEW_COS, 0.0, 1.0);
+      if (seen == 0.0) continue;
+      unoccluded = unoccluded + trillium_unoccluded_in_frame(s, g_trillium_pass.frames.rotation[j],
+                                                             g_trillium_pass.frames.view[j],
+                                                             g_trillium_pass.frames.horizon[j],
+                                                             share * seen);
+    }
+  }
+  float irradiance_factor = frame.light.z;
+  for (int i = 0; i < g_trillium_pass.sources; ++i) {
     unoccluded = unoccluded + g_trillium_pass.glossy_source[i] * irradiance_factor;
   }
   return unoccluded;
@@ -530,6 +554,9 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
   g_trillium_pass.top = 0;
   trillium_open_streams();
   g_trillium_pass.occlusion = occlusion;
+  g_trillium_pass.frames.count = 0;
+  if (in_visibility_frame && s.uv0_gradient != vec4(0.0))
+    g_trillium_pass.frames = trillium_footprint_frames(s);
   g_trillium_pass.sources = g_trillium_pass.occlusion && rb.glossy > 0
                                 ? min(int(light_sources[0].w), TRILLIUM_MAX_LIGHT_SOURCES)
                                 : 0;

@@ -3,27 +3,33 @@
 // roughness 0.3) carries 4 x 4 sin.sin bumps per 1 m tile that tilt its normal by up to 9
 // degrees; the golden's Lambert bunny stands on it; blender-data's sunset.exr lights it. One bake
 // at the all-frequency preset (atlas 64 texels a side, to keep the test short), the CPU
-// evaluator in the lookup mode at 128², SSAA 2, scored against a 256-spp reference (seed 0) on
+// evaluator in the lookup mode at 128², SSAA 2 (and the GL renderer, which must agree with it),
+// scored against a 256-spp reference (seed 0) on
 // the ground off the bunny, 2 px in from its edges, and on three bands of it: far (the top
 // quarter of the image), middle, and front (the bottom 30 %, where the bunny's reflection lies).
 // The noise is the seed-1 reference against seed 0, with the same peak.
 //
 // A normal map turns the sample's frame; V was traced in the interpolated normal's. The
 // occlusion form's triple product meets V in V's own frame and U counts no light from below V's
-// plane (triple_kernel.cpp, glossy.h). Measured (docs/glossy.md):
-//                  noise      V turned with the lobe      V in its own frame (now)
-//   ground         43.25 dB   31.78 dB                    38.96 dB, 0.994 / 0.995 / 0.996
-//   far            40.65 dB   34.10 dB, 1.7 % bright      37.22 dB
-//   middle         44.25 dB   40.41 dB                    44.39 dB
-//   front          44.35 dB   28.18 dB                    37.04 dB
-// The thresholds sit a little under the figures now. The issue's target, 3 dB from the noise,
-// is met in the middle band only: the ground as a whole is 4.3 dB from its noise (issue 16
-// stays open; docs/glossy.md says where the rest is).
+// plane (triple_kernel.cpp, glossy.h). Where the footprint spans many texels of the map, U is the
+// mean over the frames the map turns along it, those turned away from the camera adding nothing
+// (surface_kernel.h footprint_frames). Measured (docs/glossy.md):
+//            noise      V turned with the lobe     V in its own frame     and footprint frames
+//   ground   43.25 dB   31.78 dB                   38.96 dB               40.05 dB
+//   far      40.65 dB   34.10 dB, 1.7 % bright     37.22 dB               41.51 dB
+//   middle   44.25 dB   40.41 dB                   44.39 dB               44.95 dB
+//   front    44.35 dB   28.18 dB                   37.04 dB               37.04 dB
+// every band's mean ratio now within 1 %. The thresholds sit a little under the figures now. The
+// issue's target, 3 dB from the noise, is met and enforced on the far and middle bands. In front
+// of the bunny, where its reflection lies, the floor is 7.3 dB from the noise, and so the ground
+// as a whole 3.2 dB (issue 16 stays open; docs/glossy.md says what is left).
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -101,6 +107,7 @@ struct Band {
   const char* name;
   double top, bottom;  // rows, as fractions of the image height
   double threshold;    // dB, a little under the measured figure
+  bool within_noise;   // the issue's target holds: within 3 dB of the reference's noise
 };
 
 TEST(NormalMappedFloor, ReflectsTheBunnyWhereTheGeometryPutsIt) {
@@ -109,17 +116,21 @@ TEST(NormalMappedFloor, ReflectsTheBunnyWhereTheGeometryPutsIt) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path scene = write_scene(dir);
-  const fs::path object = dir / "object.glb", light = dir / "light.glb", out = dir / "lookup.exr";
+  const fs::path object = dir / "object.glb", light = dir / "light.glb", out = dir / "lookup.exr",
+                 out_gl = dir / "lookup-gl.exr";
   ASSERT_NO_FATAL_FAILURE(
       run_ok(fmt::format("{} bake {} --preset all-frequency --atlas-res 64 -o {} -q",
                          tool("trillium"), scene.string(), object.string())));
   ASSERT_NO_FATAL_FAILURE(run_ok(
       fmt::format("{} light {} --strategy lookup -o {} -q", tool("trillium"),
                   (kSampleAssets / "environments" / "sunset.exr").string(), light.string())));
-  ASSERT_NO_FATAL_FAILURE(run_ok(fmt::format(
-      "{} {} --light {} --scene {} --headless --cpu --ssaa 2 --mode wavelet-lookup --out {} "
-      "--no-stream -q",
-      tool("trillium-player"), object.string(), light.string(), scene.string(), out.string())));
+  for (const auto& [device, file] : {std::pair{"--cpu", out}, std::pair{"", out_gl}}) {
+    ASSERT_NO_FATAL_FAILURE(run_ok(fmt::format(
+        "{} {} --light {} --scene {} --headless {} --ssaa 2 --mode wavelet-lookup --out {} "
+        "--no-stream -q",
+        tool("trillium-player"), object.string(), light.string(), scene.string(), device,
+        file.string())));
+  }
   const auto reference = [&](const std::string& name, const std::string& flags) {
     const fs::path file = dir / (name + ".exr");
     run_ok(fmt::format("{} reference {} {} -o {} -q", tool("trillium"), scene.string(), flags,
@@ -131,13 +142,30 @@ TEST(NormalMappedFloor, ReflectsTheBunnyWhereTheGeometryPutsIt) {
   const image::Image bunny = reference("bunny", "--spp 1 --no-ground");
   ASSERT_FALSE(HasFatalFailure());
   const image::Image img = image::read_image(out, false);
+
   ASSERT_EQ(ref0.channels, 4);
   ASSERT_EQ(bunny.channels, 4);
   ASSERT_EQ(img.width, ref0.width);
   ASSERT_EQ(img.height, ref0.height);
   const Mask ground = ground_mask(ref0, bunny);
-  for (const Band& b : {Band{"ground", 0.0, 1.0, 38.6}, Band{"far", 0.0, 0.25, 36.8},
-                        Band{"middle", 0.25, 0.7, 43.8}, Band{"front", 0.7, 1.0, 36.7}}) {
+  // The GL renderer's shaders mirror the CPU's (README: relative MSE <= 1e-6), on the ground's
+  // pixels: at the floor's far edge the two rasterisers may cover a sample differently.
+  const image::Image gl = image::read_image(out_gl, false);
+  ASSERT_EQ(gl.data.size(), img.data.size());
+  double diff = 0, norm = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x)
+      for (int c = 0; c < 3; ++c) {
+        if (!ground.at(x, y)) continue;
+        const double g = gl.at(x, y, c), v = img.at(x, y, c);
+        diff += (g - v) * (g - v);
+        norm += v * v;
+      }
+  std::printf("[normal-map] GL against CPU on the ground: relative MSE %.3g\n", diff / norm);
+  EXPECT_LE(diff / norm, 1e-6);
+  for (const Band& b :
+       {Band{"ground", 0.0, 1.0, 39.7, false}, Band{"far", 0.0, 0.25, 41.3, true},
+        Band{"middle", 0.25, 0.7, 44.5, true}, Band{"front", 0.7, 1.0, 36.7, false}}) {
     const int top = int(b.top * ref0.height), bottom = int(b.bottom * ref0.height);
     const auto in = [&](int x, int y) { return y >= top && y < bottom && ground.at(x, y); };
     const double peak = testing::peak_over(ref0, in);
@@ -147,6 +175,9 @@ TEST(NormalMappedFloor, ReflectsTheBunnyWhereTheGeometryPutsIt) {
                 b.name, s.psnr, noise.psnr, s.channel_ratio[0], s.channel_ratio[1],
                 s.channel_ratio[2]);
     EXPECT_GE(s.psnr, b.threshold) << b.name;
+    if (b.within_noise) {
+      EXPECT_GE(s.psnr, noise.psnr - 3.0) << b.name;
+    }
     for (int c = 0; c < 3; ++c)
       EXPECT_NEAR(s.channel_ratio[c], 1.0, 0.02) << b.name << " channel " << c;
   }
