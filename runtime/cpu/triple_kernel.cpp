@@ -210,6 +210,9 @@ struct WaveletPass {
   // What the glossy lobes receive from each of the first `sources` sources (occlusion form).
   int sources = 0;
   FootprintFrames frames;  // a minified normal map's frames (unoccluded_light)
+  // The share of the footprint's facets the camera sees (1 without frames): the occluded part,
+  // taken in the sample's frame, is scaled by it as U is, so a hidden footprint receives nothing.
+  float seen = 1.0f;
   vec3 glossy_source[TRILLIUM_MAX_LIGHT_SOURCES];
   // The listed ancestors of the current node, nearest last.
   StackEntry st[TRILLIUM_TRAVERSAL_STACK];
@@ -294,6 +297,7 @@ vec3 unoccluded_light(WaveletPass& p) {
     unoccluded = unoccluded_in_frame(p, s.rotation, s.view, s.visibility_normal, 1.0f);
   } else {
     const float share = 1.0f / float(p.frames.count);
+    p.seen = 0.0f;
     for (int j = 0; j < p.frames.count; ++j) {
       // A frame turned away from the camera is a facet it cannot see: it adds nothing (as the
       // reference's samples of such a facet return black), so the mean darkens by the share of
@@ -301,6 +305,7 @@ vec3 unoccluded_light(WaveletPass& p) {
       // so that rounding cannot flip a frame in or out.
       const float seen = std::clamp(p.frames.view[j].z / TRILLIUM_MIN_VIEW_COS, 0.0f, 1.0f);
       if (seen == 0.0f) continue;
+      p.seen = p.seen + share * seen;
       unoccluded = unoccluded + unoccluded_in_frame(p, p.frames.rotation[j], p.frames.view[j],
                                                     p.frames.horizon[j], share * seen);
     }
@@ -584,7 +589,7 @@ vec3 shade_wavelet(const KernelData& k, const SurfaceSample& s, const TexelBlend
   seed_source_leaves(p);
   add_node_terms(p, sum);
   add_source_terms(p, sum);
-  return p.occlusion ? unoccluded - sum : sum;
+  return p.occlusion ? unoccluded - sum * p.seen : sum;
 }
 
 vec3 shade_paper(const KernelData& k, const SurfaceSample& s, const TexelBlend& tx,

@@ -164,6 +164,7 @@ struct TrilliumWaveletPass {
   int sources;
   vec3 glossy_source[TRILLIUM_MAX_LIGHT_SOURCES];
   TrilliumFootprintFrames frames;  // a minified normal map's frames (unoccluded_light)
+  float seen;  // the share of the footprint's facets the camera sees (triple_kernel.cpp)
   // The listed ancestors of the current node, nearest last.
   TrilliumFusedEntry st[TRILLIUM_TRAVERSAL_STACK];
   int top;
@@ -243,11 +244,13 @@ vec3 trillium_unoccluded_light(TrilliumSurface s) {
     unoccluded = trillium_unoccluded_in_frame(s, s.rotation, s.view, s.visibility_normal, 1.0);
   } else {
     float share = 1.0 / float(g_trillium_pass.frames.count);
+    g_trillium_pass.seen = 0.0;
     for (int j = 0; j < g_trillium_pass.frames.count; ++j) {
       // A frame turned away from the camera is a facet it cannot see: it adds nothing (the cut
       // ramps over the views that lobe_view lifts; triple_kernel.cpp).
       float seen = clamp(g_trillium_pass.frames.view[j].z / TRILLIUM_MIN_VIEW_COS, 0.0, 1.0);
       if (seen == 0.0) continue;
+      g_trillium_pass.seen = g_trillium_pass.seen + share * seen;
       unoccluded = unoccluded + trillium_unoccluded_in_frame(s, g_trillium_pass.frames.rotation[j],
                                                              g_trillium_pass.frames.view[j],
                                                              g_trillium_pass.frames.horizon[j],
@@ -555,6 +558,7 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
   trillium_open_streams();
   g_trillium_pass.occlusion = occlusion;
   g_trillium_pass.frames.count = 0;
+  g_trillium_pass.seen = 1.0;
   if (in_visibility_frame && s.uv0_gradient != vec4(0.0))
     g_trillium_pass.frames = trillium_footprint_frames(s);
   g_trillium_pass.sources = g_trillium_pass.occlusion && rb.glossy > 0
@@ -575,7 +579,7 @@ vec3 trillium_shade_wavelet(TrilliumSurface s, TrilliumTexels tx, TrilliumRho rb
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
   trillium_add_source_terms(sum);
 #endif
-  return g_trillium_pass.occlusion ? unoccluded - sum : sum;
+  return g_trillium_pass.occlusion ? unoccluded - sum * g_trillium_pass.seen : sum;
 }
 #endif
 
