@@ -317,6 +317,16 @@ vec4 uv0_gradient(const KernelData& k, uint32_t triangle, const vec2& uv0, const
 
 namespace {
 
+// The rotation from the local frame (T, B, N, world) to the map frame: R_y(phi) (T, B, N).
+glm::mat3 map_rotation(const gpu::RenderFrame& f, const vec3& T, const vec3& B, const vec3& N) {
+  const vec3 r0 = vec3(f.env_rotation0), r1 = vec3(f.env_rotation1), r2 = vec3(f.env_rotation2);
+  glm::mat3 m;
+  m[0] = r0 * T.x + r1 * T.y + r2 * T.z;
+  m[1] = r0 * B.x + r1 * B.y + r2 * B.z;
+  m[2] = r0 * N.x + r1 * N.y + r2 * N.z;
+  return m;
+}
+
 // V's frame (s.visibility_frame) turned by the rotation taking its normal to the normal map's
 // normal at uv, into T, B, N; false (T, B, N left as they are) where the map's normal points
 // straight back.
@@ -382,14 +392,9 @@ SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const vec3&
   s.n = N;
   const vec3 wo = -dir;
   s.view = vec3(glm::dot(wo, T), glm::dot(wo, B), glm::dot(wo, N));
-  const vec3 r0 = vec3(f.env_rotation0), r1 = vec3(f.env_rotation1), r2 = vec3(f.env_rotation2);
-  s.rotation[0] = r0 * T.x + r1 * T.y + r2 * T.z;
-  s.rotation[1] = r0 * B.x + r1 * B.y + r2 * B.z;
-  s.rotation[2] = r0 * N.x + r1 * N.y + r2 * N.z;
+  s.rotation = map_rotation(f, T, B, N);
   if (s.normal_mapped) {
-    s.visibility_rotation[0] = r0 * T0.x + r1 * T0.y + r2 * T0.z;
-    s.visibility_rotation[1] = r0 * B0.x + r1 * B0.y + r2 * B0.z;
-    s.visibility_rotation[2] = r0 * N0.x + r1 * N0.y + r2 * N0.z;
+    s.visibility_rotation = map_rotation(f, T0, B0, N0);
     // The turned lobe's mirror direction, in V's frame, and the view that mirrors to it there.
     const vec3 r = (2.0f * glm::dot(wo, N)) * N - wo;
     s.visibility_view = vec3(-glm::dot(r, T0), -glm::dot(r, B0), glm::dot(r, N0));
@@ -444,7 +449,6 @@ FootprintFrames footprint_frames(const KernelData& k, const SurfaceSample& s) {
   const int n = std::clamp(int(std::ceil(texels / TRILLIUM_NORMAL_FOOTPRINT_TEXELS)), 1,
                            TRILLIUM_NORMAL_FOOTPRINT_FRAMES);
   if (n < 2) return fr;
-  const vec3 r0 = vec3(f.env_rotation0), r1 = vec3(f.env_rotation1), r2 = vec3(f.env_rotation2);
   const vec3 wo = -s.dir;
   const vec3 N0 = s.visibility_frame[2];
   for (int i = 0; i < n; ++i) {
@@ -452,9 +456,7 @@ FootprintFrames footprint_frames(const KernelData& k, const SurfaceSample& s) {
     const vec2 uv = s.uv0 + ((float(i) + 0.5f) / float(n) - 0.5f) * axis;
     if (!turn_frame(k, s, uv, T, B, N)) continue;
     const int at = fr.count++;
-    fr.rotation[at][0] = r0 * T.x + r1 * T.y + r2 * T.z;
-    fr.rotation[at][1] = r0 * B.x + r1 * B.y + r2 * B.z;
-    fr.rotation[at][2] = r0 * N.x + r1 * N.y + r2 * N.z;
+    fr.rotation[at] = map_rotation(f, T, B, N);
     fr.view[at] = vec3(glm::dot(wo, T), glm::dot(wo, B), glm::dot(wo, N));
     fr.horizon[at] = vec3(glm::dot(N0, T), glm::dot(N0, B), glm::dot(N0, N));
   }

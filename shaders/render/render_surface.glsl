@@ -282,6 +282,17 @@ vec2 trillium_hemi_oct_coords(vec3 w) {
   return vec2(clamp((x - y + 1.0) / 2.0, 0.0, 1.0), clamp((x + y + 1.0) / 2.0, 0.0, 1.0));
 }
 
+// The rotation from the local frame (T, B, N, world) to the map frame (surface_kernel.cpp
+// map_rotation).
+mat3 trillium_map_rotation(vec3 T, vec3 B, vec3 N) {
+  vec3 r0 = frame.env_rotation0.xyz, r1 = frame.env_rotation1.xyz, r2 = frame.env_rotation2.xyz;
+  mat3 m;
+  m[0] = r0 * T.x + r1 * T.y + r2 * T.z;
+  m[1] = r0 * B.x + r1 * B.y + r2 * B.z;
+  m[2] = r0 * N.x + r1 * N.y + r2 * N.z;
+  return m;
+}
+
 // V's frame turned to the normal map's normal at uv (surface_kernel.cpp turn_frame).
 bool trillium_turn_frame(TrilliumSurface s, vec2 uv, inout vec3 T, inout vec3 B, inout vec3 N) {
   NormalMapRecord rec =
@@ -348,16 +359,11 @@ TrilliumSurface trillium_surface(uint tri, vec3 dir) {
   s.n = N;
   vec3 wo = -dir;
   s.view = vec3(dot(wo, T), dot(wo, B), dot(wo, N));
-  vec3 r0 = frame.env_rotation0.xyz, r1 = frame.env_rotation1.xyz, r2 = frame.env_rotation2.xyz;
-  s.rotation[0] = r0 * T.x + r1 * T.y + r2 * T.z;
-  s.rotation[1] = r0 * B.x + r1 * B.y + r2 * B.z;
-  s.rotation[2] = r0 * N.x + r1 * N.y + r2 * N.z;
+  s.rotation = trillium_map_rotation(T, B, N);
   s.footprint = vec3(0.0);
   s.visibility_normal = vec3(0.0, 0.0, 1.0);
   if (s.normal_mapped) {
-    s.visibility_rotation[0] = r0 * T0.x + r1 * T0.y + r2 * T0.z;
-    s.visibility_rotation[1] = r0 * B0.x + r1 * B0.y + r2 * B0.z;
-    s.visibility_rotation[2] = r0 * N0.x + r1 * N0.y + r2 * N0.z;
+    s.visibility_rotation = trillium_map_rotation(T0, B0, N0);
     // The turned lobe's mirror direction, in V's frame, and the view that mirrors to it there.
     vec3 r = (2.0 * dot(wo, N)) * N - wo;
     s.visibility_view = vec3(-dot(r, T0), -dot(r, B0), dot(r, N0));
@@ -542,7 +548,6 @@ TrilliumFootprintFrames trillium_footprint_frames(TrilliumSurface s) {
   int n = clamp(int(ceil(texels / TRILLIUM_NORMAL_FOOTPRINT_TEXELS)), 1,
                 TRILLIUM_NORMAL_FOOTPRINT_FRAMES);
   if (n < 2) return fr;
-  vec3 r0 = frame.env_rotation0.xyz, r1 = frame.env_rotation1.xyz, r2 = frame.env_rotation2.xyz;
   vec3 wo = -s.dir;
   vec3 N0 = s.visibility_frame[2];
   for (int i = 0; i < n; ++i) {
@@ -551,9 +556,7 @@ TrilliumFootprintFrames trillium_footprint_frames(TrilliumSurface s) {
     if (!trillium_turn_frame(s, uv, T, B, N)) continue;
     int at = fr.count;
     fr.count += 1;
-    fr.rotation[at][0] = r0 * T.x + r1 * T.y + r2 * T.z;
-    fr.rotation[at][1] = r0 * B.x + r1 * B.y + r2 * B.z;
-    fr.rotation[at][2] = r0 * N.x + r1 * N.y + r2 * N.z;
+    fr.rotation[at] = trillium_map_rotation(T, B, N);
     fr.view[at] = vec3(dot(wo, T), dot(wo, B), dot(wo, N));
     fr.horizon[at] = vec3(dot(N0, T), dot(N0, B), dot(N0, N));
   }

@@ -36,7 +36,7 @@
 #include <nlohmann/json.hpp>
 
 #include "format/image/image.h"
-#include "tests/samples/scenes/reference_masks.h"
+#include "tests/samples/scenes/reference_renders.h"
 #include "tests/samples/scenes/sample_assets.h"
 #include "tests/support/image_score.h"
 #include "tests/support/tools.h"
@@ -131,16 +131,9 @@ TEST(NormalMappedFloor, ReflectsTheBunnyWhereTheGeometryPutsIt) {
         tool("trillium-player"), object.string(), light.string(), scene.string(), device,
         file.string())));
   }
-  const auto reference = [&](const std::string& name, const std::string& flags) {
-    const fs::path file = dir / (name + ".exr");
-    run_ok(fmt::format("{} reference {} {} -o {} -q", tool("trillium"), scene.string(), flags,
-                       file.string()));
-    return image::read_image(file, false);
-  };
-  const image::Image ref0 = reference("ref0", "--spp 256 --seed 0");
-  const image::Image ref1 = reference("ref1", "--spp 256 --seed 1");
-  const image::Image bunny = reference("bunny", "--spp 1 --no-ground");
+  const References refs = render_references(scene, dir, "");
   ASSERT_FALSE(HasFatalFailure());
+  const image::Image &ref0 = refs.seed0, &ref1 = refs.seed1, &bunny = refs.mesh;
   const image::Image img = image::read_image(out, false);
 
   ASSERT_EQ(ref0.channels, 4);

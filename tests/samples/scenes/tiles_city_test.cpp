@@ -26,7 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include "format/image/image.h"
-#include "tests/samples/scenes/reference_masks.h"
+#include "tests/samples/scenes/reference_renders.h"
 #include "tests/samples/scenes/sample_assets.h"
 #include "tests/support/files.h"
 #include "tests/support/image_score.h"
@@ -77,16 +77,9 @@ TEST(TilesCity, TexturedFloorAndGlossyBunnyMatchTheReferenceUnderCityAndSunset) 
     SCOPED_TRACE(e.env);
     const fs::path scene = scene_lit_by(dir, e.env);
     const std::string size = "--size 256x256";
-    const auto reference = [&](const std::string& name, const std::string& flags) {
-      const fs::path out = dir / fmt::format("{}-{}.exr", e.env, name);
-      run_ok(fmt::format("{} reference {} {} {} -o {} -q", tool("trillium"), scene.string(), size,
-                         flags, out.string()));
-      return image::read_image(out, false);
-    };
-    const image::Image ref0 = reference("ref0", "--spp 256 --seed 0");
-    const image::Image ref1 = reference("ref1", "--spp 256 --seed 1");
-    const image::Image bunny = reference("bunny", "--spp 1 --no-ground");
+    const References refs = render_references(scene, dir, std::string(e.env) + "-", size);
     ASSERT_FALSE(HasFatalFailure());
+    const image::Image &ref0 = refs.seed0, &ref1 = refs.seed1, &bunny = refs.mesh;
     const fs::path light = dir / fmt::format("{}-light.glb", e.env);
     const fs::path out = dir / fmt::format("{}-lookup.exr", e.env);
     ASSERT_NO_FATAL_FAILURE(run_ok(

@@ -1,14 +1,41 @@
-// Pixel masks of a scene against `trillium reference`: the ground off the mesh and the mesh, from
-// a full reference (alpha: coverage) and a --no-ground one, 2 px in from their edges, for the
-// sample-scene tests that score a floor and an object separately. Header-only.
+// What the sample-scene tests score a floor and an object against: `trillium reference` renders
+// of the scene (two seeds, and one without the ground for the mesh's coverage) and the pixel masks
+// from them, the ground off the mesh and the mesh, 2 px in from their edges. Header-only.
 #pragma once
 
+#include <filesystem>
+#include <string>
 #include <utility>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "format/image/image.h"
+#include "tests/support/tools.h"
 
 namespace trillium::samples {
+
+// The reference renders: 256 spp with seeds 0 and 1, and 1 spp without the ground (alpha: the
+// mesh's coverage), written to dir/<prefix>ref0.exr, ... with `flags` added (an image size).
+// A failed run fails the test (check HasFatalFailure()).
+struct References {
+  image::Image seed0, seed1, mesh;
+};
+inline References render_references(const std::filesystem::path& scene,
+                                    const std::filesystem::path& dir, const std::string& prefix,
+                                    const std::string& flags = "") {
+  const auto render = [&](const std::string& name, const std::string& settings) {
+    const std::filesystem::path out = dir / (prefix + name + ".exr");
+    testing::run_ok(fmt::format("{} reference {} {} {} -o {} -q", testing::tool("trillium"),
+                                scene.string(), flags, settings, out.string()));
+    return std::filesystem::exists(out) ? image::read_image(out, false) : image::Image();
+  };
+  References r;
+  r.seed0 = render("ref0", "--spp 256 --seed 0");
+  r.seed1 = render("ref1", "--spp 256 --seed 1");
+  r.mesh = render("bunny", "--spp 1 --no-ground");
+  return r;
+}
 
 // A mask of width x height pixels.
 struct Mask {
