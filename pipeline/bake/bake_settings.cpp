@@ -1,5 +1,7 @@
 #include "pipeline/bake/bake_settings.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "format/container/coefficient_set.h"
@@ -31,25 +33,49 @@ nlohmann::json BakeSettings::to_json() const {
       budget = {{"kind", "dense"}, {"level", visibility.dense_level}};
       break;
   }
-  return {{"level", level},
-          {"rays_per_leaf", rays_per_side * rays_per_side},
-          {"visibility_below_horizon",
-           visibility_fill == VisibilityFill::kOneBelowShadingHorizon ? "one" : "zero"},
-          {"visibility_budget", budget},
-          {"brdf_error", brdf_error},
-          {"view_resolution", view_resolution},
-          {"slice_quadrature",
-           {{"points_per_side", slice_quadrature.points_per_side},
-            {"samples_per_side", slice_quadrature.samples_per_side}}},
-          {"encoding", std::string(format::encoding_name(encoding))},
-          {"bands", bands()},
-          {"atlas",
-           {{"resolution", atlas.resolution},
-            {"texels_per_metre", atlas.texels_per_metre},
-            {"max_density_ratio", atlas.max_density_ratio},
-            {"ground_extent", atlas.ground_extent},
-            {"ground_resolution", atlas.ground_resolution}}},
-          {"subdivision", subdivision}};
+  nlohmann::json j = {{"level", level},
+                      {"rays_per_leaf", rays_per_side * rays_per_side},
+                      {"visibility_below_horizon",
+                       visibility_fill == VisibilityFill::kOneBelowShadingHorizon ? "one" : "zero"},
+                      {"visibility_budget", budget},
+                      {"brdf_error", brdf_error},
+                      {"view_resolution", view_resolution},
+                      {"slice_quadrature",
+                       {{"points_per_side", slice_quadrature.points_per_side},
+                        {"samples_per_side", slice_quadrature.samples_per_side}}},
+                      {"encoding", std::string(format::encoding_name(encoding))},
+                      {"bands", bands()},
+                      {"atlas",
+                       {{"resolution", atlas.resolution},
+                        {"texels_per_metre", atlas.texels_per_metre},
+                        {"max_density_ratio", atlas.max_density_ratio},
+                        {"ground_extent", atlas.ground_extent},
+                        {"ground_resolution", atlas.ground_resolution}}},
+                      {"subdivision", subdivision}};
+  // Only where it is set, so that archives baked without it keep their bytes.
+  if (sharp_view_resolution > 0) j["sharp_view_resolution"] = sharp_view_resolution;
+  return j;
+}
+
+uint32_t BakeSettings::views_for(const LobeModel& lobe) const {
+  if (!lobe.view_dependent()) return 1;
+  // The GGX kinds: every metallic-roughness term but the diffuse one, and the uniform coloured
+  // lobe only where it holds the metal's term (m > 0; at m = 0 it is the diffuse term alone).
+  const std::string& k = lobe.kind();
+  const bool ggx = k.starts_with("mr-") && k != "mr-diffuse" &&
+                   !(k == "mr-uniform-colored" && lobe.metallic() <= 0.0);
+  if (sharp_view_resolution <= view_resolution || !ggx) return view_resolution;
+  const double alpha = std::max(lobe.roughness() * lobe.roughness(), 1e-6);
+  const double wanted = 1.0 + std::ceil(2.0 * 3.14159265358979323846 / (1.287 * alpha));
+  return static_cast<uint32_t>(
+      std::clamp(wanted, double(view_resolution), double(sharp_view_resolution)));
+}
+
+SliceQuadrature BakeSettings::quadrature_for(uint32_t views) const {
+  SliceQuadrature q = slice_quadrature;
+  if (views > view_resolution)
+    q.samples_per_side = std::max(1, int(int64_t(q.samples_per_side) * view_resolution / views));
+  return q;
 }
 
 }  // namespace trillium::pipeline

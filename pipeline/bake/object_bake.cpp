@@ -319,8 +319,10 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
   };
   std::vector<SliceJob> jobs;
   std::vector<uint32_t> slice_counts;
+  std::vector<uint32_t> views(plans.lobes.size());
   for (size_t k = 0; k < plans.lobes.size(); ++k) {
-    const uint32_t n = plans.lobes[k].view_dependent() ? s.view_resolution * s.view_resolution : 1;
+    views[k] = s.views_for(plans.lobes[k]);
+    const uint32_t n = views[k] * views[k];
     slice_counts.push_back(n);
     for (uint32_t j = 0; j < n; ++j) jobs.push_back({k, j});
   }
@@ -331,11 +333,11 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
     tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
       check_interrupt();
       const LobeModel& lobe = plans.lobes[jobs[j].lobe];
-      const uint32_t n = s.view_resolution;
+      const uint32_t n = views[jobs[j].lobe];
       const glm::dvec3 wo = lobe.view_dependent()
                                 ? conventions::slice_view(jobs[j].slice % n, jobs[j].slice / n, n)
                                 : glm::dvec3(0, 0, 1);
-      const std::vector<double> m = project_slice(lobe, wo, level, s.slice_quadrature);
+      const std::vector<double> m = project_slice(lobe, wo, level, s.quadrature_for(n));
       const std::vector<float> mf(m.begin(), m.end());
       slices[j] = apply_budget(mf, level, brdf_budget).function;
       progress.advance();
@@ -362,6 +364,15 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
     });
     check_interrupt();
   }
+  // For --json: each lobe's view grid (BakeSettings::views_for).
+  nlohmann::json lobe_info = nlohmann::json::array();
+  for (size_t k = 0; k < plans.lobes.size(); ++k) {
+    lobe_info.push_back({{"kind", plans.lobes[k].kind()},
+                         {"roughness", plans.lobes[k].roughness()},
+                         {"views_per_side", views[k]},
+                         {"slices", slice_counts[k]}});
+  }
+  rep.details["lobes"] = lobe_info;
   size_t at = 0;
   for (size_t k = 0; k < plans.lobes.size(); ++k) {
     format::BrdfLobe lobe;
@@ -369,7 +380,7 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
     lobe.roughness = plans.lobes[k].roughness();
     if (plans.lobes[k].view_dependent()) {
       lobe.views.kind = "octahedral-hemisphere";
-      lobe.views.resolution = s.view_resolution;
+      lobe.views.resolution = views[k];
       lobe.albedo = std::move(albedo[k]);
     }
     lobe.slices = format::encode_set(stored, std::span(slices.data() + at, slice_counts[k]),

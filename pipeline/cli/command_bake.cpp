@@ -89,14 +89,16 @@ void run_bake(const BakeArgs& a) {
   // roughness-0.3 lobe across the ground's horizon (bunny-metal-forest's mesh: 29.8 dB at 8,
   // 32.2 at 16, 32.4 at 32). A glossy floor reflecting an occluder needs the 32: the metal floor
   // in front of the bunny under sunset.exr, 32.83 dB at 16 and 41.05 dB at 32, for 1.5 % more
-  // archive (docs/glossy.md).
-  int preset_level = 1, preset_dense = 1, preset_views = 8;
+  // archive (docs/glossy.md). A lobe sharper than that grid gets a finer one, up to 64, from its
+  // width (BakeSettings::views_for: 56 at roughness 0.3); --views n puts every lobe at n.
+  int preset_level = 1, preset_dense = 1, preset_views = 8, preset_sharp_views = 0;
   size_t preset_coeffs = 0;
   if (preset == pipeline::Preset::kAllFrequency) {
     preset_level = 4;
     preset_dense = -1;
     preset_coeffs = 64;
     preset_views = 32;
+    preset_sharp_views = 64;
   }
   s.level = a.level_given ? a.level : preset_level;
   s.rays_per_side = a.rays_per_side;
@@ -117,8 +119,9 @@ void run_bake(const BakeArgs& a) {
     s.visibility = {pipeline::Budget::Kind::kKeep, a.coeffs, 0, 1};
   }
   s.brdf_error = a.brdf_error;
-  if (a.views == 1) throw std::invalid_argument("--views: 1 is not 0 (the preset's) or 2..32");
+  if (a.views == 1) throw std::invalid_argument("--views: 1 is not 0 (the preset's) or 2..64");
   s.view_resolution = static_cast<uint32_t>(a.views == 0 ? preset_views : a.views);
+  s.sharp_view_resolution = static_cast<uint32_t>(a.views == 0 ? preset_sharp_views : 0);
   if (!format::parse_encoding(a.encoding, &s.encoding)) {
     throw std::invalid_argument("--encoding: '" + a.encoding +
                                 "' is not snorm16, snorm8, float16 or float32");
@@ -260,8 +263,9 @@ void register_bake(CLI::App& app) {
   cmd->add_option("--views", a->views,
                   "View slices per side for view-dependent lobes (n x n over the hemisphere; "
                   "an odd n has one at the normal, n = 2 horizon ones only; 0: the preset's, "
-                  "8 for paper and 32 for all-frequency)")
-      ->check(CLI::Range(0, 32))
+                  "8 for paper; all-frequency: 32, and up to 64 for a GGX lobe sharper than that "
+                  "grid, from its roughness, 56 at 0.3; n: every lobe at n, up to 64)")
+      ->check(CLI::Range(0, 64))
       ->capture_default_str();
   cmd->add_flag("--no-lossless", a->no_lossless, "Skip the zstd stage");
   cmd->add_option("--threads", a->threads, "Worker threads (0: all cores)")->capture_default_str();

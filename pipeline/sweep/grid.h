@@ -15,7 +15,7 @@
 // Setting keys: name (string, unique; default "setting-<index>"), level (0..7), at most one of
 // dense (0..7, <= level) / coeffs (>= 1) / error (0..1) (none: coeffs 128, the bake's default),
 // encoding (snorm16 snorm8 float16 float32), atlas_res (8..16384), subdiv (0..8; absent: the
-// scene's), views (2..32), rays_per_side (1..16), mode (paper wavelet-lookup wavelet-table),
+// scene's), views (2..64), rays_per_side (1..16), mode (paper wavelet-lookup wavelet-table),
 // table_lookup (nearest interpolate), paper_level (1..2, <= level), grid (hopf euler), grid_dims
 // (string, as trillium light --grid-dims), lookup_size (0 or a power of two), ssaa (1..8: the
 // player's supersampling per side, for the image and both timings), paper (bool: the

@@ -23,15 +23,21 @@ std::string metal(double roughness) {
       roughness);
 }
 
+// A unit quad of the harness's white Lambert in `dir`: the scene spec to add to and write.
+SceneSpec white_quad(const TempDir& dir) {
+  write_text(dir / "quad.obj", quad_obj(1.0));
+  SceneSpec s;
+  s.meshes = {"quad.obj|white|1"};
+  return s;
+}
+
 // A metal quad of the given roughness under a constant environment of 1, seen at 45 degrees:
 // the answer is the GGX lobe's directional albedo (1 for the mirror, < 1 for roughness 1: GGX
 // without multiple scattering loses energy).
 Outcome metal_quad(const std::string& name, double roughness, const std::string& camera, int level,
                    int spp = 64) {
   TempDir dir(name);
-  write_text(dir / "quad.obj", quad_obj(1.0));
-  SceneSpec s;
-  s.meshes = {"quad.obj|white|1"};
+  SceneSpec s = white_quad(dir);
   s.materials = metal(roughness);
   s.camera = camera;
   write_scene(dir / "scene.json", s);
@@ -72,6 +78,30 @@ TEST(ExtremeScenes, Roughness1) {
   // 2e-3: the 2048 spp reference's own noise is about 5e-4 of it (1.5e-2 at 64 spp).
   EXPECT_NEAR(o.report.mean_ratio, 1.0, 0.015) << describe(o.report);
   EXPECT_LT(o.report.relmse, 2e-3) << describe(o.report);
+}
+
+// --views goes up to 64 x 64 (the all-frequency preset gives sharp GGX lobes up to that,
+// docs/glossy.md); above that it is refused, naming the option, with no archive left behind. A
+// Lambert quad, so the accepted bake slices nothing.
+TEST(ExtremeScenes, ViewGridIsTakenUpTo64PerSide) {
+  TempDir dir("views");
+  SceneSpec s = white_quad(dir);
+  write_scene(dir / "scene.json", s);
+  for (const int views : {64, 65}) {
+    const fs::path out = dir / fmt::format("object{}.glb", views);
+    const Result r =
+        run(fmt::format("{} bake {} -o {} -q --level 1 --atlas-res 8 --threads 2 "
+                        "--views {}",
+                        tool("trillium"), (dir / "scene.json").string(), out.string(), views));
+    if (views == 64) {
+      EXPECT_EQ(r.rc, 0) << r.output;
+      EXPECT_TRUE(fs::exists(out));
+    } else {
+      EXPECT_NE(r.rc, 0) << r.output;
+      EXPECT_NE(r.output.find("--views"), std::string::npos) << r.output;
+      EXPECT_FALSE(fs::exists(out));
+    }
+  }
 }
 
 TEST(ExtremeScenes, GrazingViewAt89point9Degrees) {
@@ -195,9 +225,7 @@ TEST(ExtremeScenes, LevelZero) {
   // 20 root triangles. Before issue 7 every level-0 bake failed ("band edges must start at 0
   // and end at the level (0)": the default bands were empty, the container wants {0}).
   TempDir dir("level0");
-  write_text(dir / "quad.obj", quad_obj(1.0));
-  SceneSpec s;
-  s.meshes = {"quad.obj|white|1"};
+  SceneSpec s = white_quad(dir);
   write_scene(dir / "scene.json", s);
   const Outcome o =
       bake_light_compare(dir, dir / "scene.json", "--level 0 --atlas-res 8", "--level 0", 16);
@@ -212,9 +240,7 @@ TEST(ExtremeScenes, LevelZero) {
 TEST(ExtremeScenes, LevelSevenOnASingleQuad) {
   // 327,680 leaves per texel, 8 x 8 atlas, under the 1e6 sun of lighting_test.cpp.
   TempDir dir("level7");
-  write_text(dir / "quad.obj", quad_obj(1.0));
-  SceneSpec s;
-  s.meshes = {"quad.obj|white|1"};
+  SceneSpec s = white_quad(dir);
   s.environment = R"({"sun": {"direction": [0, 0.8660254, 0.5], "angular_radius_deg": 0.25,
       "radiance": [1e6, 1e6, 1e6]}, "constant": [1, 1, 1]})";
   write_scene(dir / "scene.json", s);

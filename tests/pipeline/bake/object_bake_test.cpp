@@ -144,6 +144,44 @@ TEST(ObjectBake, MaterialsBecomeTheirLobes) {
   fs::remove_all(dir);
 }
 
+// A lobe sharper than the view grid gets a finer one (BakeSettings::views_for): n = 1 +
+// ceil(2 pi / (1.287 alpha)), alpha = roughness^2, clamped to [view_resolution,
+// sharp_view_resolution], for the GGX kinds only; the thinned quadrature keeps the slices' cost.
+TEST(ObjectBake, SharpLobesGetAFinerViewGrid) {
+  BakeSettings s;
+  s.view_resolution = 32;
+  s.sharp_view_resolution = 64;
+  EXPECT_EQ(s.views_for(LobeModel::lambert()), 1u);
+  EXPECT_EQ(s.views_for(LobeModel::mr_uniform(false, 1.0, 0.3)), 56u);  // 1 + ceil(54.25)
+  EXPECT_EQ(s.views_for(LobeModel::mr_uniform(true, 1.0, 0.3)), 56u);
+  EXPECT_EQ(s.views_for(LobeModel::mr_uniform(false, 1.0, 0.1)), 64u);  // clamped
+  EXPECT_EQ(s.views_for(LobeModel::mr_uniform(false, 1.0, 0.6)), 32u);  // 15, raised to the base
+  EXPECT_EQ(s.views_for(LobeModel::mr_uniform(true, 0.0, 0.3)), 32u);   // the diffuse term alone
+  EXPECT_EQ(s.views_for(LobeModel::mr_term(brdf::MrLobe::kDiffuse, 0.3)), 32u);
+  EXPECT_EQ(s.views_for(LobeModel::phong_specular(100.0)), 32u);  // not a GGX lobe
+  EXPECT_EQ(s.quadrature_for(32).samples_per_side, s.slice_quadrature.samples_per_side);
+  EXPECT_EQ(s.quadrature_for(64).samples_per_side, s.slice_quadrature.samples_per_side / 2);
+  s.sharp_view_resolution = 0;  // --views n: every lobe at n
+  EXPECT_EQ(s.views_for(LobeModel::mr_uniform(false, 1.0, 0.1)), 32u);
+
+  // In an archive: a roughness-0.3 metal box (2 lobes) on a Lambert floor, base grid 4, up to 8.
+  const fs::path dir = temp_dir("sharp_views");
+  const scene::Scene sc = scene::load_scene(write_box_scene(
+      dir,
+      R"({"type": "metallic-roughness", "base_color": [0.9, 0.6, 0.2], "metallic": 1.0, "roughness": 0.3})"));
+  BakeSettings b = small_settings();
+  b.view_resolution = 4;
+  b.sharp_view_resolution = 8;
+  BakeReport rep;
+  const format::ObjectArchive a = bake_object(sc, b, &rep);
+  ASSERT_EQ(a.lobes.size(), 3u);
+  for (const auto& l : a.lobes) EXPECT_EQ(l.views.slice_count(), l.kind == "lambert" ? 1u : 64u);
+  ASSERT_EQ(rep.details["lobes"].size(), 3u);  // what bake --json reports of each lobe
+  for (const auto& l : rep.details["lobes"])
+    EXPECT_EQ(l["views_per_side"], l["kind"] == "lambert" ? 1 : 8) << l.dump();
+  fs::remove_all(dir);
+}
+
 TEST(ObjectBake, FarGroundTexelsSeeTheirWholeHemisphere) {
   const fs::path dir = temp_dir("ground");
   const scene::Scene sc =

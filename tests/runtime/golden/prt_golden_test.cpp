@@ -206,9 +206,9 @@ TEST(GoldenGlossy, MetalBunnyIsWithinThreeDecibelsOfTheNoiseFloor) {
       "[golden] bunny-metal-forest mesh, wavelet-lookup: %.2f dB, mean ratio %.4f %.4f %.4f\n",
       s.psnr, s.channel_ratio[0], s.channel_ratio[1], s.channel_ratio[2]);
   // The target is the noise floor less 3 dB; the threshold sits a little under the measured
-  // 34.79 dB, mean ratios 0.991 / 0.991 / 0.993, with the remainder's 256 samples and the
-  // preset's 32 views (34.41 dB at 16 views; 34.17 dB and 0.986 at 64 samples; 32.78 dB before
-  // the footprint widening of docs/glossy.md).
+  // 34.83 dB, mean ratios 0.991 / 0.991 / 0.993, with the remainder's 256 samples and the
+  // preset's view grids, 56 views for these lobes (34.79 dB at 32 views, 34.41 dB at 16; 34.17 dB
+  // and 0.986 at 64 samples; 32.78 dB before the footprint widening of docs/glossy.md).
   EXPECT_GE(s.psnr, mesh_floor - 3.0);
   EXPECT_GE(s.psnr, 34.5);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(s.channel_ratio[c], 1.0, 0.02) << "channel " << c;
@@ -283,9 +283,9 @@ TEST(GoldenGlossy, RoughMetalVariantMatchesTheReference) {
 
 // Roughness 0.1, the same target, at SSAA 4: a lobe about 1 degree wide, narrower than the normal's
 // turn across a sample, so its highlights need the footprint widening (docs/glossy.md) and more
-// than 2 x 2 samples. Measured 20.58 dB against 23.14 dB of noise, mean ratios 1.003 / 1.001 /
-// 1.001, at the preset's 32 views (20.48 dB, 0.996 / 0.994 / 0.994 at 16). At SSAA 2 it is 0.33 dB
-// short of the target (issue 16, docs/glossy.md).
+// than 2 x 2 samples. Measured 20.57 dB against 23.14 dB of noise, mean ratios 1.004 / 1.002 /
+// 1.003, at the preset's 64 views for these lobes (20.58 dB at 32 views; 20.48 dB, 0.996 / 0.994
+// / 0.994 at 16). At SSAA 2 it is 0.23 dB short of the target (issue 16, docs/glossy.md).
 TEST(GoldenGlossy, SharpMetalVariantMatchesTheReferenceAtSsaa4) {
   const VariantScores v = score_metal_variant(0.1, 4);
   ASSERT_FALSE(HasFatalFailure());

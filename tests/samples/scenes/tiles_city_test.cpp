@@ -7,13 +7,15 @@
 // bunny. The noise is the seed-1 reference against seed 0, with the same peak (the mask's 99.5th
 // percentile of the seed-0 reference).
 //
-// Measured (CPU, 256 remainder samples, the preset's 32 views; docs/glossy.md):
-//   city    ground 38.40 dB against 39.96 dB of noise, mean ratios 0.994 / 0.995 / 0.997;
-//           bunny  40.97 dB against 42.52 dB, 0.997 / 0.994 / 0.994
-//   sunset  ground 39.93 dB against 40.30 dB, 0.985 / 0.988 / 0.992;
-//           bunny  38.67 dB against 39.75 dB, 0.988 / 0.989 / 0.990
+// Measured (CPU, 256 remainder samples, the preset's view grids: 32 views, and more for GGX lobes
+// sharper than that, BakeSettings::views_for; docs/glossy.md):
+//   city    ground 38.31 dB against 39.96 dB of noise, mean ratios 0.994 / 0.995 / 0.997;
+//           bunny  40.98 dB against 42.52 dB, 0.997 / 0.994 / 0.994
+//   sunset  ground 40.01 dB against 40.30 dB, 0.985 / 0.988 / 0.992;
+//           bunny  38.71 dB against 39.75 dB, 0.988 / 0.989 / 0.991
 // Targets: within 3 dB of the noise and every channel within 2 %; the thresholds sit a little
-// under the measured figures. At 16 views the grounds measured 37.70 and 38.59 dB; at the former
+// under the measured figures. At 32 views for every lobe the grounds measured 38.40 and 39.93 dB,
+// the bunny 40.97 and 38.67 dB; at 16 views the grounds measured 37.70 and 38.59 dB; at the former
 // 64 remainder samples the sunset's ground measured 36.07 dB, 2.4 % dark, and fails the targets.
 #include <cstdio>
 #include <filesystem>
