@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "format/container/coefficient_set.h"
@@ -59,14 +60,9 @@ nlohmann::json BakeSettings::to_json() const {
 
 uint32_t BakeSettings::views_for(const LobeModel& lobe) const {
   if (!lobe.view_dependent()) return 1;
-  // The GGX kinds: every metallic-roughness term but the diffuse one, and the uniform coloured
-  // lobe only where it holds the metal's term (m > 0; at m = 0 it is the diffuse term alone).
-  const std::string& k = lobe.kind();
-  const bool ggx = k.starts_with("mr-") && k != "mr-diffuse" &&
-                   !(k == "mr-uniform-colored" && lobe.metallic() <= 0.0);
-  if (sharp_view_resolution <= view_resolution || !ggx) return view_resolution;
+  if (sharp_view_resolution <= view_resolution || !lobe.has_ggx_term()) return view_resolution;
   const double alpha = std::max(lobe.roughness() * lobe.roughness(), 1e-6);
-  const double wanted = 1.0 + std::ceil(2.0 * 3.14159265358979323846 / (1.287 * alpha));
+  const double wanted = 1.0 + std::ceil(2.0 * std::numbers::pi / (1.287 * alpha));
   return static_cast<uint32_t>(
       std::clamp(wanted, double(view_resolution), double(sharp_view_resolution)));
 }

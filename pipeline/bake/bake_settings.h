@@ -15,6 +15,10 @@
 
 namespace trillium::pipeline {
 
+// The finest view grid a bake slices (`--views`, the sweep's `views`, the all-frequency preset's
+// sharp lobes): 4096 slices a lobe.
+inline constexpr uint32_t kMaxViewsPerSide = 64;
+
 struct BakeSettings {
   int level = 5;          // basis level the visibility is baked at (leaves)
   int rays_per_side = 2;  // m: m^2 stratified rays per leaf

@@ -318,13 +318,10 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
     uint32_t slice;
   };
   std::vector<SliceJob> jobs;
-  std::vector<uint32_t> slice_counts;
   std::vector<uint32_t> views(plans.lobes.size());
   for (size_t k = 0; k < plans.lobes.size(); ++k) {
     views[k] = s.views_for(plans.lobes[k]);
-    const uint32_t n = views[k] * views[k];
-    slice_counts.push_back(n);
-    for (uint32_t j = 0; j < n; ++j) jobs.push_back({k, j});
+    for (uint32_t j = 0; j < views[k] * views[k]; ++j) jobs.push_back({k, j});
   }
   std::vector<basis::SparseWaveletsF> slices(jobs.size());
   {
@@ -370,7 +367,7 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
     lobe_info.push_back({{"kind", plans.lobes[k].kind()},
                          {"roughness", plans.lobes[k].roughness()},
                          {"views_per_side", views[k]},
-                         {"slices", slice_counts[k]}});
+                         {"slices", views[k] * views[k]}});
   }
   rep.details["lobes"] = lobe_info;
   size_t at = 0;
@@ -383,9 +380,9 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
       lobe.views.resolution = views[k];
       lobe.albedo = std::move(albedo[k]);
     }
-    lobe.slices = format::encode_set(stored, std::span(slices.data() + at, slice_counts[k]),
+    lobe.slices = format::encode_set(stored, std::span(slices.data() + at, views[k] * views[k]),
                                      s.encoding, bands, dense);
-    at += slice_counts[k];
+    at += views[k] * views[k];
     archive.lobes.push_back(std::move(lobe));
   }
   rep.seconds_brdf = since(t0);

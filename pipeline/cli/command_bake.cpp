@@ -11,6 +11,7 @@
 
 #include "format/container/archive_io.h"
 #include "format/scene/scene.h"
+#include "pipeline/bake/bake_settings.h"
 #include "pipeline/bake/object_bake.h"
 #include "pipeline/bake/preset.h"
 #include "pipeline/common/depfile.h"
@@ -98,7 +99,7 @@ void run_bake(const BakeArgs& a) {
     preset_dense = -1;
     preset_coeffs = 64;
     preset_views = 32;
-    preset_sharp_views = 64;
+    preset_sharp_views = int(pipeline::kMaxViewsPerSide);
   }
   s.level = a.level_given ? a.level : preset_level;
   s.rays_per_side = a.rays_per_side;
@@ -119,7 +120,10 @@ void run_bake(const BakeArgs& a) {
     s.visibility = {pipeline::Budget::Kind::kKeep, a.coeffs, 0, 1};
   }
   s.brdf_error = a.brdf_error;
-  if (a.views == 1) throw std::invalid_argument("--views: 1 is not 0 (the preset's) or 2..64");
+  if (a.views == 1) {
+    throw std::invalid_argument(
+        fmt::format("--views: 1 is not 0 (the preset's) or 2..{}", pipeline::kMaxViewsPerSide));
+  }
   s.view_resolution = static_cast<uint32_t>(a.views == 0 ? preset_views : a.views);
   s.sharp_view_resolution = static_cast<uint32_t>(a.views == 0 ? preset_sharp_views : 0);
   if (!format::parse_encoding(a.encoding, &s.encoding)) {
@@ -265,7 +269,7 @@ void register_bake(CLI::App& app) {
                   "an odd n has one at the normal, n = 2 horizon ones only; 0: the preset's, "
                   "8 for paper; all-frequency: 32, and up to 64 for a GGX lobe sharper than that "
                   "grid, from its roughness, 56 at 0.3; n: every lobe at n, up to 64)")
-      ->check(CLI::Range(0, 64))
+      ->check(CLI::Range(0, int(pipeline::kMaxViewsPerSide)))
       ->capture_default_str();
   cmd->add_flag("--no-lossless", a->no_lossless, "Skip the zstd stage");
   cmd->add_option("--threads", a->threads, "Worker threads (0: all cores)")->capture_default_str();

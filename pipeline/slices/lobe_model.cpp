@@ -22,6 +22,12 @@ LobeModel LobeModel::phong_specular(double exponent) {
                    brdf::Phong(glm::dvec3(0.0), glm::dvec3(1.0), exponent));
 }
 
+bool LobeModel::has_ggx_term() const {
+  if (std::holds_alternative<UniformColored>(impl_)) return metallic_ > 0.0;
+  if (std::holds_alternative<UniformWhite>(impl_)) return true;
+  return kind_.starts_with("mr-") && kind_ != "mr-diffuse";
+}
+
 double LobeModel::eval(const glm::dvec3& wo, const glm::dvec3& wi) const {
   struct V {
     const glm::dvec3 &wo, &wi;

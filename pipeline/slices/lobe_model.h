@@ -41,6 +41,10 @@ class LobeModel {
   double roughness() const { return roughness_; }  // perceptual; the Phong exponent for Phong
   double metallic() const { return metallic_; }
   bool view_dependent() const { return kind_ != "lambert"; }
+  // Whether P holds a GGX term (roughness^2 its alpha): every metallic-roughness term but the
+  // diffuse one, and the uniform coloured lobe only where it holds the metal's (m > 0; at m = 0 it
+  // is the diffuse term alone).
+  bool has_ggx_term() const;
 
   // f (without the cosine), a sampling density for projecting it, and that density.
   double eval(const glm::dvec3& wo, const glm::dvec3& wi) const;

@@ -7,6 +7,8 @@
 
 #include <fmt/core.h>
 
+#include "pipeline/bake/bake_settings.h"
+
 namespace trillium::sweep {
 namespace {
 
@@ -90,7 +92,7 @@ void apply(const json& obj, const std::string& ptr, const Reader& r, Setting& s)
     } else if (k == "subdiv") {
       s.bake.subdiv = r.integer(v, p, 0, 8);
     } else if (k == "views") {
-      s.bake.views = r.integer(v, p, 2, 64);
+      s.bake.views = r.integer(v, p, 2, int(pipeline::kMaxViewsPerSide));
     } else if (k == "rays_per_side") {
       s.bake.rays_per_side = r.integer(v, p, 1, 16);
     } else if (k == "mode") {
