@@ -6,7 +6,8 @@
 // with the octahedral seam rules for neighbours across the square's edges, linear between
 // levels (trilinear).
 //
-//   trillium_octa_uv(d), trillium_octa_direction(uv), trillium_octa_wrap(p, n)
+//   trillium_octa_uv(d), trillium_octa_uv_of_unit(d), trillium_octa_direction(uv),
+//   trillium_octa_wrap(p, n)
 //   trillium_octa_bilinear(env, level, uv)   texel centres at ((i + 0.5) / n, (j + 0.5) / n)
 //   trillium_octa_trilinear(env, uv, lod)    lod clamped to [0, levels - 1]
 //   trillium_octa_lod(env, solid_angle)      the level whose texels have that solid angle:
@@ -58,6 +59,22 @@ vec2 trillium_octa_uv(vec3 dir) {
     b = 1.0 - a0;
   }
   float s = trillium_copysign(a, x), t = trillium_copysign(b, z);
+  return vec2((s + 1.0) * 0.5, (t + 1.0) * 0.5);
+}
+
+// trillium_octa_uv for a direction of unit length to float rounding, without the normalising
+// passes (octahedral_uv_of_unit in format/conventions/octahedral_map.h).
+vec2 trillium_octa_uv_of_unit(vec3 dir) {
+  float r = min(sqrt((dir.x * dir.x + dir.z * dir.z) / (1.0 + abs(dir.y))), 1.0);
+  float phi = trillium_atan2_positive(abs(dir.z), abs(dir.x));
+  float b = r * (phi * 0.636619772367581343076);
+  float a = r - b;
+  if (dir.y < 0.0) {
+    float a0 = a;
+    a = 1.0 - b;
+    b = 1.0 - a0;
+  }
+  float s = trillium_copysign(a, dir.x), t = trillium_copysign(b, dir.z);
   return vec2((s + 1.0) * 0.5, (t + 1.0) * 0.5);
 }
 

@@ -94,6 +94,23 @@ glm::vec<2, Real> octahedral_uv(const glm::vec<3, Real>& dir) {
   return {(s + Real(1)) * Real(0.5), (t + Real(1)) * Real(0.5)};
 }
 
+// octahedral_uv for a direction already of unit length to float rounding (a unit vector turned by
+// a rotation): the same formula without the two normalising passes, whose six divisions were a
+// third of the lookup mode's frame on the CPU. A length of 1 + e moves (u, v) by O(e).
+inline glm::vec2 octahedral_uv_of_unit(const glm::vec3& dir) {
+  const float x = dir.x, y = dir.y, z = dir.z;
+  const float r = std::fmin(std::sqrt((x * x + z * z) / (1.0f + std::fabs(y))), 1.0f);
+  const float phi = octahedral_atan2_positive(std::fabs(z), std::fabs(x));
+  float b = r * (phi * 0.636619772367581343076f);  // phi / (pi / 2)
+  float a = r - b;
+  if (y < 0.0f) {
+    const float a0 = a;
+    a = 1.0f - b;
+    b = 1.0f - a0;
+  }
+  return {(std::copysign(a, x) + 1.0f) * 0.5f, (std::copysign(b, z) + 1.0f) * 0.5f};
+}
+
 // (u, v) in [0, 1]^2 -> unit direction.
 template <class Real>
 glm::vec<3, Real> octahedral_direction(const glm::vec<2, Real>& uv) {

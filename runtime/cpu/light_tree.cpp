@@ -53,8 +53,10 @@ vec3 scaled(const vec3& value, const vec3& scale, const vec3& even) {
 
 vec3 remainder_lookup(const LightView& l, const glm::mat3& rotation, const vec4& ca) {
   const vec3 dir = rotate(rotation, vec3(ca));
-  return l.remainder->trilinear(conventions::octahedral_uv(dir),
-                                l.remainder->lod(ca.w) + TRILLIUM_TRIANGLE_LOD_BIAS);
+  const float lod = std::clamp(l.remainder->lod(ca.w) + TRILLIUM_TRIANGLE_LOD_BIAS, 0.0f,
+                               float(l.remainder->levels() - 1));
+  return l.remainder->bilinear(int(std::floor(lod + 0.5f)),
+                               conventions::octahedral_uv_of_unit(dir));
 }
 
 uint32_t fine_light_span(const gpu::TrilliumBasisInfo& info) {

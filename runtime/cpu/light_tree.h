@@ -42,7 +42,9 @@ struct LightView {
 };
 
 // R's filtered mean over the triangle (centre, solid angle) of the local frame, at `rotation`
-// (local -> map frame).
+// (local -> map frame): one bilinear read of the mip level nearest to the triangle's lod plus
+// TRILLIUM_TRIANGLE_LOD_BIAS. Blending the two nearest levels (trilinear) read twice the texels
+// and scored lower on every golden (docs/all-frequency-lighting.md, "One level per tap").
 glm::vec3 remainder_lookup(const LightView& l, const glm::mat3& rotation, const glm::vec4& ca);
 
 // The smallest child span of a wavelet node whose children's means are read finely: depth below

@@ -113,8 +113,20 @@ class OctahedralMipChain {
     const glm::vec2 f(std::floor(x.x), std::floor(x.y));
     const glm::vec2 w = x - f;
     const int i = static_cast<int>(f.x), j = static_cast<int>(f.y);
-    const glm::vec3 t00 = texel(level, i, j), t10 = texel(level, i + 1, j);
-    const glm::vec3 t01 = texel(level, i, j + 1), t11 = texel(level, i + 1, j + 1);
+    glm::vec3 t00, t10, t01, t11;
+    if (i >= 0 && j >= 0 && i + 1 < n && j + 1 < n) {
+      // Inside the square no seam rule applies: the four texels are two rows' neighbours.
+      const glm::vec3* at = levels_[size_t(level)].data() + size_t(j) * size_t(n) + size_t(i);
+      t00 = at[0];
+      t10 = at[1];
+      t01 = at[n];
+      t11 = at[n + 1];
+    } else {
+      t00 = texel(level, i, j);
+      t10 = texel(level, i + 1, j);
+      t01 = texel(level, i, j + 1);
+      t11 = texel(level, i + 1, j + 1);
+    }
     const glm::vec3 row0 = t00 * (1.0f - w.x) + t10 * w.x;
     const glm::vec3 row1 = t01 * (1.0f - w.x) + t11 * w.x;
     return row0 * (1.0f - w.y) + row1 * w.y;

@@ -10,10 +10,12 @@ layout(std430, binding = TRILLIUM_BINDING_LOCATE) readonly restrict buffer Trill
   vec4 trillium_locate[];
 };
 
+// One bilinear read of the mip level nearest to the triangle's lod (light_tree.h).
 vec3 trillium_remainder_lookup(vec4 ca) {
-  vec2 uv = trillium_octa_uv(trillium_rotate(g_trillium_rotation, ca.xyz));
-  return trillium_octa_trilinear(u_remainder, uv,
-                                 trillium_octa_lod(u_remainder, ca.w) + TRILLIUM_TRIANGLE_LOD_BIAS);
+  vec2 uv = trillium_octa_uv_of_unit(trillium_rotate(g_trillium_rotation, ca.xyz));
+  float lod = clamp(trillium_octa_lod(u_remainder, ca.w) + TRILLIUM_TRIANGLE_LOD_BIAS, 0.0,
+                    float(textureQueryLevels(u_remainder) - 1));
+  return trillium_octa_bilinear(u_remainder, int(floor(lod + 0.5)), uv);
 }
 
 uint trillium_fine_light_span() {

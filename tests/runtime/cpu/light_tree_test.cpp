@@ -17,11 +17,12 @@
 //                suns      <= 4.6 % to level 4 (texel edges crossed by leaf edges: each source
 //                          texel goes whole to one leaf), 7 % at 5 and 15 % at 6, where a leaf
 //                          (0.8 deg) is as small as a texel of these 256^2 maps
-//                gradient  1.5 % and 2.0 % at levels 0 and 1, 0.6 % at 2 and 3, 0.9 % at 4,
-//                          1.5 % at 5, 3.7 % at 6: filtered taps of the remainder, refined
-//                          mass-conservingly; from level 2 the coarse nodes' children read
-//                          four taps each (TRILLIUM_FINE_LIGHT_DEPTH; 2.1 % at 2 to 4 without)
-//                forest    4.4 % at level 0 rising to 27 % at level 6 (30 % with one tap per
+//                gradient  1.0 % and 1.6 % at levels 0 and 1, 0.4 % at 2 and 3, 0.7 % at 4,
+//                          1.4 % at 5, 3.7 % at 6: filtered taps of the remainder (one mip
+//                          level each), refined mass-conservingly; from level 2 the coarse nodes'
+//                          children read four taps each (TRILLIUM_FINE_LIGHT_DEPTH; 2.1 % at 2
+//                          to 4 without)
+//                forest    4.7 % at level 0 rising to 27 % at level 6 (30 % with one tap per
 //                          child): texel-scale detail that filtered taps cannot place; this is
 //                          the open part of issue 12's leaf requirement for real maps
 //                          (docs/all-frequency-lighting.md)

@@ -7,7 +7,8 @@
 // Thresholds are a little under the values measured (printed):
 //   sphere-sun    lookup 38.83 dB, mean ratio 0.9985; the level-4 rotation table 38.81 dB,
 //                 0.9989
-//   bunny-forest  lookup 47.61 dB, mean ratio 0.9990; the level-4 table 47.52 dB, 0.9984
+//   bunny-forest  lookup 47.66 dB, mean ratio 0.9989 (47.61 dB, 0.9990 when a tap blended two
+//                 mip levels); the level-4 table 47.52 dB, 0.9984
 // and the two modes at the same level within 0.5 dB of each other. Both are Lambert scenes,
 // which both wavelet modes shade in occlusion form (the unoccluded irradiance, exact, minus what
 // O = 1 - V takes away; docs/all-frequency-lighting.md). Before it, lookup scored 38.25 dB,
@@ -16,7 +17,7 @@
 //
 // Convergence (64 kept nodes, lookup): the error against Cycles falls with the level.
 //   sphere-sun    27.6 / 31.5 / 38.8 dB at levels 2 / 3 / 4: each level gains 3 dB
-//   bunny-forest  39.6 / 45.9 / 47.7 dB at levels 1 / 2 / 3 (47.6 at 4): each level closes at
+//   bunny-forest  39.8 / 46.0 / 47.7 dB at levels 1 / 2 / 3 (47.7 at 4): each level closes at
 //                 least half of what separates it from an exact render's score against Cycles
 //                 (its noise-limited ceiling, the 45.9 dB seed floor + 3 dB = 48.9 dB), and
 //                 level 3 is within 1.7 dB of it
@@ -206,8 +207,9 @@ TEST(GoldenGlossy, MetalBunnyIsWithinThreeDecibelsOfTheNoiseFloor) {
       "[golden] bunny-metal-forest mesh, wavelet-lookup: %.2f dB, mean ratio %.4f %.4f %.4f\n",
       s.psnr, s.channel_ratio[0], s.channel_ratio[1], s.channel_ratio[2]);
   // The target is the noise floor less 3 dB; the threshold sits a little under the measured
-  // 34.83 dB, mean ratios 0.991 / 0.991 / 0.993, with the remainder's 256 samples and the
-  // preset's view grids, 56 views for these lobes (34.79 dB at 32 views, 34.41 dB at 16; 34.17 dB
+  // 34.88 dB, mean ratios 0.992 / 0.992 / 0.994, with the remainder's 256 samples and the
+  // preset's view grids, 56 views for these lobes (34.83 dB when a tap of the light blended two
+  // mip levels; 34.79 dB at 32 views, 34.41 dB at 16; 34.17 dB
   // and 0.986 at 64 samples; 32.78 dB before the footprint widening of docs/glossy.md).
   EXPECT_GE(s.psnr, mesh_floor - 3.0);
   EXPECT_GE(s.psnr, 34.5);

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "format/conventions/octahedral_map.h"
 #include "runtime/lighting/octahedral_sampler.h"
@@ -74,6 +75,52 @@ TEST(OctahedralMap, DirectionToUvToDirectionRoundTrips) {
       1e-15);
   EXPECT_LT(glm::length(octahedral_uv(dvec3(3e200, 4e200, 0)) - octahedral_uv(dvec3(0.6, 0.8, 0))),
             1e-15);
+}
+
+// The lookup mode's taps map rotated unit vectors with octahedral_uv_of_unit, which skips the
+// normalising passes. For float unit directions (random, the axes with signed zeros, the seams'
+// planes, near the poles) and for them turned by random rotations (lengths 1 +- a few ulps), it
+// lands within 4e-7 of the general form in uv (measured 1.2e-7): a few ulps of u and v, well
+// under the 1/256 texel of the finest map, and on the same side of every seam.
+TEST(OctahedralMap, UnitDirectionsMapAsTheGeneralForm) {
+  std::mt19937_64 rng(5);
+  std::vector<glm::vec3> dirs;
+  for (int k = 0; k < 100000; ++k) dirs.emplace_back(random_direction(rng));
+  for (float a : {1.0f, -1.0f}) {
+    dirs.push_back({a, 0.0f, 0.0f});
+    dirs.push_back({0.0f, a, 0.0f});
+    dirs.push_back({0.0f, 0.0f, a});
+    dirs.push_back({-0.0f, a, -0.0f});
+    dirs.push_back({a, -0.0f, -0.0f});
+    for (float t : {1e-7f, 1e-4f}) dirs.push_back(glm::normalize(glm::vec3(t, a, -0.3f * t)));
+  }
+  for (int k = 0; k < 64; ++k) {
+    const float phi = float(2 * kPi * k / 64);
+    dirs.push_back({std::cos(phi), 0.0f, std::sin(phi)});
+    dirs.push_back({std::cos(phi), -0.0f, std::sin(phi)});
+    dirs.push_back({0.0f, std::cos(phi), std::sin(phi)});
+    dirs.push_back({std::cos(phi), std::sin(phi), -0.0f});
+  }
+  const size_t plain = dirs.size();
+  for (size_t k = 0; k < 20000; ++k) {
+    const glm::dvec3 axis = random_direction(rng);
+    const double angle = 2 * kPi * std::uniform_real_distribution<double>(0, 1)(rng);
+    const glm::mat3 turn(glm::rotate(glm::dmat4(1.0), angle, axis));
+    dirs.push_back(turn[0] * dirs[k].x + turn[1] * dirs[k].y + turn[2] * dirs[k].z);
+  }
+  float worst = 0.0f;
+  for (size_t k = 0; k < dirs.size(); ++k) {
+    const glm::vec2 general = octahedral_uv(dirs[k]);
+    const glm::vec2 unit = conventions::octahedral_uv_of_unit(dirs[k]);
+    worst = std::max(worst, std::max(std::fabs(unit.x - general.x), std::fabs(unit.y - general.y)));
+    if (k < plain) {
+      // The seams: a coordinate at 0.5 or at an edge keeps the general form's side.
+      ASSERT_EQ(unit.x < 0.5f, general.x < 0.5f) << k;
+      ASSERT_EQ(unit.y < 0.5f, general.y < 0.5f) << k;
+    }
+  }
+  std::printf("unit-direction uv against the general form: max difference %.2e\n", worst);
+  EXPECT_LT(worst, 4e-7f);
 }
 
 TEST(OctahedralMap, UvToDirectionToUvRoundTripsInsideTheSquare) {
