@@ -271,15 +271,16 @@ VariantScores score_metal_variant(double roughness, int ssaa) {
   return v;
 }
 
-// Roughness 0.6: measured 41.31 dB against the reference's 40.69 dB of noise, mean ratios
-// 0.993 / 0.993 / 0.993, with the remainder's 256 samples and 32 views (41.24 dB at 16 views;
+// Roughness 0.6: measured 41.43 dB against the reference's 40.69 dB of noise, mean ratios
+// 0.993 / 0.993 / 0.994 (41.31 dB when a tap of the light blended two mip levels), with the
+// remainder's 256 samples and 32 views (41.24 dB at 16 views;
 // 39.25 dB, 0.988 at 64 samples). Target: within
 // 3 dB of the reference's noise, every channel within 2 %.
 TEST(GoldenGlossy, RoughMetalVariantMatchesTheReference) {
   const VariantScores v = score_metal_variant(0.6, 2);
   ASSERT_FALSE(HasFatalFailure());
   EXPECT_GE(v.render.psnr, v.noise.psnr - 3.0);
-  EXPECT_GE(v.render.psnr, v.noise.psnr) << "a little under the measured 0.55 dB above the noise";
+  EXPECT_GE(v.render.psnr, v.noise.psnr) << "a little under the measured 0.74 dB above the noise";
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(v.render.channel_ratio[c], 1.0, 0.02) << "channel " << c;
 }
 
