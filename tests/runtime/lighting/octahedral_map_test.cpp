@@ -34,12 +34,10 @@ dvec3 random_direction(std::mt19937_64& rng) {
   }
 }
 
-TEST(OctahedralMap, DirectionToUvToDirectionRoundTrips) {
-  std::mt19937_64 rng(1);
-  double worst = 0, worst_f = 0;
+// The directions where the map is most fragile: the axes (with signed zeros), directions near the
+// poles, the horizon and the seams' planes.
+std::vector<dvec3> special_directions() {
   std::vector<dvec3> dirs;
-  for (int k = 0; k < 200000; ++k) dirs.push_back(random_direction(rng));
-  // Axes (with signed zeros), the horizon, the seams' planes, and directions near the poles.
   for (double a : {1.0, -1.0}) {
     dirs.push_back({a, 0.0, 0.0});
     dirs.push_back({0.0, a, 0.0});
@@ -57,6 +55,15 @@ TEST(OctahedralMap, DirectionToUvToDirectionRoundTrips) {
     dirs.push_back(glm::normalize(dvec3(0.0, std::cos(phi), std::sin(phi))));
     dirs.push_back(glm::normalize(dvec3(std::cos(phi), std::sin(phi), -0.0)));
   }
+  return dirs;
+}
+
+TEST(OctahedralMap, DirectionToUvToDirectionRoundTrips) {
+  std::mt19937_64 rng(1);
+  double worst = 0, worst_f = 0;
+  std::vector<dvec3> dirs;
+  for (int k = 0; k < 200000; ++k) dirs.push_back(random_direction(rng));
+  for (const dvec3& d : special_directions()) dirs.push_back(d);
   for (const dvec3& d : dirs) {
     const dvec2 uv = octahedral_uv(d);
     ASSERT_TRUE(uv.x >= 0 && uv.x <= 1 && uv.y >= 0 && uv.y <= 1)
@@ -78,29 +85,17 @@ TEST(OctahedralMap, DirectionToUvToDirectionRoundTrips) {
 }
 
 // The lookup mode's taps map rotated unit vectors with octahedral_uv_of_unit, which skips the
-// normalising passes. For float unit directions (random, the axes with signed zeros, the seams'
-// planes, near the poles) and for them turned by random rotations (lengths 1 +- a few ulps), it
-// lands within 4e-7 of the general form in uv (measured 1.2e-7): a few ulps of u and v, well
+// normalising passes. For float unit directions (random, and special_directions() with both
+// signs of zero on the x axis) and for them turned by random rotations (lengths 1 +- a few ulps),
+// it lands within 4e-7 of the general form in uv (measured 1.2e-7): a few ulps of u and v, well
 // under the 1/256 texel of the finest map, and on the same side of every seam.
 TEST(OctahedralMap, UnitDirectionsMapAsTheGeneralForm) {
   std::mt19937_64 rng(5);
   std::vector<glm::vec3> dirs;
   for (int k = 0; k < 100000; ++k) dirs.emplace_back(random_direction(rng));
-  for (float a : {1.0f, -1.0f}) {
-    dirs.push_back({a, 0.0f, 0.0f});
-    dirs.push_back({0.0f, a, 0.0f});
-    dirs.push_back({0.0f, 0.0f, a});
-    dirs.push_back({-0.0f, a, -0.0f});
-    dirs.push_back({a, -0.0f, -0.0f});
-    for (float t : {1e-7f, 1e-4f}) dirs.push_back(glm::normalize(glm::vec3(t, a, -0.3f * t)));
-  }
-  for (int k = 0; k < 64; ++k) {
-    const float phi = float(2 * kPi * k / 64);
-    dirs.push_back({std::cos(phi), 0.0f, std::sin(phi)});
-    dirs.push_back({std::cos(phi), -0.0f, std::sin(phi)});
-    dirs.push_back({0.0f, std::cos(phi), std::sin(phi)});
-    dirs.push_back({std::cos(phi), std::sin(phi), -0.0f});
-  }
+  for (const dvec3& d : special_directions()) dirs.emplace_back(d);
+  dirs.push_back({1.0f, -0.0f, -0.0f});
+  dirs.push_back({-1.0f, -0.0f, -0.0f});
   const size_t plain = dirs.size();
   for (size_t k = 0; k < 20000; ++k) {
     const glm::dvec3 axis = random_direction(rng);
