@@ -1,7 +1,7 @@
 // The golden scenes of tests/data/golden (README.md there): Blender Cycles' direct-lighting
 // renders at 1024 spp with their seed-to-seed noise floor. The reference renders each scene at
-// 256 x 256 as two independent halves (seeds 1 and 2) of kSpp samples per pixel together, and
-// over the interior mask (masks.exr G) checks:
+// 256 x 256 as two independent halves (seeds 1 and 2) of kSpp samples per pixel together (or the
+// scene's own count), and over the interior mask (masks.exr G) checks:
 //   - the mean radiance (RGB) is within 0.2% of Cycles';
 //   - no bias: PSNR = 20 log10(P / RMSE) of the average of the halves against cycles.exr is at
 //     least
@@ -9,14 +9,16 @@
 //     the PSNR an unbiased render with our noise would score: s_c^2 = RMSE_floor^2 / 2 is
 //     Cycles' own noise variance, s_r^2 = mean((a - b)^2) / 4 ours (from the halves a, b);
 //     the 0.5 dB (12% of the MSE) is the allowance for bias and for the scatter of these
-//     estimates. P is the README's peak (0.8295, 1.0665, 2.998), the one its floors were computed
-//     with.
+//     estimates. P is the README's peak (0.8295, 1.0665, 2.998, 1.354), the one its floors were
+//     computed with.
 //   - equal noise at equal spp: scaled to 1024 spp as 1/spp (pessimistic: Sobol points converge
 //     faster), our variance s_r^2 * spp / 1024 would score
 //       10 log10(P^2 / (s_r^2 spp / 1024 + s_c^2))
 //     against cycles.exr, and that must be within 2 dB of the floor 10 log10(P^2 / (2 s_c^2)).
 //     (Measured at 1024 spp, one render against cycles.exr: bunny-forest 46.3 dB, sphere-sun 59.5,
-//     bunny-metal-forest 44.5: all above their floors.)
+//     bunny-metal-forest 44.5: all above their floors; bunny-bumped-metal-sunset 54.6 dB, its
+//     floor 54.8 dB.) On bunny-bumped-metal-sunset, a normal-mapped floor, this checks the normal
+//     map's conventions too: with its green channel flipped the reference scores 20.3 dB.
 // It also prints the PSNR extrapolated to infinite spp, 20 log10(P / sqrt(MSE - s_r^2)), which
 // an exact render would put at floor + 3 dB. TRILLIUM_GOLDEN_SPP overrides kSpp (for reports).
 #include <algorithm>
@@ -45,11 +47,16 @@ struct Golden {
   double floor_rmse;  // README: RMSE between two Cycles seeds over the interior mask
   double floor_db;    // README: the same as PSNR
   double peak;        // README: P
+  int spp = kSpp;     // samples per pixel, both halves together
 };
 
 const Golden kGolden[] = {{"sphere-sun", 0.00114, 57.2, 0.8295},
                           {"bunny-forest", 0.00541, 45.9, 1.0665},
-                          {"bunny-metal-forest", 0.0186, 44.1, 2.998}};
+                          {"bunny-metal-forest", 0.0186, 44.1, 2.998},
+                          // Its noise falls faster than 1/spp (RMSE 0.0081, 0.0052, 0.0032 at
+                          // 128, 256, 512 spp: Sobol points on a smooth glossy floor), so the
+                          // 1/spp extrapolation to 1024 spp starts nearer, at 512.
+                          {"bunny-bumped-metal-sunset", 0.00247, 54.8, 1.354, 512}};
 
 void PrintTo(const Golden& g, std::ostream* os) {
   *os << g.name;
@@ -67,7 +74,7 @@ TEST_P(GoldenScene, WithinCyclesNoise) {
   const image::Image cycles = image::read_image(dir / "cycles.exr", false);
   const image::Image masks = image::read_image(dir / "masks.exr", false);
 
-  int spp = kSpp;
+  int spp = g.spp;
   if (const char* s = std::getenv("TRILLIUM_GOLDEN_SPP")) spp = std::max(2, std::atoi(s));
   RenderOptions o;
   o.spp = spp / 2;

@@ -9,11 +9,13 @@
 //              256-sample filtered quadrature) against brute force over the stored map (every base
 //              texel, 4 x 4 sub-points), for a metal of base colour 1 at roughness 0.1, 0.3 and
 //              0.6, views of 0, 45 and 80 degrees and three rotations, under a 0.5-degree sun over
-//              a sky and under forest.exr. The figure is the worst error per channel in units of
+//              a sky, under forest.exr and under sunset.exr (blender-data's, a bright horizon
+//              over a dark ground). The figure is the worst error per channel in units of
 //              what the lobe receives from a constant light of the map's mean radiance (a dark
 //              view of a bright map is judged by the light, not by its own small value). The
 //              bounds are the worst measured (printed) rounded up by about a quarter: under the
-//              sun 0.07 % / 0.05 % / 0.03 %, under forest.exr 1.24 % / 1.07 % / 1.53 %, where
+//              sun 0.07 % / 0.05 % / 0.03 %, under sunset.exr 0.53 % / 0.43 % / 0.79 %, under
+//              forest.exr 1.24 % / 1.07 % / 1.53 %, where
 //              the map's texel-scale contrast (sky through leaves, up to the split's cap of 8 x
 //              the mean) meets a fixed lattice (at 64 samples: 0.07 / 0.42 / 0.45 % and 3.7 /
 //              3.6 / 2.2 %)
@@ -169,6 +171,10 @@ std::vector<Case> environments() {
   const pipeline::EnvironmentSource forest = pipeline::load_environment_file(
       std::string(TRILLIUM_SOURCE_DIR) + "/tests/data/golden/bunny-forest/forest.exr", lo);
   v.push_back({"forest.exr", stored_chain(forest, 256)});
+  const pipeline::EnvironmentSource sunset = pipeline::load_environment_file(
+      std::string(TRILLIUM_SOURCE_DIR) + "/tests/data/golden/bunny-bumped-metal-sunset/sunset.exr",
+      lo);
+  v.push_back({"sunset.exr", stored_chain(sunset, 256)});
   return v;
 }
 
@@ -193,7 +199,8 @@ TEST(GlossyLobe, UnoccludedLightMatchesBruteForce) {
   std::normal_distribution<double> g;
   // Worst error by roughness 0.1, 0.3, 0.6 (see the header).
   const std::vector<double> roughnesses = {0.1, 0.3, 0.6};
-  const std::vector<std::vector<double>> bounds = {{0.0009, 0.0007, 0.0004}, {0.016, 0.014, 0.019}};
+  const std::vector<std::vector<double>> bounds = {
+      {0.0009, 0.0007, 0.0004}, {0.016, 0.014, 0.019}, {0.007, 0.006, 0.010}};
   for (size_t k = 0; k < envs.size(); ++k) {
     const Case& e = envs[k];
     const lighting::SplitEnvironment split = lighting::split_environment(e.chain);

@@ -296,6 +296,65 @@ TEST(GoldenGlossy, SharpMetalVariantMatchesTheReferenceAtSsaa4) {
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(v.render.channel_ratio[c], 1.0, 0.02) << "channel " << c;
 }
 
+// A normal-mapped metal floor under the sunset map (issue 16), against Cycles
+// (tests/data/golden/bunny-bumped-metal-sunset: bumps tilting the normal by up to 9 degrees, the
+// floor scored where its view is at least 20 degrees above it; README there). The reference's
+// own agreement with it, normal map included, is tests/pipeline/reference/golden_test.cpp's.
+// The all-frequency preset in the lookup mode, CPU, SSAA 2, measured: ground 43.45 dB (noise
+// 54.49 dB), in front of the bunny (rows 180-255) 42.20 dB (noise 53.67 dB), the bunny 51.73 dB
+// (noise 56.08 dB), ground mean ratios 0.992 / 0.994 / 0.996. The issue's target, 3 dB from the
+// noise, is not met on this golden (issue 16 stays open; docs/glossy.md says where the error
+// is): the thresholds sit a little under the figures.
+TEST(GoldenGlossy, NormalMappedFloorMatchesTheIndependentRenderer) {
+  const fs::path golden =
+      fs::path(TRILLIUM_SOURCE_DIR) / "tests" / "data" / "golden" / "bunny-bumped-metal-sunset";
+  const fs::path dir =
+      fs::temp_directory_path() / fmt::format("trillium-golden-bumped-{}", ::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path scene = golden / "scene.json", object = dir / "object.glb",
+                 light = dir / "light.glb", out = dir / "lookup.exr";
+  for (const std::string& c :
+       {fmt::format("{} bake {} --preset all-frequency -o {} -q", tool("trillium"), scene.string(),
+                    object.string()),
+        fmt::format("{} light {} -o {} -q --strategy lookup", tool("trillium"),
+                    (golden / "sunset.exr").string(), light.string()),
+        fmt::format("{} {} --light {} --scene {} --headless --cpu --ssaa 2 --mode wavelet-lookup "
+                    "--out {} --no-stream -q",
+                    tool("trillium-player"), object.string(), light.string(), scene.string(),
+                    out.string())}) {
+    ASSERT_NO_FATAL_FAILURE(run_ok(c));
+  }
+  const image::Image cycles = image::read_image(golden / "cycles.exr", false),
+                     masks = image::read_image(golden / "masks.exr", false);
+  const double peak = 1.354;  // README
+  const auto region = [&](float id, int first_row) {
+    return [&masks, id, first_row](int x, int y) {
+      return masks.at(x, y, 1) >= 0.5f && y >= first_row &&
+             std::fabs(masks.at(x, y, 2) - id) < 0.5f;
+    };
+  };
+  const image::Image img = image::read_image(out, false);
+  struct Part {
+    const char* name;
+    float id;  // masks.exr B: 1 mesh, 2 ground
+    int first_row;
+    double noise, threshold;
+  };
+  for (const Part& p : {Part{"ground", 2.0f, 0, 54.49, 43.2}, Part{"front", 2.0f, 180, 53.67, 42.0},
+                        Part{"mesh", 1.0f, 0, 56.08, 51.5}}) {
+    const Score s = testing::score_image(cycles, img, peak, region(p.id, p.first_row));
+    std::printf(
+        "[golden] bunny-bumped-metal-sunset %s, wavelet-lookup: %.2f dB (%.2f dB from "
+        "the noise), mean ratio %.4f %.4f %.4f\n",
+        p.name, s.psnr, p.noise - s.psnr, s.channel_ratio[0], s.channel_ratio[1],
+        s.channel_ratio[2]);
+    EXPECT_GE(s.psnr, p.threshold) << p.name;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(s.channel_ratio[c], 1.0, 0.012) << p.name << " " << c;
+  }
+  fs::remove_all(dir);
+}
+
 INSTANTIATE_TEST_SUITE_P(Golden, GoldenPrt,
                          ::testing::Values(Golden{"sphere-sun", 0.8295, 38.4, 0.005, true},
                                            Golden{"bunny-forest", 1.0665, 47.1, 0.005, true}),
