@@ -216,7 +216,7 @@ def camera_basis(cam):
     return p, f, r, np.cross(r, f)
 
 
-def add_camera(cam, width, height):
+def add_camera(cam):
     p, f, r, u = camera_basis(cam)
     data = bpy.data.cameras.new("camera")
     data.sensor_fit = "VERTICAL"
@@ -249,7 +249,6 @@ def configure_cycles(width, height, spp, seed):
     c.transparent_max_bounces = 0
     c.sample_clamp_direct = c.sample_clamp_indirect = 0.0
     c.blur_glossy = 0.0
-    c.caustics_reflective = c.caustics_refractive = True
     sc.render.film_transparent = True
     sc.render.resolution_x, sc.render.resolution_y = width, height
     sc.render.resolution_percentage = 100
@@ -339,7 +338,7 @@ def main():
         add_ground(scene_json["ground"], materials)
     add_world(scene_json["environment"], scene_dir)
     w, h = int(scene_json["image"]["width"]), int(scene_json["image"]["height"])
-    add_camera(scene_json["camera"], w, h)
+    add_camera(scene_json["camera"])
     configure_cycles(w, h, o["spp"], o["seed"])
     bpy.ops.render.render()
     result = bpy.data.images["Render Result"]
@@ -347,6 +346,8 @@ def main():
     result.save_render(tmp)
     os.replace(tmp, o["out"])
     if o["masks"]:
+        # The render's alpha (coverage), read back from the file: in the background the Render
+        # Result holds no pixels that Python can read.
         back = bpy.data.images.load(os.path.abspath(o["out"]))
         rgba = np.asarray(back.pixels[:], np.float64).reshape(h, w, 4)[::-1]
         masks = centre_masks(scene_json["camera"], w, h, rgba[..., 3], o["min_floor_elevation"])

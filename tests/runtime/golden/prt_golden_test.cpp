@@ -83,14 +83,41 @@ class GoldenPrt : public ::testing::TestWithParam<Golden> {};
 using testing::run_ok;
 using testing::tool;
 
+// A fresh folder for one test's files, trillium-golden-<name>-<pid>: per process, so that two
+// suites on one machine do not share (and delete) each other's files.
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / fmt::format("trillium-golden-{}-{}", name, ::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// What a user runs at the all-frequency preset: `scene` baked, `env` lit with --strategy lookup,
+// the lookup mode rendered on the CPU at `ssaa`, into dir/lookup.exr (returned). A failed step
+// fails the test: check HasFatalFailure().
+fs::path render_lookup(const fs::path& scene, const fs::path& env, const fs::path& dir,
+                       int ssaa = 2) {
+  const fs::path object = dir / "object.glb", light = dir / "light.glb", out = dir / "lookup.exr";
+  for (const std::string& c :
+       {fmt::format("{} bake {} --preset all-frequency -o {} -q", tool("trillium"), scene.string(),
+                    object.string()),
+        fmt::format("{} light {} -o {} -q --strategy lookup", tool("trillium"), env.string(),
+                    light.string()),
+        fmt::format("{} {} --light {} --scene {} --headless --cpu --ssaa {} --mode wavelet-lookup "
+                    "--out {} --no-stream -q",
+                    tool("trillium-player"), object.string(), light.string(), scene.string(), ssaa,
+                    out.string())}) {
+    run_ok(c);
+    if (::testing::Test::HasFatalFailure()) break;
+  }
+  return out;
+}
+
 TEST_P(GoldenPrt, AllFrequencyPresetMatchesTheIndependentRenderer) {
   const Golden& g = GetParam();
   const fs::path golden = fs::path(TRILLIUM_SOURCE_DIR) / "tests" / "data" / "golden" / g.name;
-  // Per process, so two suites on one machine do not share (and delete) each other's files.
-  const fs::path dir =
-      fs::temp_directory_path() / fmt::format("trillium-golden-prt-{}-{}", g.name, ::getpid());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_dir(fmt::format("prt-{}", g.name));
   const fs::path scene = golden / "scene.json";
   const std::string env = g.name == std::string("sphere-sun") ? "sun_sky.exr" : "forest.exr";
   ASSERT_NO_FATAL_FAILURE(
@@ -128,10 +155,7 @@ TEST_P(GoldenPrt, AllFrequencyPresetMatchesTheIndependentRenderer) {
 std::vector<double> convergence(const char* name, const char* env, double peak,
                                 const std::vector<int>& levels) {
   const fs::path golden = fs::path(TRILLIUM_SOURCE_DIR) / "tests" / "data" / "golden" / name;
-  const fs::path dir = fs::temp_directory_path() /
-                       fmt::format("trillium-golden-prt-convergence-{}-{}", name, ::getpid());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_dir(fmt::format("prt-convergence-{}", name));
   const fs::path scene = golden / "scene.json", light = dir / "light.glb";
   std::vector<double> psnr;
   run_ok(fmt::format("{} light {} -o {} -q --strategy lookup", tool("trillium"),
@@ -186,21 +210,10 @@ TEST(GoldenPrtConvergence, LookupGainsWithEveryLevelOnTheMapScene) {
 TEST(GoldenGlossy, MetalBunnyIsWithinThreeDecibelsOfTheNoiseFloor) {
   const fs::path golden =
       fs::path(TRILLIUM_SOURCE_DIR) / "tests" / "data" / "golden" / "bunny-metal-forest";
-  const fs::path dir =
-      fs::temp_directory_path() / fmt::format("trillium-golden-glossy-{}", ::getpid());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const fs::path scene = golden / "scene.json", object = dir / "object.glb",
-                 light = dir / "light.glb", out = dir / "lookup.exr";
-  ASSERT_NO_FATAL_FAILURE(run_ok(fmt::format("{} bake {} --preset all-frequency -o {} -q",
-                                             tool("trillium"), scene.string(), object.string())));
-  ASSERT_NO_FATAL_FAILURE(
-      run_ok(fmt::format("{} light {} -o {} -q --strategy lookup", tool("trillium"),
-                         (golden / "../bunny-forest/forest.exr").string(), light.string())));
-  ASSERT_NO_FATAL_FAILURE(run_ok(fmt::format(
-      "{} {} --light {} --scene {} --headless --cpu --ssaa 2 --mode wavelet-lookup --out {} "
-      "--no-stream -q",
-      tool("trillium-player"), object.string(), light.string(), scene.string(), out.string())));
+  const fs::path dir = fresh_dir("glossy");
+  const fs::path out =
+      render_lookup(golden / "scene.json", golden / "../bunny-forest/forest.exr", dir);
+  ASSERT_FALSE(HasFatalFailure());
   const double mesh_floor = 34.9, peak = 2.998;
   const Score s = score(golden, image::read_image(out, false), peak, true);
   std::printf(
@@ -225,10 +238,7 @@ struct VariantScores {
 };
 VariantScores score_metal_variant(double roughness, int ssaa) {
   const fs::path golden = fs::path(TRILLIUM_SOURCE_DIR) / "tests" / "data" / "golden";
-  const fs::path dir = fs::temp_directory_path() /
-                       fmt::format("trillium-golden-glossy-r{}-{}", roughness, ::getpid());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_dir(fmt::format("glossy-r{}", roughness));
   std::ifstream in(golden / "bunny-metal-forest" / "scene.json");
   nlohmann::json scene_json = nlohmann::json::parse(in);
   scene_json["meshes"][0]["file"] = (golden / "bunny-forest" / "mesh.ply").string();
@@ -236,25 +246,12 @@ VariantScores score_metal_variant(double roughness, int ssaa) {
   scene_json["materials"]["m"]["roughness"] = roughness;
   const fs::path scene = dir / "scene.json";
   std::ofstream(scene) << scene_json.dump(1);
-  const fs::path object = dir / "object.glb", light = dir / "light.glb", out = dir / "lookup.exr";
   VariantScores v;
-  std::vector<std::string> commands = {
-      fmt::format("{} bake {} --preset all-frequency -o {} -q", tool("trillium"), scene.string(),
-                  object.string()),
-      fmt::format("{} light {} -o {} -q --strategy lookup", tool("trillium"),
-                  (golden / "bunny-forest" / "forest.exr").string(), light.string()),
-      fmt::format(
-          "{} {} --light {} --scene {} --headless --cpu --ssaa {} --mode wavelet-lookup --out {} "
-          "--no-stream -q",
-          tool("trillium-player"), object.string(), light.string(), scene.string(), ssaa,
-          out.string())};
+  const fs::path out = render_lookup(scene, golden / "bunny-forest" / "forest.exr", dir, ssaa);
+  if (::testing::Test::HasFatalFailure()) return v;
   for (int seed : {0, 1}) {
-    commands.push_back(fmt::format("{} reference {} -o {} --spp 512 --seed {} -q", tool("trillium"),
-                                   scene.string(), (dir / fmt::format("ref{}.exr", seed)).string(),
-                                   seed));
-  }
-  for (const std::string& c : commands) {
-    run_ok(c);
+    run_ok(fmt::format("{} reference {} -o {} --spp 512 --seed {} -q", tool("trillium"),
+                       scene.string(), (dir / fmt::format("ref{}.exr", seed)).string(), seed));
     if (::testing::Test::HasFatalFailure()) return v;
   }
   const image::Image masks = image::read_image(golden / "bunny-forest" / "masks.exr", false);
@@ -308,23 +305,9 @@ TEST(GoldenGlossy, SharpMetalVariantMatchesTheReferenceAtSsaa4) {
 TEST(GoldenGlossy, NormalMappedFloorMatchesTheIndependentRenderer) {
   const fs::path golden =
       fs::path(TRILLIUM_SOURCE_DIR) / "tests" / "data" / "golden" / "bunny-bumped-metal-sunset";
-  const fs::path dir =
-      fs::temp_directory_path() / fmt::format("trillium-golden-bumped-{}", ::getpid());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const fs::path scene = golden / "scene.json", object = dir / "object.glb",
-                 light = dir / "light.glb", out = dir / "lookup.exr";
-  for (const std::string& c :
-       {fmt::format("{} bake {} --preset all-frequency -o {} -q", tool("trillium"), scene.string(),
-                    object.string()),
-        fmt::format("{} light {} -o {} -q --strategy lookup", tool("trillium"),
-                    (golden / "sunset.exr").string(), light.string()),
-        fmt::format("{} {} --light {} --scene {} --headless --cpu --ssaa 2 --mode wavelet-lookup "
-                    "--out {} --no-stream -q",
-                    tool("trillium-player"), object.string(), light.string(), scene.string(),
-                    out.string())}) {
-    ASSERT_NO_FATAL_FAILURE(run_ok(c));
-  }
+  const fs::path dir = fresh_dir("bumped");
+  const fs::path out = render_lookup(golden / "scene.json", golden / "sunset.exr", dir);
+  ASSERT_FALSE(HasFatalFailure());
   const image::Image cycles = image::read_image(golden / "cycles.exr", false),
                      masks = image::read_image(golden / "masks.exr", false);
   const double peak = 1.354;  // README
