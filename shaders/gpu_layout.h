@@ -79,10 +79,12 @@ using uvec4 = glm::uvec4;
 
 // Texture units: the prefiltered environment as stored (octahedral_map.glsl; the background),
 // its remainder below the cap that the lookup strategy reads (runtime/lighting/light_split.h),
-// and the remainder's irradiance map (runtime/lighting/irradiance_map.h).
+// the remainder's irradiance map (runtime/lighting/irradiance_map.h), and the remainder above
+// the horizon, mirrored below it (lighting::SplitEnvironment::remainder_above).
 #define TRILLIUM_UNIT_ENVIRONMENT 0
 #define TRILLIUM_UNIT_REMAINDER 1
 #define TRILLIUM_UNIT_IRRADIANCE 2
+#define TRILLIUM_UNIT_REMAINDER_ABOVE 3
 
 // Sparse sets: bands per set (depth ranges, coarse to fine), encodings (the values of
 // format::Encoding), and the offsets_base of a dense band.

@@ -58,6 +58,7 @@ KernelData make_kernel_data(const runtime::ResidentScene& scene, const gpu::Basi
   k.environment = light.has_prefiltered ? &light.chain : nullptr;
   if (light.has_prefiltered) {
     k.lookup_light.remainder = &light.split.remainder;
+    k.lookup_light.remainder_above = &light.split.remainder_above;
     k.lookup_light.irradiance = &light.irradiance_chain;
     k.lookup_light.sources = light.split_sources;
     k.lookup_light.basis = &basis;

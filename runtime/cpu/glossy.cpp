@@ -155,6 +155,12 @@ vec3 lobe_remainder(const LightView& l, const glm::mat3& rotation, const LobeSha
   const int cosine = int(std::round(p.cosine_fraction * float(n)));
   const float q = float(cosine) / float(n);
   const float a2 = p.alpha * p.alpha + footprint.x + footprint.z;
+  // Clipped at the map's horizon (a floor): a sample's filter that reaches below the plane reads
+  // the light just above it, mirrored, instead of the map's ground, which the lobe never sees.
+  const float up =
+      rotation[0].y * horizon.x + rotation[1].y * horizon.y + rotation[2].y * horizon.z;
+  const lighting::OctahedralMipChain& chain =
+      up >= TRILLIUM_HORIZON_ALIGNED && l.remainder_above ? *l.remainder_above : *l.remainder;
   vec3 r(0.0f);
   for (int i = 0; i < n; ++i) {
     const vec3 wi =
@@ -164,7 +170,7 @@ vec3 lobe_remainder(const LightView& l, const glm::mat3& rotation, const LobeSha
     if (!(pdf > 0.0f) || glm::dot(wi, horizon) <= 0.0f) continue;
     const vec3 m = rotation[0] * wi.x + rotation[1] * wi.y + rotation[2] * wi.z;
     const float lod = l.remainder->lod(1.0f / (float(n) * pdf)) + TRILLIUM_GLOSSY_LOD_BIAS;
-    r = r + l.remainder->trilinear(conventions::octahedral_uv(m), lod) *
+    r = r + chain.trilinear(conventions::octahedral_uv(m), lod) *
                 (lobe_value(p, wo, wi, 0.0f, footprint) / pdf);
   }
   return r / float(n);

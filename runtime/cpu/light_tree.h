@@ -39,6 +39,9 @@ struct LightView {
   std::span<const glm::vec4> sources;  // lighting::SplitEnvironment::packed()
   const gpu::BasisTables* basis = nullptr;
   const lighting::OctahedralMipChain* irradiance = nullptr;  // R's (lighting/irradiance_map.h)
+  // R above the horizon and mirrored below it (SplitEnvironment::remainder_above), for glossy
+  // lobes clipped at the horizon's plane (glossy.h lobe_remainder).
+  const lighting::OctahedralMipChain* remainder_above = nullptr;
 };
 
 // R's filtered mean over the triangle (centre, solid angle) of the local frame, at `rotation`

@@ -90,6 +90,25 @@ std::vector<uint16_t> encode_chain(const std::vector<glm::vec3>& base_texels, in
 
 }  // namespace
 
+std::vector<glm::vec3> mirror_below_horizon(std::span<const glm::vec3> base_texels, int base) {
+  std::vector<glm::vec3> out(base_texels.begin(), base_texels.end());
+  // Texel i's centre is at s = S / N with S = 2i + 1 - N (odd); below the horizon |s| + |t| > 1,
+  // and the fold (|s|, |t|) -> (1 - |t|, 1 - |s|) keeps the signs (octahedral_map.h).
+  for (int j = 0; j < base; ++j) {
+    const int t = 2 * j + 1 - base;
+    for (int i = 0; i < base; ++i) {
+      const int s = 2 * i + 1 - base;
+      if (std::abs(s) + std::abs(t) <= base) continue;
+      const int s_mirror = (s < 0 ? -1 : 1) * (base - std::abs(t));
+      const int t_mirror = (t < 0 ? -1 : 1) * (base - std::abs(s));
+      const int i_mirror = (s_mirror + base - 1) / 2, j_mirror = (t_mirror + base - 1) / 2;
+      out[size_t(j) * size_t(base) + size_t(i)] =
+          base_texels[size_t(j_mirror) * size_t(base) + size_t(i_mirror)];
+    }
+  }
+  return out;
+}
+
 glm::dvec3 base_integral(const OctahedralMipChain& chain) {
   const int n = chain.base_size();
   glm::dvec3 sum(0.0);
@@ -196,6 +215,8 @@ SplitEnvironment split_environment(const OctahedralMipChain& chain,
   s.remainder_halves = encode_chain(rem, base, chain.levels());
   s.remainder = OctahedralMipChain::from_half(base, chain.levels(), s.remainder_halves);
   s.remainder_total = glm::vec3(base_integral(s.remainder));
+  s.remainder_above_halves = encode_chain(mirror_below_horizon(rem, base), base, chain.levels());
+  s.remainder_above = OctahedralMipChain::from_half(base, chain.levels(), s.remainder_above_halves);
   return s;
 }
 

@@ -60,6 +60,11 @@ struct SplitEnvironment {
   std::vector<uint16_t> remainder_halves;  // RGB float16, level-major, the archive's mip count
   OctahedralMipChain remainder;            // the same values in float
   glm::vec3 remainder_total{0.0f};         // integral of R over the sphere (from the base level)
+  // R above the horizon, mirrored below it (mirror_below_horizon): what a lobe clipped at the
+  // horizon's plane reads, so that a filter reaching below the plane sees the light just above it
+  // rather than the map's ground. Same layout as remainder_halves.
+  std::vector<uint16_t> remainder_above_halves;
+  OctahedralMipChain remainder_above;
   std::vector<LightSource> sources;
   float cap = 0.0f;              // the float16 cap c (infinity: no cap)
   int source_level = 0;          // mip level the sources were gathered at
@@ -73,6 +78,12 @@ struct SplitEnvironment {
 // Splits a stored chain (OctahedralMipChain::from_half of the archive's texels).
 SplitEnvironment split_environment(const OctahedralMipChain& chain,
                                    const LightSplitOptions& options = {});
+
+// Base texels (N x N, the map's layout) with every texel whose centre lies below the horizon
+// (y < 0) replaced by its mirror image across it: the texel holding (x, -y, z). The equal-area
+// map folds its outer triangles onto the inner diamond across the diamond's edges, so the mirror
+// of a texel is a texel, found in integers; texels whose centre is on the horizon keep their value.
+std::vector<glm::vec3> mirror_below_horizon(std::span<const glm::vec3> base_texels, int base);
 
 // Integral of a chain's base level over the sphere (each texel 4 pi / N^2 sr), in double.
 glm::dvec3 base_integral(const OctahedralMipChain& chain);

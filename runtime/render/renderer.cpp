@@ -76,6 +76,8 @@ Renderer::Renderer(const runtime::ResidentScene& scene, const RendererOptions& o
           gpu::upload_octahedral_environment(l.base_size, l.mip_count, l.split.remainder_halves));
       irradiances_.push_back(
           gpu::upload_octahedral_environment(lighting::kIrradianceSize, 1, l.irradiance));
+      remainders_above_.push_back(gpu::upload_octahedral_environment(
+          l.base_size, l.mip_count, l.split.remainder_above_halves));
       sources_.push_back(upload(l.split_sources, "light sources"));
     } else {
       // The same format, levels and sampler state as a real chain: llvmpipe compiles one shader
@@ -83,6 +85,7 @@ Renderer::Renderer(const runtime::ResidentScene& scene, const RendererOptions& o
       const std::vector<uint16_t> zero(3 * (4 + 1), 0);
       environments_.push_back(gpu::upload_octahedral_environment(2, 2, zero));
       remainders_.push_back(gpu::upload_octahedral_environment(2, 2, zero));
+      remainders_above_.push_back(gpu::upload_octahedral_environment(2, 2, zero));
       irradiances_.push_back(  // one 2 x 2 level, as a real map's one level
           gpu::upload_octahedral_environment(2, 1, std::span(zero).first(3 * 2 * 2)));
       sources_.push_back(upload(std::vector<glm::vec4>(1, glm::vec4(0.0f)), "no light sources"));
@@ -275,6 +278,7 @@ void Renderer::render_frame(const runtime::ShadingOptions& o, const gpu::RenderF
   environments_[size_t(o.light)].bind(TRILLIUM_UNIT_ENVIRONMENT);
   remainders_[size_t(o.light)].bind(TRILLIUM_UNIT_REMAINDER);
   irradiances_[size_t(o.light)].bind(TRILLIUM_UNIT_IRRADIANCE);
+  remainders_above_[size_t(o.light)].bind(TRILLIUM_UNIT_REMAINDER_ABOVE);
   sources_[size_t(o.light)].bind_storage(TRILLIUM_RENDER_BINDING_SOURCES);
 
   // 1. ids.

@@ -262,6 +262,10 @@ MemoryReport planned_memory(const format::ObjectArchive& object,
     const uint64_t e = 3 * uint64_t(lighting::kIrradianceSize) * lighting::kIrradianceSize;
     m.add_cpu("lighting/irradiance", e * (2 + 4));
     m.add_gpu("lighting/irradiance", e * 2);
+    // The remainder mirrored below the horizon (glossy floors): halves and floats (CPU), halves
+    // (GPU).
+    m.add_cpu("lighting/remainder-above", values * (2 + 4));
+    m.add_gpu("lighting/remainder-above", values * 2);
   }
   return m;
 }

@@ -138,6 +138,9 @@ vec3 trillium_lobe_remainder(mat3 rotation, TrilliumLobeShape p, vec3 wo, vec3 f
   int cosine = int(round(p.cosine_fraction * float(n)));
   float q = float(cosine) / float(n);
   float a2 = p.alpha * p.alpha + footprint.x + footprint.z;
+  // Clipped at the map's horizon (a floor): the chain mirrored below it (glossy.cpp).
+  float up = rotation[0].y * horizon.x + rotation[1].y * horizon.y + rotation[2].y * horizon.z;
+  bool above = up >= TRILLIUM_HORIZON_ALIGNED;
   vec3 r = vec3(0.0);
   for (int i = 0; i < n; ++i) {
     vec3 wi = i < cosine ? trillium_cosine_direction(trillium_lattice(i, cosine))
@@ -147,8 +150,10 @@ vec3 trillium_lobe_remainder(mat3 rotation, TrilliumLobeShape p, vec3 wo, vec3 f
     if (!(pdf > 0.0) || dot(wi, horizon) <= 0.0) continue;
     vec3 m = rotation[0] * wi.x + rotation[1] * wi.y + rotation[2] * wi.z;
     float lod = trillium_octa_lod(u_remainder, 1.0 / (float(n) * pdf)) + TRILLIUM_GLOSSY_LOD_BIAS;
-    r = r + trillium_octa_trilinear(u_remainder, trillium_octa_uv(m), lod) *
-                (trillium_lobe_value(p, wo, wi, 0.0, footprint) / pdf);
+    vec2 uv = trillium_octa_uv(m);
+    vec3 light = above ? trillium_octa_trilinear(u_remainder_above, uv, lod)
+                       : trillium_octa_trilinear(u_remainder, uv, lod);
+    r = r + light * (trillium_lobe_value(p, wo, wi, 0.0, footprint) / pdf);
   }
   return r / float(n);
 }

@@ -12,6 +12,7 @@ layout(std430, binding = TRILLIUM_RENDER_BINDING_SOURCES) readonly restrict buff
 };
 layout(binding = TRILLIUM_UNIT_IRRADIANCE) uniform sampler2D u_irradiance;
 layout(binding = TRILLIUM_UNIT_REMAINDER) uniform sampler2D u_remainder;
+layout(binding = TRILLIUM_UNIT_REMAINDER_ABOVE) uniform sampler2D u_remainder_above;
 
 // What a Lambert lobe of unit weight at the local normal rotation[2] receives from a source of
 // `power` in direction d: power x max(n . d, 0) / pi (render_light.glsl's located sources add the

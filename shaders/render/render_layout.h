@@ -176,6 +176,10 @@ using uvec4 = glm::uvec4;
 // bunny-forest (docs/all-frequency-lighting.md): depth 0 only 45.0 dB, 2 45.9 dB, every depth
 // 46.0 dB at 3.4x the frame time; 2 costs a few per cent.
 #define TRILLIUM_FINE_LIGHT_DEPTH 2u
+// A glossy lobe clipped at a plane whose normal, in the map frame, has y at least this (within
+// 0.26 degrees of the environment's up, about which it rotates: a floor) reads U's remainder from
+// the chain mirrored below the horizon (docs/glossy.md, "The horizon's mirror").
+#define TRILLIUM_HORIZON_ALIGNED 0.99999f
 
 struct RenderVertex {  // 80 bytes
   vec4 position;       // xyz world (metres)

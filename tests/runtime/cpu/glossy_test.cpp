@@ -286,6 +286,89 @@ TEST(GlossyLobe, UnoccludedLightStopsAtTheVisibilityHorizon) {
   EXPECT_LT(worst, worst_whole + 0.002);  // the clip adds nothing to the quadrature's own error
 }
 
+// U's remainder part for the metal's two lobes (colored + white).
+glm::vec3 remainder_part(const LightView& view, const LobeShape& colored, const LobeShape& white,
+                         const glm::mat3& rot, const glm::vec3& wo, const glm::vec3& horizon) {
+  return lobe_remainder(view, rot, colored, wo, glm::vec3(0.0f), horizon) +
+         lobe_remainder(view, rot, white, wo, glm::vec3(0.0f), horizon);
+}
+
+// A floor: the local frame's normal is the map's up, about which the environment turns, so the
+// lobe's clipping plane is the map's horizon. sunset.exr's brightest band lies just above it,
+// over a dark ground. U's samples near the plane read mips whose filter reaches across it; from
+// the plain remainder they read the ground, which the lobe never sees, and U came out low (0.5 to
+// 0.7 % on the bumped-floor golden). The mirrored chain (light_split.h remainder_above) gives them
+// the light just above the plane instead. U's remainder part is compared with the brute force of
+// R over the upper hemisphere, at views up to 70 degrees (the goldens score the floor seen at
+// least 20 degrees above it) and four turns of the environment, in the units of the test above.
+// Measured, mean relative error (bias) and worst error, mirrored against plain:
+//   sky + sun   r0.1 +0.10 % / 0.0021, r0.3 -0.05 % / 0.0053, r0.6 +0.01 % / 0.0025 (the same:
+//               the sky is smooth across the horizon);
+//   forest.exr  r0.1 +1.05 % / 0.212 (plain +0.94 % / 0.214), r0.3 -0.40 % / 0.037 (plain -0.80 %
+//               / 0.040), r0.6 -0.65 % / 0.036 (plain -0.82 % / 0.039);
+//   sunset.exr  r0.1 +0.26 % / 0.0105 (plain +0.22 % / 0.0136), r0.3 -0.03 % / 0.0124 (plain
+//               -0.55 % / 0.0193), r0.6 -0.46 % / 0.0176 (plain -1.05 % / 0.0262).
+// Roughness 0.1 under forest.exr is off by up to 2.5 % of what it receives where its 1-degree lobe
+// reads the capped plateau round the sun, mirror or not: the lattice's aliasing, open (issue 16),
+// so only its bias is bounded.
+TEST(GlossyLobe, UnoccludedLightOfAFloorMatchesBruteForce) {
+  const std::vector<Case> envs = environments();
+  const std::vector<double> roughnesses = {0.1, 0.3, 0.6};
+  // By environment (sky, forest, sunset) and roughness: |bias| and worst error (0: not bounded).
+  const double bias_bound[3][3] = {
+      {0.002, 0.002, 0.002}, {0.012, 0.005, 0.0075}, {0.003, 0.001, 0.0055}};
+  const double worst_bound[3][3] = {
+      {0.003, 0.006, 0.003}, {0.0, 0.040, 0.038}, {0.012, 0.014, 0.019}};
+  for (size_t k = 0; k < envs.size(); ++k) {
+    const Case& e = envs[k];
+    const lighting::SplitEnvironment split = lighting::split_environment(e.chain);
+    const std::vector<glm::vec4> packed = split.packed();
+    const LightView mirrored{&split.remainder, packed, nullptr, nullptr, &split.remainder_above};
+    const LightView plain{&split.remainder, packed, nullptr, nullptr, nullptr};
+    const glm::dvec3 mean = lighting::base_integral(e.chain) / kFourPi;
+    for (size_t q = 0; q < roughnesses.size(); ++q) {
+      const double roughness = roughnesses[q];
+      const LobeShape colored = packed_shape("mr-uniform-colored", roughness, 1.0);
+      const LobeShape white = packed_shape("mr-uniform-white", roughness, 1.0);
+      double worst = 0, worst_plain = 0, bias = 0, bias_plain = 0;
+      int count = 0;
+      for (int r = 0; r < 4; ++r) {
+        const float a = 0.4f + 1.57f * float(r);
+        const glm::vec3 n(0.0f, 1.0f, 0.0f), t(std::cos(a), 0.0f, -std::sin(a));
+        const glm::mat3 rot(t, glm::cross(n, t), n);
+        for (double theta : {0.0, 30.0, 50.0, 70.0}) {
+          for (double phi : {0.0, 120.0, 240.0}) {
+            const glm::vec3 wo = lobe_view(glm::vec3(direction(theta, phi)));
+            const glm::vec3 horizon(0, 0, 1);
+            const glm::dvec3 want = brute_force(split.remainder, colored, rot, wo) +
+                                    brute_force(split.remainder, white, rot, wo);
+            const glm::vec3 got = remainder_part(mirrored, colored, white, rot, wo, horizon);
+            const glm::vec3 got_plain = remainder_part(plain, colored, white, rot, wo, horizon);
+            const glm::dvec3 scale = mean * (albedo(colored, wo) + albedo(white, wo));
+            for (int c = 0; c < 3; ++c) {
+              worst = std::max(worst, std::fabs(got[c] - want[c]) / scale[c]);
+              worst_plain = std::max(worst_plain, std::fabs(got_plain[c] - want[c]) / scale[c]);
+              bias += (got[c] - want[c]) / want[c];
+              bias_plain += (got_plain[c] - want[c]) / want[c];
+              ++count;
+            }
+          }
+        }
+      }
+      bias /= count;
+      bias_plain /= count;
+      std::printf(
+          "[glossy] floor, %s, roughness %.1f: bias %+.4f, worst %.4f (plain remainder: %+.4f, "
+          "%.4f)\n",
+          e.name.c_str(), roughness, bias, worst, bias_plain, worst_plain);
+      EXPECT_LT(std::fabs(bias), bias_bound[k][q]) << e.name << " at roughness " << roughness;
+      if (worst_bound[k][q] > 0.0) {
+        EXPECT_LT(worst, worst_bound[k][q]) << e.name << " at roughness " << roughness;
+      }
+    }
+  }
+}
+
 }  // namespace
 // The footprint-widened GGX (specular antialiasing): normalised for any covariance, the
 // isotropic GGX without one, and wider along the footprint's axis. Slope space makes the integral

@@ -297,11 +297,15 @@ TEST(GoldenGlossy, SharpMetalVariantMatchesTheReferenceAtSsaa4) {
 // (tests/data/golden/bunny-bumped-metal-sunset: bumps tilting the normal by up to 9 degrees, the
 // floor scored where its view is at least 20 degrees above it; README there). The reference's
 // own agreement with it, normal map included, is tests/pipeline/reference/golden_test.cpp's.
-// The all-frequency preset in the lookup mode, CPU, SSAA 2, measured: ground 43.45 dB (noise
-// 54.49 dB), in front of the bunny (rows 180-255) 42.20 dB (noise 53.67 dB), the bunny 51.73 dB
-// (noise 56.08 dB), ground mean ratios 0.992 / 0.994 / 0.996. The issue's target, 3 dB from the
-// noise, is not met on this golden (issue 16 stays open; docs/glossy.md says where the error
-// is): the thresholds sit a little under the figures.
+// The all-frequency preset in the lookup mode, CPU, SSAA 2, measured: ground 43.96 dB (noise
+// 54.49 dB), behind the bunny (rows 120-179) 51.31 dB (noise 56.81 dB), in front of it (rows
+// 180-255) 42.47 dB (noise 53.67 dB), the bunny 51.73 dB (noise 56.08 dB); ground mean ratios
+// 0.997 / 0.998 / 0.998, the bunny's 0.989 / 0.993 / 0.995. Behind the bunny U reads the
+// remainder mirrored below the horizon (docs/glossy.md, "The horizon's mirror"); with the plain
+// remainder it was 48.17 dB, ratios 0.993 / 0.995 / 0.995, and the ground 43.45 dB, which these
+// thresholds refuse. The issue's target, 3 dB from the noise, is not met on this golden (issue 16
+// stays open; docs/glossy.md says where the error is): the thresholds sit a little under the
+// figures.
 TEST(GoldenGlossy, NormalMappedFloorMatchesTheIndependentRenderer) {
   const fs::path golden =
       fs::path(TRILLIUM_SOURCE_DIR) / "tests" / "data" / "golden" / "bunny-bumped-metal-sunset";
@@ -311,9 +315,9 @@ TEST(GoldenGlossy, NormalMappedFloorMatchesTheIndependentRenderer) {
   const image::Image cycles = image::read_image(golden / "cycles.exr", false),
                      masks = image::read_image(golden / "masks.exr", false);
   const double peak = 1.354;  // README
-  const auto region = [&](float id, int first_row) {
-    return [&masks, id, first_row](int x, int y) {
-      return masks.at(x, y, 1) >= 0.5f && y >= first_row &&
+  const auto region = [&](float id, int first_row, int end_row) {
+    return [&masks, id, first_row, end_row](int x, int y) {
+      return masks.at(x, y, 1) >= 0.5f && y >= first_row && y < end_row &&
              std::fabs(masks.at(x, y, 2) - id) < 0.5f;
     };
   };
@@ -321,19 +325,22 @@ TEST(GoldenGlossy, NormalMappedFloorMatchesTheIndependentRenderer) {
   struct Part {
     const char* name;
     float id;  // masks.exr B: 1 mesh, 2 ground
-    int first_row;
-    double noise, threshold;
+    int first_row, end_row;
+    double noise, threshold, ratio_tolerance;
   };
-  for (const Part& p : {Part{"ground", 2.0f, 0, 54.49, 43.2}, Part{"front", 2.0f, 180, 53.67, 42.0},
-                        Part{"mesh", 1.0f, 0, 56.08, 51.5}}) {
-    const Score s = testing::score_image(cycles, img, peak, region(p.id, p.first_row));
+  for (const Part& p : {Part{"ground", 2.0f, 0, 256, 54.49, 43.7, 0.005},
+                        Part{"behind", 2.0f, 120, 180, 56.81, 51.0, 0.005},
+                        Part{"front", 2.0f, 180, 256, 53.67, 42.3, 0.005},
+                        Part{"mesh", 1.0f, 0, 256, 56.08, 51.5, 0.012}}) {
+    const Score s = testing::score_image(cycles, img, peak, region(p.id, p.first_row, p.end_row));
     std::printf(
         "[golden] bunny-bumped-metal-sunset %s, wavelet-lookup: %.2f dB (%.2f dB from "
         "the noise), mean ratio %.4f %.4f %.4f\n",
         p.name, s.psnr, p.noise - s.psnr, s.channel_ratio[0], s.channel_ratio[1],
         s.channel_ratio[2]);
     EXPECT_GE(s.psnr, p.threshold) << p.name;
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(s.channel_ratio[c], 1.0, 0.012) << p.name << " " << c;
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(s.channel_ratio[c], 1.0, p.ratio_tolerance) << p.name << " " << c;
   }
   fs::remove_all(dir);
 }

@@ -15,15 +15,17 @@
 // mean over the frames the map turns along it, those turned away from the camera adding nothing
 // (surface_kernel.h footprint_frames). The floor's GGX lobes get the preset's finer view grid
 // (56 views at roughness 0.3, BakeSettings::views_for). Measured (docs/glossy.md):
-//            noise      V turned with     V in its own   and footprint   and 56 views
-//                       the lobe          frame          frames          (32 before)
-//   ground   43.25 dB   31.78 dB          38.96 dB       40.05 dB        40.73 dB
-//   far      40.65 dB   34.10 dB, 1.7 %   37.22 dB       41.51 dB        41.51 dB
-//   middle   44.25 dB   40.41 dB          44.39 dB       44.95 dB        44.97 dB
-//   front    44.35 dB   28.18 dB          37.04 dB       37.04 dB        38.02 dB
-// every band's mean ratio now within 1 %. The thresholds sit a little under the figures now. The
+// (columns: V turned with the lobe, V in its own frame, and the footprint's frames, and 56 views
+// (32 before), and U from the horizon's mirror)
+//            noise      turned      own frame   footprint   56 views   mirror
+//   ground   43.25 dB   31.78 dB    38.96 dB    40.05 dB    40.73 dB   41.17 dB
+//   far      40.65 dB   34.10 dB    37.22 dB    41.51 dB    41.51 dB   42.32 dB
+//   middle   44.25 dB   40.41 dB    44.39 dB    44.95 dB    44.97 dB   46.01 dB
+//   front    44.35 dB   28.18 dB    37.04 dB    37.04 dB    38.02 dB   38.24 dB
+// every band's mean ratio now within 0.4 % (the floor's U reads the remainder mirrored below the
+// horizon, docs/glossy.md). The thresholds sit a little under the figures now. The
 // issue's target, 3 dB from the noise, is met and enforced on the ground as a whole and on the far
-// and middle bands. In front of the bunny, where its reflection lies, the floor is still 6.3 dB
+// and middle bands. In front of the bunny, where its reflection lies, the floor is still 6.1 dB
 // from the noise (issue 16 stays open; docs/glossy.md says what is left).
 
 #include <cmath>
@@ -159,8 +161,8 @@ TEST(NormalMappedFloor, ReflectsTheBunnyWhereTheGeometryPutsIt) {
   std::printf("[normal-map] GL against CPU on the ground: relative MSE %.3g\n", diff / norm);
   EXPECT_LE(diff / norm, 1e-6);
   for (const Band& b :
-       {Band{"ground", 0.0, 1.0, 40.4, true}, Band{"far", 0.0, 0.25, 41.3, true},
-        Band{"middle", 0.25, 0.7, 44.5, true}, Band{"front", 0.7, 1.0, 37.7, false}}) {
+       {Band{"ground", 0.0, 1.0, 40.9, true}, Band{"far", 0.0, 0.25, 42.0, true},
+        Band{"middle", 0.25, 0.7, 45.7, true}, Band{"front", 0.7, 1.0, 38.0, false}}) {
     const int top = int(b.top * ref0.height), bottom = int(b.bottom * ref0.height);
     const auto in = [&](int x, int y) { return y >= top && y < bottom && ground.at(x, y); };
     const double peak = testing::peak_over(ref0, in);

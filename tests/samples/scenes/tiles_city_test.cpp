@@ -9,10 +9,13 @@
 //
 // Measured (CPU, 256 remainder samples, the preset's view grids: 32 views, and more for GGX lobes
 // sharper than that, BakeSettings::views_for; docs/glossy.md):
-//   city    ground 38.31 dB against 39.96 dB of noise, mean ratios 0.994 / 0.995 / 0.997;
-//           bunny  40.98 dB against 42.52 dB, 0.997 / 0.994 / 0.994
-//   sunset  ground 40.01 dB against 40.30 dB, 0.985 / 0.988 / 0.992;
-//           bunny  38.71 dB against 39.75 dB, 0.988 / 0.989 / 0.991
+//   city    ground 38.47 dB against 39.96 dB of noise, mean ratios 0.995 / 0.996 / 0.998;
+//           bunny  41.00 dB against 42.52 dB, 0.997 / 0.995 / 0.995
+//   sunset  ground 41.65 dB against 40.30 dB, 0.995 / 0.993 / 0.995;
+//           bunny  38.95 dB against 39.75 dB, 0.991 / 0.992 / 0.993
+// with the floor's U read from the remainder mirrored below the horizon (docs/glossy.md, "The
+// horizon's mirror"); before it the grounds measured 38.31 and 40.01 dB (the sunset's 0.985 /
+// 0.988 / 0.992) and the bunny 40.98 and 38.71 dB.
 // Targets: within 3 dB of the noise and every channel within 2 %; the thresholds sit a little
 // under the measured figures. At 32 views for every lobe the grounds measured 38.40 and 39.93 dB,
 // the bunny 40.97 and 38.67 dB; at 16 views the grounds measured 37.70 and 38.59 dB; at the former
@@ -75,7 +78,7 @@ TEST(TilesCity, TexturedFloorAndGlossyBunnyMatchTheReferenceUnderCityAndSunset) 
   ASSERT_NO_FATAL_FAILURE(run_ok(
       fmt::format("{} bake {} --preset all-frequency -o {} -q", tool("trillium"),
                   (kSampleAssets / "scenes" / "tiles-city.json").string(), object.string())));
-  for (const Expected& e : {Expected{"city", 38.1, 40.7}, Expected{"sunset", 39.6, 38.4}}) {
+  for (const Expected& e : {Expected{"city", 38.2, 40.7}, Expected{"sunset", 41.3, 38.6}}) {
     SCOPED_TRACE(e.env);
     const fs::path scene = scene_lit_by(dir, e.env);
     const std::string size = "--size 256x256";
