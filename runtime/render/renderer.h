@@ -129,12 +129,11 @@ class Renderer {
   gl::Buffer vertices_, triangles_, records_, words_, frame_ubo_;
   std::unique_ptr<gpu::GpuBasisTables> basis_;
   std::vector<std::unique_ptr<VisibilitySet>> visibility_;
-  std::vector<gl::Texture2D> environments_;  // by light (1 x 1 black without a prefiltered map)
-  std::vector<gl::Texture2D> remainders_;    // by light: the lookup mode's capped remainder
-  std::vector<gl::Texture2D> irradiances_;   // by light: the remainder's irradiance map
-  std::vector<gl::Texture2D>
-      remainders_above_;             // by light: the remainder mirrored below the horizon
-  std::vector<gl::Buffer> sources_;  // by light: its compact sources (render_layout.h)
+  std::vector<gl::Texture2D> environments_;      // by light (1 x 1 black without a prefiltered map)
+  std::vector<gl::Texture2D> remainders_;        // by light: the lookup mode's capped remainder
+  std::vector<gl::Texture2D> irradiances_;       // by light: the remainder's irradiance map
+  std::vector<gl::Texture2D> remainders_above_;  // by light: R mirrored below the horizon
+  std::vector<gl::Buffer> sources_;              // by light: its compact sources (render_layout.h)
   std::map<std::string, std::unique_ptr<LightBuffers>> lights_;
   std::map<int, gl::Buffer> paper_;
   std::map<std::string, gl::Program> programs_;

@@ -178,13 +178,19 @@ std::vector<Case> environments() {
   return v;
 }
 
+// U's remainder part for the metal's two lobes (colored + white).
+glm::vec3 remainder_part(const LightView& view, const LobeShape& colored, const LobeShape& white,
+                         const glm::mat3& rot, const glm::vec3& wo, const glm::vec3& horizon) {
+  return lobe_remainder(view, rot, colored, wo, glm::vec3(0.0f), horizon) +
+         lobe_remainder(view, rot, white, wo, glm::vec3(0.0f), horizon);
+}
+
 // U of the metal's two lobes (colored + white) at view wo: the remainder's quadrature and every
 // source, nothing from below `horizon`.
 glm::vec3 metal_unoccluded(const LightView& view, std::span<const glm::vec4> packed,
                            const LobeShape& colored, const LobeShape& white, const glm::mat3& rot,
                            const glm::vec3& wo, const glm::vec3& horizon) {
-  glm::vec3 u = lobe_remainder(view, rot, colored, wo, glm::vec3(0.0f), horizon) +
-                lobe_remainder(view, rot, white, wo, glm::vec3(0.0f), horizon);
+  glm::vec3 u = remainder_part(view, colored, white, rot, wo, horizon);
   for (int i = 0; i < int(packed[0].w); ++i) {
     for (const LobeShape* p : {&colored, &white})
       u += lobe_from_source(*p, rot, wo, packed[size_t(1 + 2 * i)],
@@ -284,13 +290,6 @@ TEST(GlossyLobe, UnoccludedLightStopsAtTheVisibilityHorizon) {
   EXPECT_GT(cut, 0.03);  // so that a missing clip shows
   EXPECT_LT(worst, 0.018);
   EXPECT_LT(worst, worst_whole + 0.002);  // the clip adds nothing to the quadrature's own error
-}
-
-// U's remainder part for the metal's two lobes (colored + white).
-glm::vec3 remainder_part(const LightView& view, const LobeShape& colored, const LobeShape& white,
-                         const glm::mat3& rot, const glm::vec3& wo, const glm::vec3& horizon) {
-  return lobe_remainder(view, rot, colored, wo, glm::vec3(0.0f), horizon) +
-         lobe_remainder(view, rot, white, wo, glm::vec3(0.0f), horizon);
 }
 
 // A floor: the local frame's normal is the map's up, about which the environment turns, so the
