@@ -62,6 +62,13 @@ KernelData make_kernel_data(const runtime::ResidentScene& scene, const gpu::Basi
     k.lookup_light.irradiance = &light.irradiance_chain;
     k.lookup_light.sources = light.split_sources;
     k.lookup_light.basis = &basis;
+    if (options.mode == runtime::ShadingMode::kWaveletLookup) {
+      const std::vector<glm::mat3> flat =
+          flat_surface_rotations(frame, scene.vertices, scene.triangles);
+      k.shared_light =
+          std::make_shared<const std::vector<glm::vec4>>(pack_shared_lights(k.lookup_light, flat));
+      k.lookup_light.shared = *k.shared_light;
+    }
   }
   if (const runtime::PackedTable* t = runtime::mode_table(scene, options)) {
     k.light_floats = t->floats;

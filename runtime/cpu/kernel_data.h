@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -32,6 +33,9 @@ struct KernelData {
   const gpu::BasisTables* basis = nullptr;                    // the shading level's tables
   const lighting::OctahedralMipChain* environment = nullptr;  // null when the light has none
   LightView lookup_light;  // the lookup mode's split light (remainder, sources, this basis)
+  // The flat surfaces' shared lights (light_tree.h pack_shared_lights) that lookup_light.shared
+  // views, held here for the frame.
+  std::shared_ptr<const std::vector<glm::vec4>> shared_light;
   std::vector<const gpu::SparseSetLayout*> visibility;  // V per atlas
 };
 

@@ -118,12 +118,15 @@ void root_light_means(const LightView& l, const glm::mat3& rotation, vec3 out[20
   for (uint32_t r = 0; r < 20u; ++r) out[r] = scaled(out[r], s, even);
 }
 
-NodeLight node_light(const LightView& l, const glm::mat3& rotation, uint32_t w, const vec3& mean,
-                     uint32_t pick) {
+namespace {
+
+// node_light for every child at once: the coefficients, and each child's scaled mean.
+NodeLight children_light(const LightView& l, const glm::mat3& rotation, uint32_t w,
+                         const vec3& mean, vec3 picked[4]) {
   const gpu::TrilliumLookupNode& ln = l.basis->lookup[w];
   const gpu::TrilliumHaarNode& node = l.basis->nodes[w];
   NodeLight out;
-  vec3 raw(0.0f), picked(0.0f);
+  vec3 raw(0.0f), cms[4];
   float area = 0.0f;
   const uint32_t span = node.child_span;
   const bool fine = span >= fine_light_span(l.basis->info);
@@ -136,13 +139,94 @@ NodeLight node_light(const LightView& l, const glm::mat3& rotation, uint32_t w, 
     out.f0 = out.f0 + cm * (p.x * ca.w);
     out.f1 = out.f1 + cm * (p.y * ca.w);
     out.f2 = out.f2 + cm * (p.z * ca.w);
-    if (c == pick) picked = cm;
+    cms[c] = cm;
   }
   const vec3 s = mass_scale(mean * area, raw);
   out.f0 = scaled(out.f0, s, vec3(0.0f));
   out.f1 = scaled(out.f1, s, vec3(0.0f));
   out.f2 = scaled(out.f2, s, vec3(0.0f));
-  out.picked = scaled(picked, s, mean);
+  for (uint32_t c = 0; c < 4u; ++c) picked[c] = scaled(cms[c], s, mean);
+  return out;
+}
+
+constexpr uint32_t kSharedHeader = 23u;  // rotation (3) and root means (20)
+constexpr uint32_t kSharedPerWavelet = 7u;
+
+}  // namespace
+
+NodeLight node_light(const LightView& l, const glm::mat3& rotation, uint32_t w, const vec3& mean,
+                     uint32_t pick) {
+  vec3 picked[4];
+  NodeLight out = children_light(l, rotation, w, mean, picked);
+  out.picked = picked[pick];
+  return out;
+}
+
+std::vector<vec4> pack_shared_lights(const LightView& l, std::span<const glm::mat3> rotations) {
+  const gpu::BasisTables& bt = *l.basis;
+  const uint32_t wavelets = uint32_t(bt.nodes.size());
+  const uint32_t stride = kSharedHeader + kSharedPerWavelet * wavelets;
+  std::vector<vec4> out(1u + stride * rotations.size(), vec4(0.0f));
+  out[0] = vec4(float(rotations.size()), float(stride), 0.0f, 0.0f);
+  for (size_t i = 0; i < rotations.size(); ++i) {
+    const glm::mat3& rotation = rotations[i];
+    vec4* at = out.data() + 1u + i * stride;
+    for (int c = 0; c < 3; ++c) at[c] = vec4(rotation[c], 0.0f);
+    vec3 roots[20];
+    root_light_means(l, rotation, roots);
+    for (uint32_t r = 0; r < 20u; ++r) at[3u + r] = vec4(roots[r], 0.0f);
+    if (bt.info.level == 0u) continue;
+    // Depth first from each root's wavelet, every node at the mean its parent gives it.
+    struct Item {
+      uint32_t wavelet;
+      vec3 mean;
+    };
+    std::vector<Item> stack;
+    for (uint32_t r = 0; r < 20u; ++r) stack.push_back({r * bt.info.wavelet_root_span, roots[r]});
+    while (!stack.empty()) {
+      const Item it = stack.back();
+      stack.pop_back();
+      vec3 picked[4];
+      const NodeLight nl = children_light(l, rotation, it.wavelet, it.mean, picked);
+      vec4* node = at + kSharedHeader + kSharedPerWavelet * it.wavelet;
+      for (uint32_t c = 0; c < 4u; ++c) node[c] = vec4(picked[c], 0.0f);
+      node[4] = vec4(nl.f0, 0.0f);
+      node[5] = vec4(nl.f1, 0.0f);
+      node[6] = vec4(nl.f2, 0.0f);
+      const uint32_t span = bt.nodes[it.wavelet].child_span;
+      if (span == 0u) continue;
+      for (uint32_t c = 0; c < 4u; ++c) stack.push_back({it.wavelet + 1u + c * span, picked[c]});
+    }
+  }
+  return out;
+}
+
+int shared_light_at(const LightView& l, const glm::mat3& rotation) {
+  if (l.shared.empty()) return -1;
+  const int count = int(l.shared[0].x), stride = int(l.shared[0].y);
+  for (int i = 0; i < count; ++i) {
+    const int at = 1 + i * stride;
+    bool same = true;
+    for (int c = 0; c < 3; ++c) {
+      const vec3 d = glm::abs(vec3(l.shared[size_t(at + c)]) - rotation[c]);
+      same = same && std::max(d.x, std::max(d.y, d.z)) <= TRILLIUM_SHARED_ROTATION_EPSILON;
+    }
+    if (same) return at;
+  }
+  return -1;
+}
+
+void shared_root_means(const LightView& l, int at, vec3 out[20]) {
+  for (uint32_t r = 0; r < 20u; ++r) out[r] = vec3(l.shared[size_t(at) + 3u + r]);
+}
+
+NodeLight shared_node_light(const LightView& l, int at, uint32_t w, uint32_t pick) {
+  const size_t node = size_t(at) + kSharedHeader + kSharedPerWavelet * w;
+  NodeLight out;
+  out.picked = vec3(l.shared[node + pick]);
+  out.f0 = vec3(l.shared[node + 4u]);
+  out.f1 = vec3(l.shared[node + 5u]);
+  out.f2 = vec3(l.shared[node + 6u]);
   return out;
 }
 

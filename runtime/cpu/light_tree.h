@@ -42,6 +42,8 @@ struct LightView {
   // R above the horizon and mirrored below it (SplitEnvironment::remainder_above), for glossy
   // lobes clipped at the horizon's plane (glossy.h lobe_remainder).
   const lighting::OctahedralMipChain* remainder_above = nullptr;
+  // The light of whole flat surfaces at this frame's rotation (pack_shared_lights); empty: none.
+  std::span<const glm::vec4> shared;
 };
 
 // R's filtered mean over the triangle (centre, solid angle) of the local frame, at `rotation`
@@ -74,6 +76,25 @@ struct NodeLight {
 };
 NodeLight node_light(const LightView& l, const glm::mat3& rotation, uint32_t w,
                      const glm::vec3& mean, uint32_t pick);
+
+// The light that every sample of a flat surface reads, once per frame. All texels of a flat,
+// constant-frame surface (a floor) share one local frame, so their samples ask root_light_means
+// and node_light the same questions at the same rotation; a sample whose rotation is within
+// TRILLIUM_SHARED_ROTATION_EPSILON of a shared one reads the answers instead of tapping the
+// remainder (triple_kernel.cpp, render_triple.glsl). Layout, vec4 (the GL buffer's too):
+//   [0]                       (count, stride, 0, 0)
+//   per shared light, at 1 + i * stride:
+//     [0, 3)                  the rotation's columns (local -> map frame)
+//     [3, 23)                 the 20 roots' means (root_light_means)
+//     23 + 7 w + [0, 4)       wavelet w's four children's means (node_light's picked, at the mean
+//                             its parent gives it), then + [4, 7) its f0, f1, f2
+// stride = 23 + 7 x wavelets.
+std::vector<glm::vec4> pack_shared_lights(const LightView& l, std::span<const glm::mat3> rotations);
+// The offset of the shared light at `rotation` in l.shared, or -1.
+int shared_light_at(const LightView& l, const glm::mat3& rotation);
+// What root_light_means and node_light give at that shared light.
+void shared_root_means(const LightView& l, int at, glm::vec3 out[20]);
+NodeLight shared_node_light(const LightView& l, int at, uint32_t w, uint32_t pick);
 
 // The sources in a sample's local frame, merged by the leaf that holds them. At level L >= 1 a
 // leaf is (node: its parent's wavelet id, child: its digit); at level 0 node is END and the

@@ -407,6 +407,39 @@ SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const vec3&
   return s;
 }
 
+std::vector<glm::mat3> flat_surface_rotations(const gpu::RenderFrame& f,
+                                              std::span<const gpu::RenderVertex> vertices,
+                                              std::span<const uvec4> triangles) {
+  // Per primitive: its first vertex, and whether every vertex has that normal and tangent.
+  std::vector<uint32_t> first;
+  std::vector<char> flat;
+  for (const uvec4& t : triangles) {
+    if (t.w >= first.size()) {
+      first.resize(t.w + 1u, kNone);
+      flat.resize(t.w + 1u, 1);
+    }
+    if (first[t.w] == kNone) first[t.w] = t.x;
+    const gpu::RenderVertex& a = vertices[first[t.w]];
+    for (uint32_t v : {t.x, t.y, t.z}) {
+      flat[t.w] = flat[t.w] && vertices[v].normal == a.normal &&
+                  vertices[v].frame_tangent == a.frame_tangent;
+    }
+  }
+  std::vector<glm::mat3> out;
+  for (size_t q = 0; q < first.size(); ++q) {
+    if (first[q] == kNone || !flat[q]) continue;
+    // The frame surface_sample builds from these attributes.
+    const gpu::RenderVertex& a = vertices[first[q]];
+    const vec3 N = unit(vec3(a.normal)), tf = vec3(a.frame_tangent);
+    const vec3 tt = tf - glm::dot(tf, N) * N;
+    const float len = std::sqrt(glm::dot(tt, tt));
+    const vec3 T = len > 1e-6f ? tt / len : any_perpendicular(N);
+    const glm::mat3 r = map_rotation(f, T, glm::cross(N, T), N);
+    if (std::find(out.begin(), out.end(), r) == out.end()) out.push_back(r);
+  }
+  return out;
+}
+
 TexelBlend texel_blend(const KernelData& k, const SurfaceSample& s) {
   const gpu::AtlasRecord rec =
       gpu::trillium_atlas_record(k.records[k.frame->records_b.atlases + s.atlas]);

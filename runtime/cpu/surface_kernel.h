@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
+#include <vector>
 
 #include <glm/mat3x3.hpp>
 #include <glm/vec2.hpp>
@@ -70,6 +72,13 @@ glm::vec3 camera_ray(const gpu::RenderFrame& f, float px, float py);
 glm::vec3 hit_barycentrics(const KernelData& k, uint32_t triangle, const glm::vec3& origin,
                            const glm::vec3& dir);
 SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const glm::vec3& dir);
+// The rotations (local -> map frame, at frame f) of the flat surfaces: primitives whose vertices
+// all have one normal and one frame tangent, so that surface_sample gives every texel of them
+// that one frame (a floor). Each distinct rotation once, in primitive order: the lookup mode's
+// shared lights (light_tree.h pack_shared_lights).
+std::vector<glm::mat3> flat_surface_rotations(const gpu::RenderFrame& f,
+                                              std::span<const gpu::RenderVertex> vertices,
+                                              std::span<const glm::uvec4> triangles);
 // How the interpolated normal spreads over a target sample's footprint. The sample's ray (dir)
 // and the next samples' rays across (dx) and down (dy) meet the triangle's plane, where the
 // vertex normals interpolate (unclamped: a GPU derivative's view) to N, N_x and N_y. Their

@@ -206,6 +206,7 @@ struct WaveletPass {
   // L: the table entries, or the split light's root means and its sources' leaves.
   TableBlend tb;
   vec3 root_lm[20];
+  int shared = -1;  // the shared light at this rotation (light_tree.h shared_light_at), or -1
   SourceLeaves src;
   // What the glossy lobes receive from each of the first `sources` sources (occlusion form).
   int sources = 0;
@@ -332,9 +333,20 @@ void locate_light(WaveletPass& p) {
   if (p.table) {
     p.tb = table_blend(p.k, p.rotation);
   } else {
-    root_light_means(p.k.lookup_light, p.rotation, p.root_lm);
+    p.shared = shared_light_at(p.k.lookup_light, p.rotation);
+    if (p.shared >= 0) {
+      shared_root_means(p.k.lookup_light, p.shared, p.root_lm);
+    } else {
+      root_light_means(p.k.lookup_light, p.rotation, p.root_lm);
+    }
     p.src = locate_sources(p.k.lookup_light, p.rotation, p.s.rotation);
   }
+}
+
+// node_light at the pass's rotation, read from the shared light where there is one.
+NodeLight pass_node_light(const WaveletPass& p, uint32_t w, const vec3& mean, uint32_t pick) {
+  return p.shared >= 0 ? shared_node_light(p.k.lookup_light, p.shared, w, pick)
+                       : node_light(p.k.lookup_light, p.rotation, w, mean, pick);
 }
 
 // The 20 roots' terms: L's, V's (or O's) and rho's means times the root's area.
@@ -480,10 +492,10 @@ vec3 light_on_node(const WaveletPass& p, uint32_t id, vec3& f0, vec3& f1, vec3& 
   while (at != id) {
     const uint32_t ns = bt.nodes[at].child_span;
     const uint32_t c = (id - at - 1u) / ns;
-    lm = node_light(p.k.lookup_light, p.rotation, at, lm, c).picked;
+    lm = pass_node_light(p, at, lm, c).picked;
     at = at + 1u + c * ns;
   }
-  const NodeLight nl = node_light(p.k.lookup_light, p.rotation, id, lm, 0u);
+  const NodeLight nl = pass_node_light(p, id, lm, 0u);
   f0 = nl.f0;
   f1 = nl.f1;
   f2 = nl.f2;

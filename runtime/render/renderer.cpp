@@ -8,6 +8,8 @@
 
 #include "format/basis/haar_basis.h"
 #include "runtime/cpu/evaluator.h"
+#include "runtime/cpu/light_tree.h"
+#include "runtime/cpu/surface_kernel.h"
 #include "runtime/gl/readback.h"
 #include "runtime/gpu/environment_texture.h"
 #include "runtime/lighting/irradiance_map.h"
@@ -66,8 +68,8 @@ Renderer::Renderer(const runtime::ResidentScene& scene, const RendererOptions& o
   words_ = upload(scene.words, "scene words");
   frame_ubo_ =
       gl::Buffer(sizeof(gpu::RenderFrame), GL_DYNAMIC_STORAGE_BIT, nullptr, "render frame");
-  basis_ = std::make_unique<gpu::GpuBasisTables>(
-      gpu::build_basis_tables(basis::HaarBasis::at_level(scene.level)), true);
+  basis_tables_ = gpu::build_basis_tables(basis::HaarBasis::at_level(scene.level));
+  basis_ = std::make_unique<gpu::GpuBasisTables>(basis_tables_, true);
   for (const runtime::LightData& l : scene.lights) {
     if (l.has_prefiltered) {
       environments_.push_back(
@@ -250,6 +252,21 @@ void Renderer::render(const runtime::ShadingOptions& o, const conventions::Camer
   render_frame(o, runtime::make_render_frame(scene_, o, camera, ssaa));
 }
 
+std::vector<glm::vec4> Renderer::shared_lights(const runtime::ShadingOptions& o,
+                                               const gpu::RenderFrame& frame) const {
+  const runtime::LightData& l = scene_.lights[size_t(o.light)];
+  if (o.mode != runtime::ShadingMode::kWaveletLookup || !l.has_prefiltered) {
+    return std::vector<glm::vec4>(1, glm::vec4(0.0f));
+  }
+  // What the CPU evaluator's make_kernel_data builds, from the same inputs.
+  cpu::LightView view;
+  view.remainder = &l.split.remainder;
+  view.sources = l.split_sources;
+  view.basis = &basis_tables_;
+  return cpu::pack_shared_lights(
+      view, cpu::flat_surface_rotations(frame, scene_.vertices, scene_.triangles));
+}
+
 void Renderer::render_frame(const runtime::ShadingOptions& o, const gpu::RenderFrame& frame) {
   const int n = int(frame.target.ssaa), tw = int(frame.target.width), th = int(frame.target.height);
   const int width = tw / n, height = th / n;
@@ -280,6 +297,8 @@ void Renderer::render_frame(const runtime::ShadingOptions& o, const gpu::RenderF
   irradiances_[size_t(o.light)].bind(TRILLIUM_UNIT_IRRADIANCE);
   remainders_above_[size_t(o.light)].bind(TRILLIUM_UNIT_REMAINDER_ABOVE);
   sources_[size_t(o.light)].bind_storage(TRILLIUM_RENDER_BINDING_SOURCES);
+  shared_light_ = upload(shared_lights(o, frame), "shared lights");
+  shared_light_.bind_storage(TRILLIUM_RENDER_BINDING_SHARED_LIGHT);
 
   // 1. ids.
   ids_timer_.begin();
@@ -421,6 +440,7 @@ runtime::MemoryReport Renderer::gpu_memory() const {
   for (const gl::Texture2D& e : environments_) m.add_gpu("lighting/prefiltered", e.bytes());
   for (const gl::Texture2D& e : remainders_) m.add_gpu("lighting/remainder", e.bytes());
   for (const gl::Buffer& b : sources_) m.add_gpu("lighting/sources", b.size());
+  m.add_gpu("lighting/shared", shared_light_.size());  // the last frame's (pack_shared_lights)
   for (const auto& [k, b] : lights_) {
     m.add_gpu("lighting/table", b->floats.size());
     m.add_gpu("lighting/rotations", b->records.size());

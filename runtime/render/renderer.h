@@ -119,6 +119,9 @@ class Renderer {
   const LightBuffers& light_buffers(const runtime::ShadingOptions& options);
   const gl::Buffer& paper_buffer(int level);
   void render_frame(const runtime::ShadingOptions& options, const gpu::RenderFrame& frame);
+  // The lookup mode's shared lights for this frame (cpu::pack_shared_lights), or one empty header.
+  std::vector<glm::vec4> shared_lights(const runtime::ShadingOptions& options,
+                                       const gpu::RenderFrame& frame) const;
   void ensure_targets(int width, int height, int ssaa);
   void pump();
   const gl::ShaderLibrary& library() const;
@@ -127,7 +130,9 @@ class Renderer {
   RendererOptions options_;
   gl::UploadRing ring_;
   gl::Buffer vertices_, triangles_, records_, words_, frame_ubo_;
+  gpu::BasisTables basis_tables_;  // the CPU copy: the lookup mode's shared lights read it
   std::unique_ptr<gpu::GpuBasisTables> basis_;
+  gl::Buffer shared_light_;  // this frame's (render_layout.h TRILLIUM_RENDER_BINDING_SHARED_LIGHT)
   std::vector<std::unique_ptr<VisibilitySet>> visibility_;
   std::vector<gl::Texture2D> environments_;      // by light (1 x 1 black without a prefiltered map)
   std::vector<gl::Texture2D> remainders_;        // by light: the lookup mode's capped remainder

@@ -138,6 +138,11 @@ using uvec4 = glm::uvec4;
 // vec4[]: the active light's compact sources for the lookup mode (runtime/lighting/light_split.h
 // packed(): (remainder integral RGB, count), then per source (direction, spread), (power RGB, 0)).
 #define TRILLIUM_RENDER_BINDING_SOURCES 13
+// vec4[]: the light of whole flat surfaces at this frame's rotation, for the lookup mode
+// (runtime/cpu/light_tree.h pack_shared_lights; (0, 0, 0, 0) when there is none).
+#define TRILLIUM_RENDER_BINDING_SHARED_LIGHT 14
+// A sample reads a shared light when its rotation's entries are within this of the shared one's.
+#define TRILLIUM_SHARED_ROTATION_EPSILON 1e-6f
 #define TRILLIUM_RENDER_UBO_FRAME 0
 // Image units of the shading pass: the id buffer (r32ui) and the shaded samples (rgba32f).
 #define TRILLIUM_RENDER_IMAGE_IDS 0

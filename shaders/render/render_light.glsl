@@ -10,6 +10,40 @@ layout(std430, binding = TRILLIUM_BINDING_LOCATE) readonly restrict buffer Trill
   vec4 trillium_locate[];
 };
 
+// The flat surfaces' shared lights (light_tree.h pack_shared_lights has the layout).
+layout(std430, binding = TRILLIUM_RENDER_BINDING_SHARED_LIGHT) readonly restrict buffer
+    TrilliumSharedLight {
+  vec4 trillium_shared_light[];
+};
+
+// The offset of the shared light at rotation r, or -1 (light_tree.h shared_light_at).
+int trillium_shared_light_at(mat3 r) {
+  int count = int(trillium_shared_light[0].x), stride = int(trillium_shared_light[0].y);
+  for (int i = 0; i < count; ++i) {
+    int at = 1 + i * stride;
+    bool same = true;
+    for (int c = 0; c < 3; ++c) {
+      vec3 d = abs(trillium_shared_light[at + c].xyz - r[c]);
+      same = same && max(d.x, max(d.y, d.z)) <= TRILLIUM_SHARED_ROTATION_EPSILON;
+    }
+    if (same) return at;
+  }
+  return -1;
+}
+
+void trillium_shared_root_means(int at, out vec3 means[20]) {
+  for (int r = 0; r < 20; ++r) means[r] = trillium_shared_light[at + 3 + r].xyz;
+}
+
+void trillium_shared_node_light(int at, uint w, uint pick, out vec3 f0, out vec3 f1, out vec3 f2,
+                                out vec3 picked) {
+  int node = at + 23 + 7 * int(w);
+  picked = trillium_shared_light[node + int(pick)].xyz;
+  f0 = trillium_shared_light[node + 4].xyz;
+  f1 = trillium_shared_light[node + 5].xyz;
+  f2 = trillium_shared_light[node + 6].xyz;
+}
+
 // One bilinear read of the mip level nearest to the triangle's lod (light_tree.h).
 vec3 trillium_remainder_lookup(vec4 ca) {
   vec2 uv = trillium_octa_uv_of_unit(trillium_rotate(g_trillium_rotation, ca.xyz));

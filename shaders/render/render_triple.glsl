@@ -24,6 +24,8 @@ layout(std430, binding = TRILLIUM_RENDER_BINDING_PAPER) readonly restrict buffer
 };
 
 mat3 g_trillium_rotation = mat3(1.0);
+// The shared light at g_trillium_rotation (render_light.glsl trillium_shared_light_at), or -1.
+int g_trillium_shared = -1;
 
 vec3 trillium_rotate(mat3 r, vec3 c) { return r[0] * c.x + r[1] * c.y + r[2] * c.z; }
 
@@ -43,6 +45,16 @@ vec3 trillium_light_mean(uint tree_node, vec4 centre_area) {
 #include "render_glossy.glsl"
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_LOOKUP
 #include "render_light.glsl"
+
+// trillium_node_light at the pass's rotation, read from the shared light where there is one.
+void trillium_pass_node_light(uint w, vec3 mean, uint pick, out vec3 f0, out vec3 f1,
+                              out vec3 f2, out vec3 picked) {
+  if (g_trillium_shared >= 0) {
+    trillium_shared_node_light(g_trillium_shared, w, pick, f0, f1, f2, picked);
+  } else {
+    trillium_node_light(w, mean, pick, f0, f1, f2, picked);
+  }
+}
 #endif
 
 struct TrilliumTableBlend {
@@ -284,7 +296,12 @@ void trillium_locate_light(TrilliumSurface s) {
 #if TRILLIUM_RENDER_MODE == TRILLIUM_MODE_WAVELET_TABLE
   g_trillium_pass.tb = trillium_table_blend(g_trillium_rotation);
 #else
-  trillium_root_light_means(g_trillium_pass.root_lm);
+  g_trillium_shared = trillium_shared_light_at(g_trillium_rotation);
+  if (g_trillium_shared >= 0) {
+    trillium_shared_root_means(g_trillium_shared, g_trillium_pass.root_lm);
+  } else {
+    trillium_root_light_means(g_trillium_pass.root_lm);
+  }
   trillium_locate_sources(g_trillium_rotation, s.rotation, g_trillium_pass.src);
 #endif
 }
@@ -463,12 +480,12 @@ vec3 trillium_light_on_node(uint id, out vec3 f0, out vec3 f1, out vec3 f2) {
     uint ns = trillium_haar_nodes[at].child_span;
     uint c = (id - at - 1u) / ns;
     vec3 picked;
-    trillium_node_light(at, lm, c, d0, d1, d2, picked);
+    trillium_pass_node_light(at, lm, c, d0, d1, d2, picked);
     lm = picked;
     at = at + 1u + c * ns;
   }
   vec3 unused;
-  trillium_node_light(id, lm, 0u, f0, f1, f2, unused);
+  trillium_pass_node_light(id, lm, 0u, f0, f1, f2, unused);
 #endif
   return lm;
 }

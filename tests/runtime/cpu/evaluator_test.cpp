@@ -26,7 +26,9 @@
 #include "format/conventions/octahedral_map.h"
 #include "format/conventions/view_grid.h"
 #include "runtime/cpu/evaluator.h"
+#include "runtime/cpu/rasterizer.h"
 #include "runtime/cpu/shading_kernel.h"
+#include "runtime/cpu/surface_kernel.h"
 #include "runtime/scene/render_frame.h"
 #include "tests/runtime/scene/analytic_scene.h"
 #include "tests/support/triple_product.h"
@@ -209,6 +211,56 @@ TEST(Evaluator, WaveletLookupEqualsTheReferenceTripleProduct) {
   o.texel_filter = runtime::TexelFilter::kNearest;
   o.node_cap = 12;
   check_mode(o);
+}
+
+// The ground is flat (one normal, one frame tangent) and the sphere is not, so the lookup mode
+// shares the ground's light (light_tree.h pack_shared_lights) and every ground sample reads it,
+// while sphere samples tap the remainder themselves. Both must shade as without the shared light,
+// to the rounding that TRILLIUM_SHARED_ROTATION_EPSILON allows (the ground samples' rotations
+// come from interpolated vertex attributes, equal to the shared one to an ulp or so).
+TEST(Evaluator, FlatSurfacesReadTheirSharedLight) {
+  Fixture& fx = fixture();
+  ShadingOptions o;
+  o.mode = ShadingMode::kWaveletLookup;
+  o.env_rotation_deg = 40;
+  const runtime::ImageSpec spec = small_spec();
+  const gpu::RenderFrame f = runtime::make_render_frame(fx.scene, o, spec);
+  EXPECT_EQ(flat_surface_rotations(f, fx.scene.vertices, fx.scene.triangles).size(), 1u);
+  const KernelData k = kernel(fx.scene, fx.basis, f, o);
+  ASSERT_FALSE(k.lookup_light.shared.empty());
+  KernelData plain = k;
+  plain.lookup_light.shared = {};
+  const IdBuffer ids = rasterize(fx.scene.vertices, fx.scene.triangles, f, near_plane(fx.scene));
+  int shared = 0, own = 0;
+  double worst = 0.0;
+  for (int y = 0; y < ids.height; ++y) {
+    for (int x = 0; x < ids.width; ++x) {
+      const uint32_t id = ids.at(x, y);
+      if (id == 0u) continue;
+      const glm::vec3 dir = camera_ray(f, (float(x) + 0.5f) / float(f.target.ssaa),
+                                       (float(y) + 0.5f) / float(f.target.ssaa));
+      const SurfaceSample s = surface_sample(k, id - 1u, dir);
+      const glm::uvec4 t = fx.scene.triangles[id - 1u];
+      const bool ground = fx.scene.vertices[t.x].normal.y > 0.999f &&
+                          fx.scene.vertices[t.y].normal.y > 0.999f &&
+                          fx.scene.vertices[t.z].normal.y > 0.999f;
+      const bool reads = shared_light_at(k.lookup_light, s.visibility_rotation) >= 0;
+      (reads ? shared : own) += 1;
+      if (!ground) {
+        EXPECT_FALSE(reads) << x << "," << y;
+      }
+      const glm::vec4 a = shade_sample(k, id, uint32_t(x), uint32_t(y));
+      const glm::vec4 b = shade_sample(plain, id, uint32_t(x), uint32_t(y));
+      for (int c = 0; c < 3; ++c) {
+        worst = std::max(worst, double(std::fabs(a[c] - b[c])) / (std::fabs(b[c]) + 1e-3));
+      }
+    }
+  }
+  std::printf("[shared light] %d samples read it, %d their own; worst relative change %.2e\n",
+              shared, own, worst);
+  EXPECT_GT(shared, 100);
+  EXPECT_GT(own, 100);
+  EXPECT_LE(worst, 1e-5);
 }
 
 TEST(Evaluator, WaveletTableEqualsTheReferenceTripleProduct) {

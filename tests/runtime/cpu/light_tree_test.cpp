@@ -26,6 +26,14 @@
 //                          child): texel-scale detail that filtered taps cannot place; this is
 //                          the open part of issue 12's leaf requirement for real maps
 //                          (docs/all-frequency-lighting.md)
+//              Each figure is also split into the remainder's share (the leaf's R against brute
+//              force over R's own texels) and the sources' (the leaf's source power against the
+//              stored map minus R), each bounded the same way. The sources' share is the larger
+//              from level 3 on: a source is a point standing for the excess of one texel of the
+//              mip it was gathered at (forest.exr: mip 3, 5.6 degrees), so a leaf smaller than
+//              that texel gets all of its power or none (forest 12.8 % of 18.9 % at level 4;
+//              suns 2-4 % to level 4, up to 14 % at 6). The remainder's share of forest.exr is
+//              5-9 % at every level from 1 on.
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -55,9 +63,13 @@ struct Environment {
   std::string name;
   lighting::OctahedralMipChain chain;  // as the archive stores it (float16 values)
   std::vector<double> misplaced;       // tolerance by level 0..6 (see the header)
+  std::vector<double> remainder_part;  // of it, the remainder's share
+  std::vector<double> sources_part;    // and the sources'
 };
 
 const std::vector<double> kSunTolerance = {0.06, 0.06, 0.06, 0.06, 0.06, 0.09, 0.19};
+const std::vector<double> kSunRemainderPart = {0.004, 0.0045, 0.004, 0.006, 0.0045, 0.006, 0.015};
+const std::vector<double> kSunSourcesPart = {0.015, 0.046, 0.03, 0.039, 0.054, 0.085, 0.175};
 
 lighting::OctahedralMipChain stored_chain(const pipeline::EnvironmentSource& env, int base) {
   pipeline::PrefilterOptions po;
@@ -81,7 +93,7 @@ Environment sun(double radius_deg, bool on_corner) {
   env.sun = d;
   char name[64];
   std::snprintf(name, sizeof(name), "sun %.2f deg %s", radius_deg, on_corner ? "corner" : "centre");
-  return {name, stored_chain(env, base), kSunTolerance};
+  return {name, stored_chain(env, base), kSunTolerance, kSunRemainderPart, kSunSourcesPart};
 }
 
 Environment gradient() {
@@ -99,8 +111,13 @@ Environment gradient() {
   }
   pipeline::EnvironmentSource env;
   env.map = std::make_shared<const image::Image>(std::move(map));
-  return {
-      "sky gradient", stored_chain(env, 128), {0.019, 0.025, 0.0075, 0.0075, 0.011, 0.019, 0.047}};
+  // No sources: the remainder is the map, and the sources' share is zero (to the brute force's
+  // summation order, ~1e-14).
+  return {"sky gradient",
+          stored_chain(env, 128),
+          {0.019, 0.025, 0.0075, 0.0075, 0.011, 0.019, 0.047},
+          {0.013, 0.02, 0.0052, 0.0055, 0.009, 0.018, 0.046},
+          std::vector<double>(7, 1e-12)};
 }
 
 Environment forest() {
@@ -109,7 +126,11 @@ Environment forest() {
   lo.warnings = &warnings;
   const pipeline::EnvironmentSource env = pipeline::load_environment_file(
       std::string(TRILLIUM_SOURCE_DIR) + "/tests/data/golden/bunny-forest/forest.exr", lo);
-  return {"forest.exr", stored_chain(env, 256), {0.055, 0.095, 0.11, 0.12, 0.235, 0.29, 0.33}};
+  return {"forest.exr",
+          stored_chain(env, 256),
+          {0.055, 0.095, 0.11, 0.12, 0.235, 0.29, 0.33},
+          {0.062, 0.093, 0.08, 0.076, 0.093, 0.105, 0.11},
+          {0.0085, 0.011, 0.037, 0.055, 0.16, 0.21, 0.24}};
 }
 
 const std::vector<Environment>& environments() {
@@ -200,6 +221,66 @@ TEST(LightSplit, SunsBecomeSourcesAndSmoothMapsStayWhole) {
   EXPECT_EQ(n.remainder.level(0), e[0].chain.level(0));
 }
 
+// A flat surface's samples read the light of their shared rotation from pack_shared_lights
+// instead of tapping the remainder (triple_kernel.cpp, render_triple.glsl). What they read must
+// be what root_light_means and node_light give at that rotation, to the bit, at every wavelet
+// along the traversal's means; and only a rotation within TRILLIUM_SHARED_ROTATION_EPSILON of a
+// shared one may find it.
+TEST(SharedLight, IsThePerSampleLightToTheBit) {
+  const basis::HaarBasis& hb = basis::HaarBasis::at_level(3);
+  const gpu::BasisTables bt = gpu::build_basis_tables(hb);
+  const Environment& e = environments().back();
+  const lighting::SplitEnvironment split = lighting::split_environment(e.chain);
+  const std::vector<glm::vec4> packed = split.packed();
+  std::mt19937_64 rng(5);
+  const std::vector<glm::mat3> rotations = {random_rotation(rng), random_rotation(rng)};
+  const LightView plain{&split.remainder, packed, &bt};
+  const std::vector<glm::vec4> shared = pack_shared_lights(plain, rotations);
+  LightView view = plain;
+  view.shared = shared;
+  ASSERT_EQ(shared.size(), 1u + 2u * (23u + 7u * bt.nodes.size()));
+  for (const glm::mat3& rot : rotations) {
+    const int at = shared_light_at(view, rot);
+    ASSERT_GE(at, 1);
+    glm::vec3 expected[20], got[20];
+    root_light_means(plain, rot, expected);
+    shared_root_means(view, at, got);
+    for (int r = 0; r < 20; ++r) EXPECT_EQ(got[r], expected[r]) << "root " << r;
+    // Depth first, each wavelet at the mean its parent's node_light gives it.
+    struct Item {
+      uint32_t wavelet;
+      glm::vec3 mean;
+    };
+    std::vector<Item> stack;
+    for (uint32_t r = 0; r < 20u; ++r)
+      stack.push_back({r * bt.info.wavelet_root_span, expected[r]});
+    size_t checked = 0;
+    while (!stack.empty()) {
+      const Item it = stack.back();
+      stack.pop_back();
+      const uint32_t span = bt.nodes[it.wavelet].child_span;
+      for (uint32_t c = 0; c < 4u; ++c) {
+        const NodeLight want = node_light(plain, rot, it.wavelet, it.mean, c);
+        const NodeLight have = shared_node_light(view, at, it.wavelet, c);
+        ASSERT_EQ(have.picked, want.picked) << "wavelet " << it.wavelet << " child " << c;
+        ASSERT_EQ(have.f0, want.f0);
+        ASSERT_EQ(have.f1, want.f1);
+        ASSERT_EQ(have.f2, want.f2);
+        if (span > 0u) stack.push_back({it.wavelet + 1u + c * span, want.picked});
+      }
+      ++checked;
+    }
+    EXPECT_EQ(checked, bt.nodes.size());
+  }
+  // Within the tolerance it is found; beyond it, not.
+  glm::mat3 near = rotations[0], far = rotations[0];
+  near[1].y += 0.5f * TRILLIUM_SHARED_ROTATION_EPSILON;
+  far[1].y += 4.0f * TRILLIUM_SHARED_ROTATION_EPSILON;
+  EXPECT_EQ(shared_light_at(view, near), shared_light_at(view, rotations[0]));
+  EXPECT_EQ(shared_light_at(view, far), -1);
+  EXPECT_EQ(shared_light_at(plain, rotations[0]), -1) << "no shared lights: none found";
+}
+
 class ProjectionTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(ProjectionTest, ExactAtEveryNodeForRandomRotations) {
@@ -215,6 +296,7 @@ TEST_P(ProjectionTest, ExactAtEveryNodeForRandomRotations) {
     const glm::dvec3 total = lighting::base_integral(e.chain);
     const double mean_radiance = max_abs(total) / kFourPi;
     double worst_children = 0, worst_roots = 0, worst_leaf = 0, misplaced = 0;
+    double misplaced_remainder = 0, misplaced_sources = 0;
     for (int trial = 0; trial < 3; ++trial) {
       const glm::mat3 rot = random_rotation(rng);
       const LightProjection p = project_light(view, hb, rot);
@@ -230,23 +312,32 @@ TEST_P(ProjectionTest, ExactAtEveryNodeForRandomRotations) {
         worst_children = std::max(worst_children, max_abs(sum - integral(node)) / scale);
       }
       const std::vector<glm::dvec3> bf = brute_force(e.chain, tree, rot);
-      double wrong = 0.0;
+      const std::vector<glm::dvec3> bf_remainder = brute_force(split.remainder, tree, rot);
+      double wrong = 0.0, wrong_remainder = 0.0, wrong_sources = 0.0;
       for (uint32_t t = 0; t < tree.leaf_count(); ++t) {
         const uint32_t node = tree.leaf_node(t);
         const double scale = max_abs(bf[t]) + mean_radiance * tree.area(node);
         worst_leaf = std::max(worst_leaf, max_abs(integral(node) - bf[t]) / scale);
         wrong += max_abs(integral(node) - bf[t]);
+        wrong_remainder += max_abs(p.remainder[node] - bf_remainder[t]);
+        wrong_sources += max_abs(p.sources[node] - (bf[t] - bf_remainder[t]));
       }
       misplaced = std::max(misplaced, 0.5 * wrong / max_abs(total));
+      misplaced_remainder = std::max(misplaced_remainder, 0.5 * wrong_remainder / max_abs(total));
+      misplaced_sources = std::max(misplaced_sources, 0.5 * wrong_sources / max_abs(total));
     }
     const double tolerance = e.misplaced[size_t(level)];
     std::printf(
         "[projection] level %d %-22s children %.2e roots %.2e leaves: misplaced %.4f "
-        "(tolerance %.3f), worst leaf %.3f of (its integral + mean x area)\n",
-        level, e.name.c_str(), worst_children, worst_roots, misplaced, tolerance, worst_leaf);
+        "(tolerance %.3f): remainder %.4f, sources %.4f; worst leaf %.3f of (its integral + mean "
+        "x area)\n",
+        level, e.name.c_str(), worst_children, worst_roots, misplaced, tolerance,
+        misplaced_remainder, misplaced_sources, worst_leaf);
     EXPECT_LE(worst_children, 1e-5) << e.name;
     EXPECT_LE(worst_roots, 1e-5) << e.name;
     EXPECT_LE(misplaced, tolerance) << e.name;
+    EXPECT_LE(misplaced_remainder, e.remainder_part[size_t(level)]) << e.name;
+    EXPECT_LE(misplaced_sources, e.sources_part[size_t(level)]) << e.name;
   }
 }
 
