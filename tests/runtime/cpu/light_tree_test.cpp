@@ -29,11 +29,11 @@
 //              Each figure is also split into the remainder's share (the leaf's R against brute
 //              force over R's own texels) and the sources' (the leaf's source power against the
 //              stored map minus R), each bounded the same way. The sources' share is the larger
-//              from level 3 on: a source is a point standing for the excess of one texel of the
-//              mip it was gathered at (forest.exr: mip 3, 5.6 degrees), so a leaf smaller than
-//              that texel gets all of its power or none (forest 12.8 % of 18.9 % at level 4;
-//              suns 2-4 % to level 4, up to 14 % at 6). The remainder's share of forest.exr is
-//              5-9 % at every level from 1 on.
+//              from level 4 on for forest.exr, and at every level for the suns: a source is a
+//              point standing for the excess of one texel of the mip it was gathered at
+//              (forest.exr: mip 3, 5.6 degrees), so a leaf smaller than that texel gets all of
+//              its power or none (forest 12.8 % of 18.9 % at level 4; suns 1-4 % to level 4, up
+//              to 14 % at 6). The remainder's share of forest.exr is 5-9 % at every level.
 #include <cmath>
 #include <cstdio>
 #include <random>
