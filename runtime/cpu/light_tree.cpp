@@ -149,8 +149,8 @@ NodeLight children_light(const LightView& l, const glm::mat3& rotation, uint32_t
   return out;
 }
 
-constexpr uint32_t kSharedHeader = 23u;  // rotation (3) and root means (20)
-constexpr uint32_t kSharedPerWavelet = 7u;
+constexpr uint32_t kSharedHeader = TRILLIUM_SHARED_LIGHT_HEADER;
+constexpr uint32_t kSharedPerWavelet = TRILLIUM_SHARED_LIGHT_PER_WAVELET;
 
 }  // namespace
 

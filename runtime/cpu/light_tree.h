@@ -88,7 +88,7 @@ NodeLight node_light(const LightView& l, const glm::mat3& rotation, uint32_t w,
 //     [3, 23)                 the 20 roots' means (root_light_means)
 //     23 + 7 w + [0, 4)       wavelet w's four children's means (node_light's picked, at the mean
 //                             its parent gives it), then + [4, 7) its f0, f1, f2
-// stride = 23 + 7 x wavelets.
+// stride = 23 + 7 x wavelets (TRILLIUM_SHARED_LIGHT_HEADER, _PER_WAVELET in render_layout.h).
 std::vector<glm::vec4> pack_shared_lights(const LightView& l, std::span<const glm::mat3> rotations);
 // The offset of the shared light at `rotation` in l.shared, or -1.
 int shared_light_at(const LightView& l, const glm::mat3& rotation);

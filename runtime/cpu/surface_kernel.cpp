@@ -318,6 +318,16 @@ vec4 uv0_gradient(const KernelData& k, uint32_t triangle, const vec2& uv0, const
 namespace {
 
 // The rotation from the local frame (T, B, N, world) to the map frame: R_y(phi) (T, B, N).
+// The local frame of a sample from its interpolated normal n and frame tangent tf: N = n
+// normalised, T = tf made perpendicular to it (any perpendicular where tf is along n), B = N x T.
+void local_frame(const vec3& n, const vec3& tf, vec3& T, vec3& B, vec3& N) {
+  N = unit(n);
+  const vec3 tt = tf - glm::dot(tf, N) * N;
+  const float len = std::sqrt(glm::dot(tt, tt));
+  T = len > 1e-6f ? tt / len : any_perpendicular(N);
+  B = glm::cross(N, T);
+}
+
 glm::mat3 map_rotation(const gpu::RenderFrame& f, const vec3& T, const vec3& B, const vec3& N) {
   const vec3 r0 = vec3(f.env_rotation0), r1 = vec3(f.env_rotation1), r2 = vec3(f.env_rotation2);
   glm::mat3 m;
@@ -367,11 +377,8 @@ SurfaceSample surface_sample(const KernelData& k, uint32_t triangle, const vec3&
   const vec4 uv = interp(w, a.uv, b.uv, c.uv);
   s.atlas_uv = vec2(uv.x, uv.y);
   s.uv0 = vec2(uv.z, uv.w);
-  vec3 N = unit(n);
-  const vec3 tt = tf - glm::dot(tf, N) * N;
-  const float len = std::sqrt(glm::dot(tt, tt));
-  vec3 T = len > 1e-6f ? tt / len : any_perpendicular(N);
-  vec3 B = glm::cross(N, T);
+  vec3 T, B, N;
+  local_frame(n, tf, T, B, N);
   const vec3 T0 = T, B0 = B, N0 = N;
   // Normal map: rotate the frame by the rotation taking N to the perturbed normal.
   if (f.target.normal_maps != 0u && prim.normal_map != kNone &&
@@ -430,11 +437,9 @@ std::vector<glm::mat3> flat_surface_rotations(const gpu::RenderFrame& f,
     if (first[q] == kNone || !flat[q]) continue;
     // The frame surface_sample builds from these attributes.
     const gpu::RenderVertex& a = vertices[first[q]];
-    const vec3 N = unit(vec3(a.normal)), tf = vec3(a.frame_tangent);
-    const vec3 tt = tf - glm::dot(tf, N) * N;
-    const float len = std::sqrt(glm::dot(tt, tt));
-    const vec3 T = len > 1e-6f ? tt / len : any_perpendicular(N);
-    const glm::mat3 r = map_rotation(f, T, glm::cross(N, T), N);
+    vec3 T, B, N;
+    local_frame(vec3(a.normal), vec3(a.frame_tangent), T, B, N);
+    const glm::mat3 r = map_rotation(f, T, B, N);
     if (std::find(out.begin(), out.end(), r) == out.end()) out.push_back(r);
   }
   return out;

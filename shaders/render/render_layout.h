@@ -141,6 +141,10 @@ using uvec4 = glm::uvec4;
 // vec4[]: the light of whole flat surfaces at this frame's rotation, for the lookup mode
 // (runtime/cpu/light_tree.h pack_shared_lights; (0, 0, 0, 0) when there is none).
 #define TRILLIUM_RENDER_BINDING_SHARED_LIGHT 14
+// Its vec4s per shared light before the wavelets (the rotation's 3 columns, the 20 root means),
+// and per wavelet (four children's means, then f0, f1, f2).
+#define TRILLIUM_SHARED_LIGHT_HEADER 23
+#define TRILLIUM_SHARED_LIGHT_PER_WAVELET 7
 // A sample reads a shared light when its rotation's entries are within this of the shared one's.
 #define TRILLIUM_SHARED_ROTATION_EPSILON 1e-6f
 #define TRILLIUM_RENDER_UBO_FRAME 0

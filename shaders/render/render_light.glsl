@@ -37,7 +37,7 @@ void trillium_shared_root_means(int at, out vec3 means[20]) {
 
 void trillium_shared_node_light(int at, uint w, uint pick, out vec3 f0, out vec3 f1, out vec3 f2,
                                 out vec3 picked) {
-  int node = at + 23 + 7 * int(w);
+  int node = at + TRILLIUM_SHARED_LIGHT_HEADER + TRILLIUM_SHARED_LIGHT_PER_WAVELET * int(w);
   picked = trillium_shared_light[node + int(pick)].xyz;
   f0 = trillium_shared_light[node + 4].xyz;
   f1 = trillium_shared_light[node + 5].xyz;
