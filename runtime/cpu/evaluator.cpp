@@ -22,6 +22,11 @@ CpuEvaluator::CpuEvaluator(runtime::ResidentScene& scene)
   scene_.ensure_all_bands();
 }
 
+glm::uvec2 next_sample_ids(const IdBuffer& ids, int x, int y_down) {
+  return {x + 1 < ids.width ? ids.at(x + 1, y_down) : 0u,
+          y_down + 1 < ids.height ? ids.at(x, y_down + 1) : 0u};
+}
+
 image::Image resolve_samples(const image::Image& samples, int n) {
   const int w = samples.width / n, h = samples.height / n;
   image::Image out(w, h, 4);
@@ -94,7 +99,8 @@ image::Image CpuEvaluator::shade(const runtime::ShadingOptions& options,
       tbb::blocked_range<int>(0, ids.height), [&](const tbb::blocked_range<int>& rows) {
         for (int y = rows.begin(); y < rows.end(); ++y) {
           for (int x = 0; x < ids.width; ++x) {
-            const glm::vec4 v = shade_sample(k, ids.at(x, y), uint32_t(x), uint32_t(y));
+            const glm::vec4 v =
+                shade_sample(k, ids.at(x, y), uint32_t(x), uint32_t(y), next_sample_ids(ids, x, y));
             for (int c = 0; c < 4; ++c) samples.at(x, y, c) = v[c];
           }
         }

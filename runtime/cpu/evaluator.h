@@ -51,5 +51,8 @@ float near_plane(const runtime::ResidentScene& scene);
 // The N x N box resolve of a target (RGBA, rows top-down) into W x H (the order of
 // shaders/render/render_resolve.comp.glsl).
 image::Image resolve_samples(const image::Image& samples, int n);
+// The ids of the samples across (x + 1) and down (y_down + 1) from (x, y_down), 0 outside the
+// target: what shade_sample's footprint compares its own triangle with.
+glm::uvec2 next_sample_ids(const IdBuffer& ids, int x, int y_down);
 
 }  // namespace trillium::cpu

@@ -11,7 +11,8 @@ using glm::vec2;
 using glm::vec3;
 using glm::vec4;
 
-glm::vec4 shade_sample(const KernelData& k, uint32_t id, uint32_t x, uint32_t y_down) {
+glm::vec4 shade_sample(const KernelData& k, uint32_t id, uint32_t x, uint32_t y_down,
+                       const glm::uvec2& next_ids) {
   const gpu::RenderFrame& f = *k.frame;
   const float n = float(f.target.ssaa);
   const vec3 dir = camera_ray(f, (float(x) + 0.5f) / n, (float(y_down) + 0.5f) / n);
@@ -42,7 +43,7 @@ glm::vec4 shade_sample(const KernelData& k, uint32_t id, uint32_t x, uint32_t y_
   // Only the wavelet modes' analytic glossy lobes read the footprint: three plane solves a
   // sample, so the paper mode and Lambert-only samples skip them.
   if (f.mode.shading != TRILLIUM_MODE_PAPER && rb.glossy > 0)
-    s.footprint = footprint_covariance(k, id - 1u, glm::mat3(s.t, s.b, s.n), dir, dx, dy);
+    s.footprint = footprint_covariance(k, id - 1u, glm::mat3(s.t, s.b, s.n), dir, dx, dy, next_ids);
   const vec3 b = f.mode.shading == TRILLIUM_MODE_PAPER ? shade_paper(k, s, tx, rb)
                                                        : shade_wavelet(k, s, tx, rb);
   return vec4(b * f.light.x, 1.0f);

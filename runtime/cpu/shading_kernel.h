@@ -27,7 +27,9 @@
 
 namespace trillium::cpu {
 
-// One sample of the target: id = triangle + 1, or 0 for the background.
-glm::vec4 shade_sample(const KernelData& k, uint32_t id, uint32_t x, uint32_t y_down);
+// One sample of the target: id = triangle + 1, or 0 for the background; next_ids: the ids of the
+// samples across and down from it (evaluator.h next_sample_ids), which its footprint reads.
+glm::vec4 shade_sample(const KernelData& k, uint32_t id, uint32_t x, uint32_t y_down,
+                       const glm::uvec2& next_ids);
 
 }  // namespace trillium::cpu

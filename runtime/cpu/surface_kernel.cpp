@@ -272,28 +272,56 @@ vec3 hit_barycentrics(const KernelData& k, uint32_t triangle, const vec3& origin
   return vec3(1.0f - u - v, u, v);
 }
 
-vec3 footprint_covariance(const KernelData& k, uint32_t triangle, const glm::mat3& tbn,
-                          const vec3& dir, const vec3& dx, const vec3& dy) {
+namespace {
+
+// The box filter's slope covariance (xx, xy, yy) in tbn's (t, b) spanned by the normal's
+// changes ex and ey across one sample.
+vec3 box_covariance(const glm::mat3& tbn, const vec3& ex, const vec3& ey) {
+  const vec2 a(glm::dot(ex, tbn[0]), glm::dot(ex, tbn[1]));
+  const vec2 b(glm::dot(ey, tbn[0]), glm::dot(ey, tbn[1]));
+  return vec3(a.x * a.x + b.x * b.x, a.x * a.y + b.x * b.y, a.y * a.y + b.y * b.y) / 12.0f;
+}
+
+// The unit interpolated normal of `triangle` where `ray` meets its plane; false for a ray along
+// the plane or normals that cancel.
+bool normal_on_plane(const KernelData& k, uint32_t triangle, const vec3& origin, const vec3& ray,
+                     vec3& normal) {
   const uvec4 t = k.triangles[triangle];
+  bool ok;
+  const vec2 h = plane_barycentrics(k, triangle, origin, ray, ok);
+  const vec3 m = vec3(k.vertices[t.x].normal) * (1.0f - h.x - h.y) +
+                 vec3(k.vertices[t.y].normal) * h.x + vec3(k.vertices[t.z].normal) * h.y;
+  const float len2 = glm::dot(m, m);
+  if (!ok || !(len2 > 0.0f)) return false;
+  normal = m / std::sqrt(len2);
+  return true;
+}
+
+}  // namespace
+
+vec3 footprint_covariance(const KernelData& k, uint32_t triangle, const glm::mat3& tbn,
+                          const vec3& dir, const vec3& dx, const vec3& dy,
+                          const glm::uvec2& next_ids) {
   const vec3 origin = vec3(k.frame->camera_position);
-  const vec3 na = vec3(k.vertices[t.x].normal), nb = vec3(k.vertices[t.y].normal),
-             nc = vec3(k.vertices[t.z].normal);
   // A ray along the plane, or normals that cancel: the widest footprint, isotropic.
   const vec3 widest(0.5f * TRILLIUM_MAX_NORMAL_VARIANCE, 0.0f, 0.5f * TRILLIUM_MAX_NORMAL_VARIANCE);
   const vec3 rays[3] = {dir, dx, dy};
   vec3 n[3];
   for (int i = 0; i < 3; ++i) {
-    bool ok;
-    const vec2 h = plane_barycentrics(k, triangle, origin, rays[i], ok);
-    const vec3 m = na * (1.0f - h.x - h.y) + nb * h.x + nc * h.y;
-    const float len2 = glm::dot(m, m);
-    if (!ok || !(len2 > 0.0f)) return widest;
-    n[i] = m / std::sqrt(len2);
+    if (!normal_on_plane(k, triangle, origin, rays[i], n[i])) return widest;
   }
-  const vec3 ex = n[1] - n[0], ey = n[2] - n[0];
-  const vec2 a(glm::dot(ex, tbn[0]), glm::dot(ex, tbn[1]));
-  const vec2 b(glm::dot(ey, tbn[0]), glm::dot(ey, tbn[1]));
-  const vec3 c = vec3(a.x * a.x + b.x * b.x, a.x * a.y + b.x * b.y, a.y * a.y + b.y * b.y) / 12.0f;
+  vec3 c = box_covariance(tbn, n[1] - n[0], n[2] - n[0]);
+  // The next samples' own triangles, where they are others of the same primitive.
+  vec3 hit[2] = {n[1], n[2]};
+  for (int i = 0; i < 2; ++i) {
+    const uint32_t next = next_ids[i];
+    if (next == 0u || next - 1u == triangle || k.triangles[next - 1u].w != k.triangles[triangle].w)
+      continue;
+    vec3 m;
+    if (normal_on_plane(k, next - 1u, origin, rays[i + 1], m)) hit[i] = m;
+  }
+  const vec3 seen = box_covariance(tbn, hit[0] - n[0], hit[1] - n[0]);
+  if (seen.x + seen.z > c.x + c.z) c = seen;
   const float trace = c.x + c.z;
   return trace > TRILLIUM_MAX_NORMAL_VARIANCE ? c * (TRILLIUM_MAX_NORMAL_VARIANCE / trace) : c;
 }

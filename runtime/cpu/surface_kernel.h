@@ -88,8 +88,13 @@ std::vector<glm::mat3> flat_surface_rotations(const gpu::RenderFrame& f,
 // for its footprint's mean rather than one point of it (specular antialiasing, after Kaplanyan et
 // al. 2016): across one sample of a 256^2 bunny the normal turns further than a roughness-0.1
 // lobe is wide, and 2 x 2 samples otherwise alias its highlights (docs/glossy.md).
+// The extrapolation cannot see a crease between triangles, so where the next sample across or
+// down (next_ids: its id, triangle + 1, 0 for none) lies on another triangle of the same
+// primitive, that triangle's own normal at its own hit gives a second estimate, and the
+// covariance with the larger trace is returned: each estimate can only miss spread.
 glm::vec3 footprint_covariance(const KernelData& k, uint32_t triangle, const glm::mat3& tbn,
-                               const glm::vec3& dir, const glm::vec3& dx, const glm::vec3& dy);
+                               const glm::vec3& dir, const glm::vec3& dx, const glm::vec3& dy,
+                               const glm::uvec2& next_ids);
 // The material's texcoords at the next samples' rays across (dx) and down (dy) on the
 // triangle's plane, less the sample's own: the footprint a weight texture over the material's
 // texcoords is filtered over. 0 where a ray runs along the plane.

@@ -346,7 +346,7 @@ void Renderer::render_frame(const runtime::ShadingOptions& o, const gpu::RenderF
     glViewport(0, 0, tw, th);
     const GLfloat zero[4] = {0, 0, 0, 0};
     glClearNamedFramebufferfv(t.shade_fbo, GL_COLOR, 0, zero);
-    t.ids.bind(1);
+    t.ids.bind(TRILLIUM_RENDER_UNIT_IDS);
     for (size_t a = 0; a < visibility_.size(); ++a) {
       const gl::Program& p = shading_program(o.mode, grid, visibility_[a]->total);
       visibility_[a]->set->bind(TRILLIUM_SET_V);

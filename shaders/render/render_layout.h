@@ -152,6 +152,8 @@ using uvec4 = glm::uvec4;
 #define TRILLIUM_RENDER_IMAGE_IDS 0
 #define TRILLIUM_RENDER_IMAGE_SHADED 1
 #define TRILLIUM_RENDER_IMAGE_RESOLVED 2
+// The fragment shading pass's id texture: a unit of its own, after gpu_layout.h's light units.
+#define TRILLIUM_RENDER_UNIT_IDS 4
 
 #define TRILLIUM_RENDER_NONE 0xffffffffu
 

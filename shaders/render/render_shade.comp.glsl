@@ -14,5 +14,10 @@ void main() {
   if (p.x >= frame.target.width || p.y >= frame.target.height) return;
   uint id = imageLoad(u_ids, ivec2(p)).x;
   if (trillium_sample_atlas(id) != u_atlas) return;
-  imageStore(u_shaded, ivec2(p), trillium_shade_sample(id, p.x, frame.target.height - 1u - p.y));
+  // The samples across and down (down the image: one GL row lower).
+  ivec2 q = ivec2(p);
+  uvec2 next = uvec2(p.x + 1u < frame.target.width ? imageLoad(u_ids, q + ivec2(1, 0)).x : 0u,
+                     p.y > 0u ? imageLoad(u_ids, q - ivec2(0, 1)).x : 0u);
+  imageStore(u_shaded, ivec2(p),
+             trillium_shade_sample(id, p.x, frame.target.height - 1u - p.y, next));
 }

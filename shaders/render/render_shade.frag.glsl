@@ -4,7 +4,7 @@
 
 #include "render_shade.glsl"
 
-layout(binding = 1) uniform usampler2D u_id_texture;
+layout(binding = TRILLIUM_RENDER_UNIT_IDS) uniform usampler2D u_id_texture;
 uniform uint u_atlas;
 layout(location = 0) out vec4 o_color;
 
@@ -12,5 +12,9 @@ void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
   uint id = texelFetch(u_id_texture, p, 0).x;
   if (trillium_sample_atlas(id) != u_atlas) discard;
-  o_color = trillium_shade_sample(id, uint(p.x), frame.target.height - 1u - uint(p.y));
+  // The samples across and down (down the image: one GL row lower).
+  bool across = uint(p.x) + 1u < frame.target.width;
+  uvec2 next = uvec2(across ? texelFetch(u_id_texture, p + ivec2(1, 0), 0).x : 0u,
+                     p.y > 0 ? texelFetch(u_id_texture, p - ivec2(0, 1), 0).x : 0u);
+  o_color = trillium_shade_sample(id, uint(p.x), frame.target.height - 1u - uint(p.y), next);
 }

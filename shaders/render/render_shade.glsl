@@ -1,11 +1,12 @@
 // One sample of the N x N-supersampled target (runtime/cpu/shading_kernel.cpp shade_sample):
-// id = triangle + 1 from the id pass (0: background). (x, y_down): the sample, y down.
+// id = triangle + 1 from the id pass (0: background). (x, y_down): the sample, y down; next_ids:
+// the ids of the samples across (x + 1) and down (y_down + 1), 0 outside the target.
 #ifndef TRILLIUM_RENDER_SHADE_GLSL
 #define TRILLIUM_RENDER_SHADE_GLSL
 
 #include "render_triple.glsl"
 
-vec4 trillium_shade_sample(uint id, uint x, uint y_down) {
+vec4 trillium_shade_sample(uint id, uint x, uint y_down, uvec2 next_ids) {
   float n = float(frame.target.ssaa);
   vec3 dir = trillium_camera_ray((float(x) + 0.5) / n, (float(y_down) + 0.5) / n);
   if (id == 0u) {
@@ -36,7 +37,7 @@ vec4 trillium_shade_sample(uint id, uint x, uint y_down) {
   vec3 b = trillium_shade_paper(s, tx, rb);
 #else
   // Only the analytic glossy lobes read the footprint (shading_kernel.cpp shade_sample).
-  if (rb.glossy > 0) s.footprint = trillium_footprint(id - 1u, mat3(s.t, s.b, s.n), dir, dx, dy);
+  if (rb.glossy > 0) s.footprint = trillium_footprint(id - 1u, mat3(s.t, s.b, s.n), dir, dx, dy, next_ids);
   vec3 b = trillium_shade_wavelet(s, tx, rb);
 #endif
   return vec4(b * frame.light.x, 1.0);

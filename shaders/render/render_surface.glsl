@@ -394,27 +394,51 @@ vec4 trillium_uv0_gradient(uint tri, vec2 uv0, vec3 dx, vec3 dy) {
   return vec4(d[0], d[1]);
 }
 
-// How the interpolated normal spreads over the sample's footprint, as the slope covariance
-// (xx, xy, yy) in tbn's (t, b) (runtime/cpu/surface_kernel.h footprint_covariance).
-vec3 trillium_footprint(uint tri, mat3 tbn, vec3 dir, vec3 dx, vec3 dy) {
+// The box filter's slope covariance (xx, xy, yy) in tbn's (t, b) spanned by the normal's
+// changes ex and ey across one sample.
+vec3 trillium_box_covariance(mat3 tbn, vec3 ex, vec3 ey) {
+  vec2 a = vec2(dot(ex, tbn[0]), dot(ex, tbn[1]));
+  vec2 b = vec2(dot(ey, tbn[0]), dot(ey, tbn[1]));
+  return vec3(a.x * a.x + b.x * b.x, a.x * a.y + b.x * b.y, a.y * a.y + b.y * b.y) / 12.0;
+}
+
+// The unit interpolated normal of triangle tri where `ray` meets its plane; false for a ray
+// along the plane or normals that cancel.
+bool trillium_normal_on_plane(uint tri, vec3 origin, vec3 ray, out vec3 normal) {
   uvec4 t = triangles[tri];
+  bool ok;
+  vec2 h = trillium_plane_barycentrics(tri, origin, ray, ok);
+  vec3 m = vertices[t.x].normal.xyz * (1.0 - h.x - h.y) + vertices[t.y].normal.xyz * h.x +
+           vertices[t.z].normal.xyz * h.y;
+  float len2 = dot(m, m);
+  normal = vec3(0.0);
+  if (!ok || !(len2 > 0.0)) return false;
+  normal = m / sqrt(len2);
+  return true;
+}
+
+// How the interpolated normal spreads over the sample's footprint, as the slope covariance
+// (xx, xy, yy) in tbn's (t, b); next_ids: the ids of the samples across and down
+// (runtime/cpu/surface_kernel.h footprint_covariance).
+vec3 trillium_footprint(uint tri, mat3 tbn, vec3 dir, vec3 dx, vec3 dy, uvec2 next_ids) {
   vec3 origin = frame.camera_position.xyz;
-  vec3 na = vertices[t.x].normal.xyz, nb = vertices[t.y].normal.xyz, nc = vertices[t.z].normal.xyz;
   vec3 widest = vec3(0.5 * TRILLIUM_MAX_NORMAL_VARIANCE, 0.0, 0.5 * TRILLIUM_MAX_NORMAL_VARIANCE);
   vec3 rays[3] = vec3[3](dir, dx, dy);
   vec3 n[3];
   for (int i = 0; i < 3; ++i) {
-    bool ok;
-    vec2 h = trillium_plane_barycentrics(tri, origin, rays[i], ok);
-    vec3 m = na * (1.0 - h.x - h.y) + nb * h.x + nc * h.y;
-    float len2 = dot(m, m);
-    if (!ok || !(len2 > 0.0)) return widest;
-    n[i] = m / sqrt(len2);
+    if (!trillium_normal_on_plane(tri, origin, rays[i], n[i])) return widest;
   }
-  vec3 ex = n[1] - n[0], ey = n[2] - n[0];
-  vec2 a = vec2(dot(ex, tbn[0]), dot(ex, tbn[1]));
-  vec2 b = vec2(dot(ey, tbn[0]), dot(ey, tbn[1]));
-  vec3 c = vec3(a.x * a.x + b.x * b.x, a.x * a.y + b.x * b.y, a.y * a.y + b.y * b.y) / 12.0;
+  vec3 c = trillium_box_covariance(tbn, n[1] - n[0], n[2] - n[0]);
+  // The next samples' own triangles, where they are others of the same primitive.
+  vec3 hit[2] = vec3[2](n[1], n[2]);
+  for (int i = 0; i < 2; ++i) {
+    uint next = next_ids[i];
+    if (next == 0u || next - 1u == tri || triangles[next - 1u].w != triangles[tri].w) continue;
+    vec3 m;
+    if (trillium_normal_on_plane(next - 1u, origin, rays[i + 1], m)) hit[i] = m;
+  }
+  vec3 seen = trillium_box_covariance(tbn, hit[0] - n[0], hit[1] - n[0]);
+  if (seen.x + seen.z > c.x + c.z) c = seen;
   float trace = c.x + c.z;
   return trace > TRILLIUM_MAX_NORMAL_VARIANCE ? c * (TRILLIUM_MAX_NORMAL_VARIANCE / trace) : c;
 }

@@ -249,8 +249,9 @@ TEST(Evaluator, FlatSurfacesReadTheirSharedLight) {
       if (!ground) {
         EXPECT_FALSE(reads) << x << "," << y;
       }
-      const glm::vec4 a = shade_sample(k, id, uint32_t(x), uint32_t(y));
-      const glm::vec4 b = shade_sample(plain, id, uint32_t(x), uint32_t(y));
+      const glm::uvec2 next = next_sample_ids(ids, x, y);
+      const glm::vec4 a = shade_sample(k, id, uint32_t(x), uint32_t(y), next);
+      const glm::vec4 b = shade_sample(plain, id, uint32_t(x), uint32_t(y), next);
       for (int c = 0; c < 3; ++c) {
         worst = std::max(worst, double(std::fabs(a[c] - b[c])) / (std::fabs(b[c]) + 1e-3));
       }

@@ -36,6 +36,8 @@
 #include "pipeline/lighting/prefilter.h"
 #include "pipeline/slices/lobe_model.h"
 #include "runtime/cpu/glossy.h"
+#include "runtime/cpu/kernel_data.h"
+#include "runtime/cpu/surface_kernel.h"
 #include "runtime/lighting/light_split.h"
 #include "runtime/scene/lobe_models.h"
 
@@ -413,4 +415,72 @@ TEST(GlossyLobe, FootprintWidenedDistributionIsNormalised) {
   EXPECT_GT(ggx_distribution(0.001f, c, along), 4.0f * ggx_distribution(0.001f, c, across));
 }
 
+}  // namespace trillium::cpu
+
+namespace trillium::cpu {
+namespace {
+
+// Two triangles in the plane z = 0 meeting along x = 0, seen from (0, 0, 5): A (x < 0) with
+// every normal +Z, so that its own extrapolation sees no spread, and B (x > 0) whose corner at
+// (1, -1) turns its normal towards +X.
+struct Crease {
+  std::vector<gpu::RenderVertex> vertices;
+  std::vector<glm::uvec4> triangles;
+  gpu::RenderFrame frame{};
+  KernelData k;
+  glm::vec3 tilted = glm::normalize(glm::vec3(0.5f, 0.0f, 1.0f));
+
+  explicit Crease(uint32_t b_primitive) {
+    const auto vertex = [](glm::vec3 p, glm::vec3 n) {
+      gpu::RenderVertex v{};
+      v.position = glm::vec4(p, 1.0f);
+      v.normal = glm::vec4(n, 0.0f);
+      return v;
+    };
+    const glm::vec3 up(0.0f, 0.0f, 1.0f);
+    vertices = {vertex({-1, -1, 0}, up), vertex({0, -1, 0}, up),     vertex({0, 1, 0}, up),
+                vertex({0, -1, 0}, up),  vertex({1, -1, 0}, tilted), vertex({0, 1, 0}, up)};
+    triangles = {glm::uvec4(0, 1, 2, 0), glm::uvec4(3, 4, 5, b_primitive)};
+    frame.camera_position = glm::vec4(0.0f, 0.0f, 5.0f, 1.0f);
+    k.frame = &frame;
+    k.vertices = vertices;
+    k.triangles = triangles;
+  }
+  static glm::vec3 ray_to(float x, float y) { return glm::normalize(glm::vec3(x, y, -5.0f)); }
+  // The footprint of a sample on triangle `t` at (x, y), the next samples 0.03 across and down.
+  glm::vec3 footprint(uint32_t t, float x, float y, glm::uvec2 next_ids) const {
+    return footprint_covariance(k, t, glm::mat3(1.0f), ray_to(x, y), ray_to(x + 0.03f, y),
+                                ray_to(x, y - 0.03f), next_ids);
+  }
+};
+
+// Where the next sample across lies on the other side of a crease, the footprint holds the
+// spread its own triangle's normal there shows; a triangle of another primitive, the sample's
+// own triangle, or none adds nothing, and the larger estimate is kept.
+TEST(GlossyLobe, FootprintSeesACreaseThroughTheNextSample) {
+  const Crease same(0);
+  const float x = -0.01f, y = 0.0f;
+  const glm::vec3 alone = same.footprint(0, x, y, glm::uvec2(0u));
+  EXPECT_EQ(alone, glm::vec3(0.0f)) << "A's normals are all +Z";
+  // B at the next ray's hit (u = x along the -1 edge): (1 - u) +Z + u tilted, normalised.
+  const float u = x + 0.03f;
+  const glm::vec3 m = glm::normalize((1.0f - u) * glm::vec3(0.0f, 0.0f, 1.0f) + u * same.tilted);
+  const glm::vec3 seen = same.footprint(0, x, y, glm::uvec2(2u, 0u));
+  const float expected = m.x * m.x / 12.0f;
+  EXPECT_GT(expected, 1e-6f);
+  EXPECT_NEAR(seen.x, expected, 1e-3f * expected);
+  EXPECT_NEAR(seen.y, 0.0f, 1e-9f);
+  EXPECT_NEAR(seen.z, 0.0f, 1e-9f);
+  EXPECT_EQ(same.footprint(0, x, y, glm::uvec2(1u, 1u)), alone) << "its own triangle";
+  const Crease other(1);
+  EXPECT_EQ(other.footprint(0, x, y, glm::uvec2(2u, 0u)), alone) << "another primitive";
+  // On B, whose own extrapolation sees spread, A's flat normal is a second estimate: the
+  // footprint is the larger of the two.
+  const glm::vec3 own = same.footprint(1, 0.5f, y, glm::uvec2(0u));
+  const glm::vec3 both = same.footprint(1, 0.5f, y, glm::uvec2(1u, 0u));
+  EXPECT_GT(own.x, 0.0f);
+  EXPECT_GE(both.x + both.z, own.x + own.z);
+}
+
+}  // namespace
 }  // namespace trillium::cpu

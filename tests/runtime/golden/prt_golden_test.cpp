@@ -220,7 +220,8 @@ TEST(GoldenGlossy, MetalBunnyIsWithinThreeDecibelsOfTheNoiseFloor) {
       "[golden] bunny-metal-forest mesh, wavelet-lookup: %.2f dB, mean ratio %.4f %.4f %.4f\n",
       s.psnr, s.channel_ratio[0], s.channel_ratio[1], s.channel_ratio[2]);
   // The target is the noise floor less 3 dB; the threshold sits a little under the measured
-  // 34.88 dB, mean ratios 0.992 / 0.992 / 0.994, with the remainder's 256 samples and the
+  // 34.83 dB, mean ratios 0.993 / 0.993 / 0.994 (34.88 dB before the footprint counted the
+  // neighbours' triangles, docs/glossy.md), with the remainder's 256 samples and the
   // preset's view grids, 56 views for these lobes (34.83 dB when a tap of the light blended two
   // mip levels; 34.79 dB at 32 views, 34.41 dB at 16; 34.17 dB
   // and 0.986 at 64 samples; 32.78 dB before the footprint widening of docs/glossy.md).
@@ -281,13 +282,14 @@ TEST(GoldenGlossy, RoughMetalVariantMatchesTheReference) {
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(v.render.channel_ratio[c], 1.0, 0.02) << "channel " << c;
 }
 
-// Roughness 0.1, the same target, at SSAA 4: a lobe about 1 degree wide, narrower than the normal's
-// turn across a sample, so its highlights need the footprint widening (docs/glossy.md) and more
-// than 2 x 2 samples. Measured 20.57 dB against 23.14 dB of noise, mean ratios 1.004 / 1.002 /
-// 1.003, at the preset's 64 views for these lobes (20.58 dB at 32 views; 20.48 dB, 0.996 / 0.994
-// / 0.994 at 16). At SSAA 2 it is 0.23 dB short of the target (issue 16, docs/glossy.md).
-TEST(GoldenGlossy, SharpMetalVariantMatchesTheReferenceAtSsaa4) {
-  const VariantScores v = score_metal_variant(0.1, 4);
+// Roughness 0.1, the same target: a lobe about 1 degree wide, narrower than the normal's turn
+// across a sample, so its highlights need the footprint widening, creases between triangles
+// included (docs/glossy.md, "The larger of two estimates"). Measured at SSAA 2 20.38 dB against
+// 23.14 dB of noise, mean ratios 1.009 / 1.007 / 1.007, at the preset's 64 views for these
+// lobes; with the sample's own triangle alone it was about 0.23 dB short of the target at SSAA 2
+// and passed only at SSAA 4 (20.57 dB).
+TEST(GoldenGlossy, SharpMetalVariantMatchesTheReference) {
+  const VariantScores v = score_metal_variant(0.1, 2);
   ASSERT_FALSE(HasFatalFailure());
   EXPECT_GE(v.render.psnr, v.noise.psnr - 3.0);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(v.render.channel_ratio[c], 1.0, 0.02) << "channel " << c;

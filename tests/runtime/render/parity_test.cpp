@@ -191,19 +191,32 @@ TEST_F(Parity, GlossyOcclusionFormMatchesToo) {
   Renderer r(gl);
   r.finish_uploads();
   ASSERT_TRUE(r.streaming_done());
+  // The fragment pass reads the next samples' ids for the footprint from its own texture.
+  RendererOptions fragment_options;
+  fragment_options.compute = false;
+  Renderer fragment(gl, fragment_options);
+  fragment.finish_uploads();
   ShadingOptions o;
   o.env_rotation_deg = 35;
   o.intensity = 1.3;
-  for (ShadingMode mode : {ShadingMode::kWaveletLookup, ShadingMode::kWaveletTable}) {
-    o.mode = mode;
-    r.render(o, spec());
-    const image::Image gl_image = r.read_linear();
-    const cpu::IdBuffer gl_ids = r.read_ids();
+  struct Case {
+    ShadingMode mode;
+    Renderer* renderer;
+    const char* what;
+  };
+  const Case cases[] = {
+      {ShadingMode::kWaveletLookup, &r, "glossy form, wavelet-lookup"},
+      {ShadingMode::kWaveletTable, &r, "glossy form, wavelet-table"},
+      {ShadingMode::kWaveletLookup, &fragment, "glossy form, lookup, fragment pass"}};
+  for (const Case& c : cases) {
+    o.mode = c.mode;
+    c.renderer->render(o, spec());
+    const image::Image gl_image = c.renderer->read_linear();
+    const cpu::IdBuffer gl_ids = c.renderer->read_ids();
     cpu::IdBuffer cpu_ids;
     const image::Image cpu_image = ev.render(o, spec(), &cpu_ids);
     const Agreement a = compare(gl_image, gl_ids, cpu_image, cpu_ids, 1);
-    const char* what = mode == ShadingMode::kWaveletLookup ? "glossy form, wavelet-lookup"
-                                                           : "glossy form, wavelet-table";
+    const char* what = c.what;
     std::printf("[parity] %-44s worst relative %.2e, %5.1f%% of pixels compared\n", what, a.worst,
                 100.0 * a.compared);
     EXPECT_TRUE(a.ok) << what << ": " << a.failures
@@ -246,6 +259,10 @@ TEST_F(Parity, FragmentShadingPassMatchesToo) {
   o.mode = ShadingMode::kWaveletTable;
   o.env_rotation_deg = 10;
   expect_parity(r, o, spec(), "wavelet-table, fragment pass");
+  // The lookup's remainder taps read their own texture unit, not the id texture's (the sphere's
+  // samples tap it; the floor's read its shared light).
+  o.mode = ShadingMode::kWaveletLookup;
+  expect_parity(r, o, spec(), "wavelet-lookup, fragment pass");
 }
 
 // The band source holds the stream back until the test opens it, so the first frame is known

@@ -10,16 +10,17 @@
 // Measured (CPU, 256 remainder samples, the preset's view grids: 32 views, and more for GGX lobes
 // sharper than that, BakeSettings::views_for; docs/glossy.md):
 //   city    ground 38.47 dB against 39.96 dB of noise, mean ratios 0.995 / 0.996 / 0.998;
-//           bunny  41.00 dB against 42.52 dB, 0.997 / 0.995 / 0.995
+//           bunny  40.97 dB against 42.52 dB, 0.997 / 0.994 / 0.995
 //   sunset  ground 41.65 dB against 40.30 dB, 0.995 / 0.993 / 0.995;
-//           bunny  38.95 dB against 39.75 dB, 0.991 / 0.992 / 0.993
-// with the floor's U read from the remainder mirrored below the horizon (docs/glossy.md, "The
-// horizon's mirror"); before it the grounds measured 38.31 and 40.01 dB (the sunset's 0.985 /
-// 0.988 / 0.992) and the bunny 40.98 and 38.71 dB.
-// Targets: within 3 dB of the noise and every channel within 2 %; the thresholds sit a little
-// under the measured figures. At 32 views for every lobe the grounds measured 38.40 and 39.93 dB,
-// the bunny 40.97 and 38.67 dB; at 16 views the grounds measured 37.70 and 38.59 dB; at the former
-// 64 remainder samples the sunset's ground measured 36.07 dB, 2.4 % dark, and fails the targets.
+//           bunny  38.97 dB against 39.75 dB, 0.991 / 0.991 / 0.992
+// (the bunny 41.00 and 38.95 dB before its footprint counted the next samples' triangles,
+// docs/glossy.md), with the floor's U read from the remainder mirrored below the horizon
+// (docs/glossy.md, "The horizon's mirror"); before it the grounds measured 38.31 and 40.01 dB (the
+// sunset's 0.985 / 0.988 / 0.992) and the bunny 40.98 and 38.71 dB. Targets: within 3 dB of the
+// noise and every channel within 2 %; the thresholds sit a little under the measured figures. At 32
+// views for every lobe the grounds measured 38.40 and 39.93 dB, the bunny 40.97 and 38.67 dB; at 16
+// views the grounds measured 37.70 and 38.59 dB; at the former 64 remainder samples the sunset's
+// ground measured 36.07 dB, 2.4 % dark, and fails the targets.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
