@@ -289,8 +289,8 @@ bool normal_on_plane(const KernelData& k, uint32_t triangle, const vec3& origin,
   const uvec4 t = k.triangles[triangle];
   bool ok;
   const vec2 h = plane_barycentrics(k, triangle, origin, ray, ok);
-  const vec3 m = vec3(k.vertices[t.x].normal) * (1.0f - h.x - h.y) +
-                 vec3(k.vertices[t.y].normal) * h.x + vec3(k.vertices[t.z].normal) * h.y;
+  const vec3 m = interp(vec3(1.0f - h.x - h.y, h.x, h.y), vec3(k.vertices[t.x].normal),
+                        vec3(k.vertices[t.y].normal), vec3(k.vertices[t.z].normal));
   const float len2 = glm::dot(m, m);
   if (!ok || !(len2 > 0.0f)) return false;
   normal = m / std::sqrt(len2);
@@ -345,7 +345,6 @@ vec4 uv0_gradient(const KernelData& k, uint32_t triangle, const vec2& uv0, const
 
 namespace {
 
-// The rotation from the local frame (T, B, N, world) to the map frame: R_y(phi) (T, B, N).
 // The local frame of a sample from its interpolated normal n and frame tangent tf: N = n
 // normalised, T = tf made perpendicular to it (any perpendicular where tf is along n), B = N x T.
 void local_frame(const vec3& n, const vec3& tf, vec3& T, vec3& B, vec3& N) {
@@ -356,6 +355,7 @@ void local_frame(const vec3& n, const vec3& tf, vec3& T, vec3& B, vec3& N) {
   B = glm::cross(N, T);
 }
 
+// The rotation from the local frame (T, B, N, world) to the map frame: R_y(phi) (T, B, N).
 glm::mat3 map_rotation(const gpu::RenderFrame& f, const vec3& T, const vec3& B, const vec3& N) {
   const vec3 r0 = vec3(f.env_rotation0), r1 = vec3(f.env_rotation1), r2 = vec3(f.env_rotation2);
   glm::mat3 m;

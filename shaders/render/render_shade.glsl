@@ -37,7 +37,8 @@ vec4 trillium_shade_sample(uint id, uint x, uint y_down, uvec2 next_ids) {
   vec3 b = trillium_shade_paper(s, tx, rb);
 #else
   // Only the analytic glossy lobes read the footprint (shading_kernel.cpp shade_sample).
-  if (rb.glossy > 0) s.footprint = trillium_footprint(id - 1u, mat3(s.t, s.b, s.n), dir, dx, dy, next_ids);
+  if (rb.glossy > 0)
+    s.footprint = trillium_footprint(id - 1u, mat3(s.t, s.b, s.n), dir, dx, dy, next_ids);
   vec3 b = trillium_shade_wavelet(s, tx, rb);
 #endif
   return vec4(b * frame.light.x, 1.0);
