@@ -6,5 +6,6 @@ trillium_library(trillium_format_basis
     haar_basis.cpp
     projection.cpp
     sparse_wavelets.cpp
+    tree_mirror.cpp
   PUBLIC glm::glm)
 add_library(trillium::basis ALIAS trillium_format_basis)

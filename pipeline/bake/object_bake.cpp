@@ -23,6 +23,7 @@
 #include "pipeline/common/progress.h"
 #include "pipeline/import/scene_import.h"
 #include "pipeline/raytrace/embree_scene.h"
+#include "pipeline/slices/slice_mirrors.h"
 #include "pipeline/subdivide/subdivide.h"
 #include "pipeline/visibility/visibility_bake.h"
 
@@ -308,36 +309,46 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
           ? (kept - kept_open) / double(rep.texels_baked - rep.unoccluded_texels)
           : 0;
 
-  // BRDF lobes: every (lobe, view slice) projected independently.
+  // BRDF lobes: one slice of each (lobe, mirror orbit of its view grid) projected, the orbit's
+  // other slices its mirror images (slice_mirrors.h).
   t0 = Clock::now();
   const MaterialPlans plans = plan_materials(loaded.materials);
   const Budget brdf_budget =
       dense ? s.visibility : Budget{Budget::Kind::kError, 0, s.brdf_error, 1};
-  struct SliceJob {
+  struct OrbitJob {
     size_t lobe;
-    uint32_t slice;
+    size_t first_slice;  // the lobe's first slice in `slices`
+    std::vector<MirroredSlice> orbit;
   };
-  std::vector<SliceJob> jobs;
+  std::vector<OrbitJob> jobs;
   std::vector<uint32_t> views(plans.lobes.size());
+  size_t slice_count = 0;
   for (size_t k = 0; k < plans.lobes.size(); ++k) {
     views[k] = s.views_for(plans.lobes[k]);
-    for (uint32_t j = 0; j < views[k] * views[k]; ++j) jobs.push_back({k, j});
+    for (std::vector<MirroredSlice>& orbit : slice_orbits(views[k]))
+      jobs.push_back({k, slice_count, std::move(orbit)});
+    slice_count += size_t(views[k]) * views[k];
   }
-  std::vector<basis::SparseWaveletsF> slices(jobs.size());
+  const LeafMirrors mirrors(level);
+  std::vector<basis::SparseWaveletsF> slices(slice_count);
   {
-    Progress progress(fmt::format("brdf: {} lobes, {} slices", plans.lobes.size(), jobs.size()),
-                      jobs.size());
+    Progress progress(fmt::format("brdf: {} lobes, {} slices, {} projected", plans.lobes.size(),
+                                  slice_count, jobs.size()),
+                      slice_count);
     tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
       check_interrupt();
-      const LobeModel& lobe = plans.lobes[jobs[j].lobe];
-      const uint32_t n = views[jobs[j].lobe];
-      const glm::dvec3 wo = lobe.view_dependent()
-                                ? conventions::slice_view(jobs[j].slice % n, jobs[j].slice / n, n)
-                                : glm::dvec3(0, 0, 1);
+      const OrbitJob& job = jobs[j];
+      const LobeModel& lobe = plans.lobes[job.lobe];
+      const uint32_t n = views[job.lobe], first = job.orbit.front().slice;
+      const glm::dvec3 wo = lobe.view_dependent() ? conventions::slice_view(first % n, first / n, n)
+                                                  : glm::dvec3(0, 0, 1);
       const std::vector<double> m = project_slice(lobe, wo, level, s.quadrature_for(n));
-      const std::vector<float> mf(m.begin(), m.end());
-      slices[j] = apply_budget(mf, level, brdf_budget).function;
-      progress.advance();
+      for (const MirroredSlice& member : job.orbit) {
+        const std::vector<double> md = member.slice == first ? m : mirrors.reflect(m, member);
+        const std::vector<float> mf(md.begin(), md.end());
+        slices[job.first_slice + member.slice] = apply_budget(mf, level, brdf_budget).function;
+        progress.advance();
+      }
     });
     check_interrupt();
   }
