@@ -5,3 +5,5 @@ target_compile_definitions(bench_bake PRIVATE TRILLIUM_SOURCE_DIR="${TRILLIUM_SO
 trillium_benchmark(bench_reference SOURCES reference_bench.cpp
   LINKS trillium::pipeline_reference trillium::scene)
 target_compile_definitions(bench_reference PRIVATE TRILLIUM_SOURCE_DIR="${TRILLIUM_SOURCE_ROOT}")
+
+trillium_benchmark(bench_slices SOURCES slices_bench.cpp LINKS trillium::slices)
