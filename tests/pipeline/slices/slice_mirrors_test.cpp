@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -44,18 +45,25 @@ TEST(SliceMirrors, OrbitsHoldEverySliceOnceAndMapViewsOntoTheFirst) {
 }
 
 // A reflected slice against the slice projected at its own view, both by the bake's quadrature.
-// The quadrature is itself symmetric (every leaf's points, and the lobe's importance samples, are
-// the reflections of the first view's, to rounding), so the two agree to rounding, leaf by leaf:
-// measured worst 3e-14 of the slice's peak, relative L2 3e-14.
+// The quadrature is itself symmetric for a lobe with one sampler (every leaf's points and the
+// lobe's importance samples are the first view's reflected, to rounding): measured worst 3e-14 of
+// the slice's peak. A mixture (the coloured lobe at 0 < metallic < 1) picks its sampler by the
+// stratum's index, which the reflection does not keep, so there the two are two estimates of
+// the same integral: measured worst 5.2e-6 of the peak, relative L2 1.8e-6, against the 1e-3
+// relative L2 that the projection itself is held to (slice_projection_test.cpp).
 TEST(SliceMirrors, ReflectedSlicesMatchSlicesProjectedAtTheirViews) {
   const int level = 4;
   const uint32_t n = 8;
   const auto& tree = basis::GeodesicTree::at_level(level);
   const LeafMirrors mirrors(level);
   const SliceQuadrature q{8, 100};
-  for (const LobeModel& lobe :
-       {LobeModel::mr_uniform(false, 1.0, 0.3), LobeModel::mr_uniform(true, 0.0, 0.6),
-        LobeModel::phong_specular(200)}) {
+  // Every kind of lobe the bake slices (the mirrors hold only for lobes isotropic about the
+  // normal: a new kind must join this list).
+  std::vector<LobeModel> lobes = {LobeModel::mr_uniform(false, 1.0, 0.3),
+                                  LobeModel::mr_uniform(true, 0.5, 0.6),
+                                  LobeModel::phong_specular(200)};
+  for (brdf::MrLobe term : brdf::kMrLobes) lobes.push_back(LobeModel::mr_term(term, 0.15));
+  for (const LobeModel& lobe : lobes) {
     // A generic orbit of four: the one of (i, j) = (1, 2).
     std::vector<MirroredSlice> orbit;
     for (const std::vector<MirroredSlice>& o : slice_orbits(n))
@@ -77,8 +85,8 @@ TEST(SliceMirrors, ReflectedSlicesMatchSlicesProjectedAtTheirViews) {
       }
       std::printf("[slice-mirrors] %s r %.1f slice %u: relative L2 %.2e, worst %.2e of the peak\n",
                   lobe.kind().c_str(), lobe.roughness(), s.slice, std::sqrt(e2 / r2), worst / peak);
-      EXPECT_LT(std::sqrt(e2 / r2), 1e-12) << lobe.kind() << " slice " << s.slice;
-      EXPECT_LT(worst / peak, 1e-12) << lobe.kind() << " slice " << s.slice;
+      EXPECT_LT(std::sqrt(e2 / r2), 1e-5) << lobe.kind() << " slice " << s.slice;
+      EXPECT_LT(worst / peak, 2e-5) << lobe.kind() << " slice " << s.slice;
       if (!s.mirror_x && !s.mirror_y) {
         EXPECT_EQ(reflected, own);
       }
