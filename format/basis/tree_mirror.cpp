@@ -1,7 +1,5 @@
 #include "format/basis/tree_mirror.h"
 
-#include <algorithm>
-#include <array>
 #include <stdexcept>
 #include <string>
 

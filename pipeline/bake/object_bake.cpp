@@ -344,7 +344,7 @@ format::ObjectArchive bake_object(const scene::Scene& scene, const BakeSettings&
                                                   : glm::dvec3(0, 0, 1);
       const std::vector<double> m = project_slice(lobe, wo, level, s.quadrature_for(n));
       for (const MirroredSlice& member : job.orbit) {
-        const std::vector<double> md = member.slice == first ? m : mirrors.reflect(m, member);
+        const std::vector<double> md = mirrors.reflect(m, member);  // the first: m itself
         const std::vector<float> mf(md.begin(), md.end());
         slices[job.first_slice + member.slice] = apply_budget(mf, level, brdf_budget).function;
         progress.advance();
